@@ -1,0 +1,668 @@
+//! Actions and their arguments: names from the profile, value types, required and exclusive
+//! arguments, memory labels.
+
+use super::labels::{LabelUse, UseKind};
+use super::{Checker, Site};
+use crate::codes;
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::mission::{Action, ArgValue, Argument};
+use crate::profile::{self, ActionId, ArgType, Found, LabelUse as LabelRule};
+use crate::span::Span;
+use crate::syntax::ElementId;
+use crate::value::{self, PointError};
+
+impl<'a> Checker<'_, 'a> {
+    pub(super) fn action(
+        &mut self,
+        el: ElementId,
+        adopted: &[ElementId],
+        site: Site,
+    ) -> Option<Action> {
+        self.check_attributes(el);
+        let name = self.attr(el, "name")?;
+        let (written, name_span) = (name.value.trim(), name.value_span);
+        let found = match self.profile.find_action(written) {
+            Some(found) => found,
+            None => {
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_ACTION,
+                    format!("the vehicle profile has no action `{written}`"),
+                    name_span,
+                );
+                if let Some(better) =
+                    crate::suggest::closest_name(written, &self.profile.action_names)
+                {
+                    d = d.with_replacement(
+                        format!("did you mean `{better}`?"),
+                        name_span,
+                        better,
+                        Applicability::MaybeIncorrect,
+                    );
+                }
+                self.report(d.with_note(format!(
+                        "the profile `{}` has: {}",
+                        self.profile.name,
+                        self.profile
+                            .actions
+                            .iter()
+                            .map(|a| a.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                return None;
+            }
+        };
+        let id = ActionId(found.id());
+        let def = self.profile.action(id);
+        let mut arguments = Vec::new();
+        match found {
+            Found::Case(..) => self.report(
+                Diagnostic::warning(
+                    codes::NAME_CASE,
+                    format!("action `{written}` is spelt `{}`", def.name),
+                    name_span,
+                )
+                .with_replacement(
+                    format!("write `{}`", def.name),
+                    name_span,
+                    def.name.clone(),
+                    Applicability::MachineApplicable,
+                ),
+            ),
+            Found::Legacy(_, l) => {
+                let legacy = &def.legacy[l];
+                for (index, text) in &legacy.set {
+                    if let Some(value) = self.implied_value(&def.arguments[*index], text) {
+                        arguments.push(Argument {
+                            index: *index,
+                            value,
+                            span: name_span,
+                        });
+                    }
+                }
+                self.legacy_action(el, written, def, l);
+            }
+            Found::Current(_) => {}
+        }
+        let mut elements: Vec<ElementId> = self.children(el);
+        elements.extend_from_slice(adopted);
+        for arg in elements {
+            if let Some(argument) = self.argument(arg, def, &arguments, site) {
+                arguments.push(argument);
+            }
+        }
+        self.required_arguments(def, &arguments, name_span);
+        Some(Action {
+            action: id,
+            span: self.doc.element(el).span,
+            name_span,
+            arguments,
+        })
+    }
+
+    fn implied_value(&self, arg: &profile::Argument, text: &str) -> Option<ArgValue> {
+        match arg.ty {
+            ArgType::Enum => value::match_enum(&arg.values, text).map(ArgValue::Enum),
+            ArgType::Bool => value::parse_yes_no(text).map(ArgValue::Bool),
+            ArgType::Number | ArgType::Integer => {
+                value::parse_number(text).ok().map(ArgValue::Number)
+            }
+            ArgType::Point => value::parse_point(text).ok().map(ArgValue::Point),
+            ArgType::Text => Some(ArgValue::Text(text.to_string())),
+        }
+    }
+
+    fn legacy_action(&mut self, el: ElementId, written: &str, def: &profile::Action, l: usize) {
+        let element = self.doc.element(el);
+        let name_span = self
+            .attr(el, "name")
+            .map(|a| a.value_span)
+            .unwrap_or(element.name_span);
+        let legacy = &def.legacy[l];
+        let args: String = legacy
+            .set
+            .iter()
+            .map(|(i, v)| {
+                format!(
+                    "<argument name=\"{}\" value=\"{v}\"/>",
+                    def.arguments[*i].name
+                )
+            })
+            .collect();
+        let (edits, form) = if args.is_empty() {
+            (
+                vec![Edit {
+                    span: name_span,
+                    replacement: def.name.clone(),
+                }],
+                format!("`{}`", def.name),
+            )
+        } else if element.self_closing {
+            let text = format!("<action name=\"{}\">{args}</action>", def.name);
+            (
+                vec![Edit {
+                    span: element.span,
+                    replacement: text.clone(),
+                }],
+                format!("`{text}`"),
+            )
+        } else {
+            let after_tag = element.start_tag.end_point();
+            (
+                vec![
+                    Edit {
+                        span: name_span,
+                        replacement: def.name.clone(),
+                    },
+                    Edit {
+                        span: after_tag,
+                        replacement: args.clone(),
+                    },
+                ],
+                format!("`{}` with {args}", def.name),
+            )
+        };
+        self.report(
+            Diagnostic::warning(
+                codes::DEPRECATED_D0,
+                format!("action `{written}` is the D0 form of {form}"),
+                name_span,
+            )
+            .with_suggestion(
+                format!("write {form}"),
+                edits,
+                Applicability::MachineApplicable,
+            ),
+        );
+    }
+
+    fn argument(
+        &mut self,
+        el: ElementId,
+        def: &profile::Action,
+        given: &[Argument],
+        site: Site,
+    ) -> Option<Argument> {
+        self.check_attributes(el);
+        self.children(el);
+        let name = self.attr(el, "name")?;
+        let (written, name_span) = (name.value.trim(), name.value_span);
+        let Some(found) = def.find_argument(written) else {
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_ARGUMENT,
+                format!("action `{}` takes no argument `{written}`", def.name),
+                name_span,
+            );
+            if let Some(better) = crate::suggest::closest_name(written, &def.argument_names) {
+                d = d.with_replacement(
+                    format!("did you mean `{better}`?"),
+                    name_span,
+                    better,
+                    Applicability::MaybeIncorrect,
+                );
+            }
+            d = d.with_note(if def.arguments.is_empty() {
+                format!("`{}` takes no arguments", def.name)
+            } else {
+                format!(
+                    "`{}` takes: {}",
+                    def.name,
+                    def.arguments
+                        .iter()
+                        .map(|a| format!("`{}`", a.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            });
+            self.report(d);
+            return None;
+        };
+        let index = found.id() as usize;
+        let arg = &def.arguments[index];
+        let value_attr = self.attr(el, "value");
+        let label_attr = self.attr(el, "label");
+        let mut value_is_label = false;
+        match found {
+            Found::Case(..) => self.report(
+                Diagnostic::warning(
+                    codes::NAME_CASE,
+                    format!("argument `{written}` is spelt `{}`", arg.name),
+                    name_span,
+                )
+                .with_replacement(
+                    format!("write `{}`", arg.name),
+                    name_span,
+                    arg.name.clone(),
+                    Applicability::MachineApplicable,
+                ),
+            ),
+            Found::Legacy(_, l) => {
+                value_is_label = arg.legacy[l].value_is_label;
+                let mut edits = vec![Edit {
+                    span: name_span,
+                    replacement: arg.name.clone(),
+                }];
+                let mut form = format!("`name=\"{}\"`", arg.name);
+                if value_is_label && let Some(v) = value_attr {
+                    edits.push(Edit {
+                        span: v.name_span,
+                        replacement: "label".to_string(),
+                    });
+                    form = format!("`name=\"{}\" label=\"{}\"`", arg.name, v.value.trim());
+                }
+                self.report(
+                    Diagnostic::warning(
+                        codes::DEPRECATED_D0,
+                        format!("argument `{written}` is the D0 form of {form}"),
+                        name_span,
+                    )
+                    .with_suggestion(
+                        format!("write {form}"),
+                        edits,
+                        Applicability::MachineApplicable,
+                    ),
+                );
+            }
+            Found::Current(_) => {}
+        }
+        if let Some(previous) = given.iter().find(|g| g.index == index) {
+            self.report(
+                Diagnostic::error(
+                    codes::DUPLICATE_ARGUMENT,
+                    format!("argument `{}` is given twice", arg.name),
+                    name_span,
+                )
+                .with_label(previous.span, "first given here")
+                .with_replacement(
+                    "remove this one",
+                    self.doc.element(el).span,
+                    "",
+                    Applicability::MaybeIncorrect,
+                ),
+            );
+            return None;
+        }
+        let (label_attr, value_attr) = if value_is_label {
+            (value_attr, None)
+        } else {
+            (label_attr, value_attr)
+        };
+        match (value_attr, label_attr) {
+            (Some(v), Some(l)) => {
+                self.report(
+                    Diagnostic::error(codes::VALUE_AND_LABEL, "an argument has both `value` and `label`", l.name_span)
+                        .with_label(v.name_span, "`value` given here")
+                        .with_help("`value` gives the argument itself; `label` names a memorized point: keep one"),
+                );
+                None
+            }
+            (None, None) => {
+                self.report(
+                    Diagnostic::error(
+                        codes::VALUE_AND_LABEL,
+                        format!("argument `{}` has neither `value` nor `label`", arg.name),
+                        self.doc.element(el).name_span,
+                    )
+                    .with_help(
+                        "add value=\"...\" or, for a memorized point, label=\"...\"".to_string(),
+                    ),
+                );
+                None
+            }
+            (None, Some(l)) => {
+                let kind = match arg.label {
+                    LabelRule::Write => UseKind::Write,
+                    LabelRule::Read => UseKind::Read,
+                    LabelRule::None => UseKind::ReadForbidden {
+                        argument: arg.name.clone(),
+                        ty: arg.ty,
+                        values: arg.values.clone(),
+                    },
+                };
+                let label = self.label(&l.value, l.value_span);
+                self.label_uses.push(LabelUse {
+                    label,
+                    span: l.value_span,
+                    attr_span: l.name_span,
+                    kind,
+                    site,
+                });
+                Some(Argument {
+                    index,
+                    value: ArgValue::Label(label),
+                    span: l.value_span,
+                })
+            }
+            (Some(v), None) => {
+                if arg.label == LabelRule::Write {
+                    self.report(
+                        Diagnostic::error(
+                            codes::EXPECTED_LABEL,
+                            format!(
+                                "`{}` of `{}` stores a point: it takes a `label`",
+                                arg.name, def.name
+                            ),
+                            v.name_span,
+                        )
+                        .with_replacement(
+                            "write `label`",
+                            v.name_span,
+                            "label",
+                            Applicability::MachineApplicable,
+                        ),
+                    );
+                    return None;
+                }
+                let value = self.typed_value(
+                    arg,
+                    &v.value,
+                    v.value_span,
+                    matches!(v.value, std::borrow::Cow::Borrowed(_)),
+                )?;
+                Some(Argument {
+                    index,
+                    value,
+                    span: v.value_span,
+                })
+            }
+        }
+    }
+
+    /// Parses an argument value by its profile type; reports and gives None when it does not fit.
+    fn typed_value(
+        &mut self,
+        arg: &profile::Argument,
+        text: &str,
+        span: Span,
+        exact_offsets: bool,
+    ) -> Option<ArgValue> {
+        let unit = arg
+            .unit
+            .as_deref()
+            .map(|u| format!(" ({u})"))
+            .unwrap_or_default();
+        match arg.ty {
+            ArgType::Number | ArgType::Integer => match value::parse_number(text) {
+                Ok(v) if arg.ty == ArgType::Integer && v.fract() != 0.0 => {
+                    self.report(Diagnostic::error(
+                        codes::EXPECTED_NUMBER,
+                        format!("`{}` takes a whole number, not `{}`", arg.name, text.trim()),
+                        span,
+                    ));
+                    None
+                }
+                Ok(v) => {
+                    self.range(arg.min, arg.max, v, span, &format!("`{}`{unit}", arg.name));
+                    Some(ArgValue::Number(v))
+                }
+                Err(e) => {
+                    self.report(
+                        Diagnostic::error(
+                            codes::EXPECTED_NUMBER,
+                            format!("`{}` takes a number{unit}, not `{}`", arg.name, text.trim()),
+                            span,
+                        )
+                        .with_primary_message(e.describe()),
+                    );
+                    None
+                }
+            },
+            ArgType::Point => match value::parse_point(text) {
+                Ok(p) => Some(ArgValue::Point(p)),
+                Err(e) => {
+                    self.point_error(arg, text, span, e, exact_offsets);
+                    None
+                }
+            },
+            ArgType::Enum => match value::match_enum(&arg.values, text) {
+                Some(i) => Some(ArgValue::Enum(i)),
+                None => {
+                    self.enum_error(&arg.name, &arg.values, text, span);
+                    None
+                }
+            },
+            ArgType::Bool => match value::parse_yes_no(text) {
+                Some(b) => Some(ArgValue::Bool(b)),
+                None => {
+                    self.report(Diagnostic::error(
+                        codes::EXPECTED_YES_NO,
+                        format!("`{}` takes `yes` or `no`, not `{}`", arg.name, text.trim()),
+                        span,
+                    ));
+                    None
+                }
+            },
+            ArgType::Text => Some(ArgValue::Text(text.to_string())),
+        }
+    }
+
+    pub(super) fn range(
+        &mut self,
+        min: Option<f64>,
+        max: Option<f64>,
+        v: f64,
+        span: Span,
+        what: &str,
+    ) {
+        let below = min.is_some_and(|m| v < m);
+        let above = max.is_some_and(|m| v > m);
+        if below || above {
+            let bounds = match (min, max) {
+                (Some(a), Some(b)) => format!("between {a} and {b}"),
+                (Some(a), None) => format!("at least {a}"),
+                (None, Some(b)) => format!("at most {b}"),
+                (None, None) => unreachable!("a bound was crossed"),
+            };
+            self.report(
+                Diagnostic::error(
+                    codes::OUT_OF_RANGE,
+                    format!("{what} must be {bounds}, not {v}"),
+                    span,
+                )
+                .with_primary_message(if below {
+                    "too small"
+                } else {
+                    "too large"
+                }),
+            );
+        }
+    }
+
+    pub(super) fn enum_error(&mut self, what: &str, values: &[String], text: &str, span: Span) {
+        let mut d = Diagnostic::error(
+            codes::INVALID_ENUM,
+            format!("`{}` is not a value of `{what}`", text.trim()),
+            span,
+        );
+        if let Some(better) = crate::suggest::closest(text, values.iter().map(String::as_str)) {
+            d = d.with_replacement(
+                format!("did you mean `{better}`?"),
+                span,
+                better,
+                Applicability::MaybeIncorrect,
+            );
+        }
+        self.report(d.with_note(format!("`{what}` takes one of: {}", values.join(", "))));
+    }
+
+    fn point_error(
+        &mut self,
+        arg: &profile::Argument,
+        text: &str,
+        span: Span,
+        e: PointError,
+        exact: bool,
+    ) {
+        let what = format!("`{}` takes a point (x, y, z)", arg.name);
+        let d = match e {
+            PointError::Brackets => {
+                let fixed = text.trim().replacen('[', "(", 1);
+                let fixed = format!("{})", &fixed[..fixed.len() - 1]);
+                Diagnostic::error(
+                    codes::MALFORMED_POINT,
+                    format!("{what}, written in parentheses"),
+                    span,
+                )
+                .with_primary_message("brackets, as D3 wrote points")
+                .with_replacement(
+                    format!("write `{fixed}`"),
+                    span,
+                    fixed,
+                    Applicability::MachineApplicable,
+                )
+            }
+            PointError::NotParenthesized => {
+                let d = Diagnostic::error(
+                    codes::MALFORMED_POINT,
+                    format!("{what}, not `{}`", text.trim()),
+                    span,
+                );
+                if text.split(',').count() == 3
+                    && text.split(',').all(|c| value::parse_number(c).is_ok())
+                {
+                    let fixed = format!("({})", text.trim());
+                    d.with_replacement(
+                        format!("write `{fixed}`"),
+                        span,
+                        fixed,
+                        Applicability::MachineApplicable,
+                    )
+                } else {
+                    d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
+                }
+            }
+            PointError::Arity(n) => Diagnostic::error(
+                codes::MALFORMED_POINT,
+                format!("{what}: three numbers, not {n}"),
+                span,
+            )
+            .with_primary_message(format!("{n} component{}", if n == 1 { "" } else { "s" }))
+            .with_help("a point has x, y and z, in metres"),
+            PointError::Component(i, range, err) => {
+                let sub = if exact {
+                    Span::new(
+                        span.start as usize + range.start,
+                        span.start as usize + range.end,
+                    )
+                } else {
+                    span
+                };
+                Diagnostic::error(
+                    codes::MALFORMED_POINT,
+                    format!(
+                        "{what}: its {} component is not a number",
+                        ["x", "y", "z"][i]
+                    ),
+                    sub,
+                )
+                .with_primary_message(err.describe())
+            }
+        };
+        self.report(d);
+    }
+
+    fn required_arguments(&mut self, def: &profile::Action, given: &[Argument], span: Span) {
+        let has = |i: usize| given.iter().any(|g| g.index == i);
+        for (i, arg) in def.arguments.iter().enumerate() {
+            if arg.required && arg.default.is_none() && !has(i) {
+                self.report(
+                    Diagnostic::error(
+                        codes::MISSING_ARGUMENT,
+                        format!("action `{}` needs the argument `{}`", def.name, arg.name),
+                        span,
+                    )
+                    .with_help(format!(
+                        "add <argument name=\"{}\" value=\"...\"/>{}",
+                        arg.name,
+                        arg.unit
+                            .as_deref()
+                            .map(|u| format!(" (in {u})"))
+                            .unwrap_or_default()
+                    )),
+                );
+            }
+        }
+        self.one_of(def, given, span);
+    }
+
+    fn one_of(&mut self, def: &profile::Action, given: &[Argument], span: Span) {
+        if def.one_of.is_empty() {
+            return;
+        }
+        let alternative_of = |index: usize| def.one_of.iter().position(|alt| alt.contains(&index));
+        let mut first: Option<&Argument> = None;
+        for g in given {
+            let Some(alt) = alternative_of(g.index) else {
+                continue;
+            };
+            match first {
+                None => first = Some(g),
+                Some(f) if alternative_of(f.index) != Some(alt) => {
+                    self.report(
+                        Diagnostic::error(
+                            codes::CONFLICTING_ARGUMENTS,
+                            format!(
+                                "`{}` and `{}` of `{}` exclude each other",
+                                def.arguments[f.index].name, def.arguments[g.index].name, def.name
+                            ),
+                            g.span,
+                        )
+                        .with_label(f.span, "given here first")
+                        .with_help("keep one of them"),
+                    );
+                    return;
+                }
+                _ => {}
+            }
+        }
+        let describe = |alt: &Vec<usize>| {
+            alt.iter()
+                .map(|&i| format!("`{}`", def.arguments[i].name))
+                .collect::<Vec<_>>()
+                .join(" with ")
+        };
+        match first.and_then(|f| alternative_of(f.index)) {
+            None => {
+                let options = def
+                    .one_of
+                    .iter()
+                    .map(describe)
+                    .collect::<Vec<_>>()
+                    .join(", or ");
+                self.report(
+                    Diagnostic::error(
+                        codes::MISSING_ARGUMENT,
+                        format!("action `{}` needs {options}", def.name),
+                        span,
+                    )
+                    .with_help(format!(
+                        "add <argument name=\"{}\" value=\"...\"/>",
+                        def.arguments[def.one_of[0][0]].name
+                    )),
+                );
+            }
+            Some(alt) => {
+                for &i in &def.one_of[alt] {
+                    if !given.iter().any(|g| g.index == i) && def.arguments[i].default.is_none() {
+                        self.report(
+                            Diagnostic::error(
+                                codes::MISSING_ARGUMENT,
+                                format!(
+                                    "action `{}` needs `{}` together with {}",
+                                    def.name,
+                                    def.arguments[i].name,
+                                    describe(&def.one_of[alt])
+                                ),
+                                span,
+                            )
+                            .with_help(format!(
+                                "add <argument name=\"{}\" value=\"...\"/>",
+                                def.arguments[i].name
+                            )),
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! Event handlers: conditions, actions and the termination mode.
+
+use super::{Checker, Site};
+use crate::codes;
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::mission::{Event, Mode, Termination};
+use crate::syntax::ElementId;
+
+fn rank(name: &str) -> u8 {
+    match name {
+        "condition" => 0,
+        "action" => 1,
+        _ => 2,
+    }
+}
+
+impl<'a> Checker<'_, 'a> {
+    pub(super) fn event_handling(&mut self, el: ElementId) {
+        self.check_attributes(el);
+        for event in self.children(el) {
+            self.event(event);
+        }
+    }
+
+    fn event(&mut self, el: ElementId) {
+        self.check_attributes(el);
+        let index = self.events.len();
+        let site = Site::Event(index);
+        let children = self.children(el);
+        let groups = self.group_arguments(&children);
+        let mut conditions = Vec::new();
+        let mut actions = Vec::new();
+        let mut termination: Option<(ElementId, Option<Termination>)> = None;
+        let mut highest: Option<ElementId> = None;
+        for (child, adopted) in groups {
+            let name = self.name(child);
+            if let Some(high) = highest
+                && rank(name) < rank(self.name(high))
+            {
+                self.out_of_order(child, high);
+            }
+            if highest.is_none_or(|h| rank(name) > rank(self.name(h))) {
+                highest = Some(child);
+            }
+            match name {
+                "condition" => conditions.extend(self.condition(child, site)),
+                "action" => actions.extend(self.action(child, &adopted, site)),
+                "termination" | "ending" => {
+                    if let Some((first, _)) = termination {
+                        self.duplicate(child, first);
+                    } else {
+                        termination = Some((child, self.termination(child)));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let element = self.doc.element(el);
+        let (name, name_span) = match self.attr(el, "name") {
+            Some(a) => (a.value.trim().to_string(), a.value_span),
+            None => (String::new(), element.name_span),
+        };
+        if conditions.is_empty() && !children.iter().any(|c| self.name(*c) == "condition") {
+            self.report(
+                Diagnostic::warning(codes::EVENT_WITHOUT_CONDITION, format!("event `{name}` has no condition"), name_span)
+                    .with_note("an empty conjunction always holds: the handler fires once, as soon as the mission starts")
+                    .with_help("add the <condition> that should trigger it"),
+            );
+        }
+        let termination = match termination {
+            Some((_, t)) => t,
+            None => {
+                let before_end = if element.self_closing {
+                    element.span.end_point()
+                } else {
+                    let end = element.span.end as usize;
+                    let close = self.doc.source[..end].rfind("</").unwrap_or(end);
+                    crate::span::Span::new(close, close)
+                };
+                self.report(
+                    Diagnostic::error(
+                        codes::NO_TERMINATION,
+                        format!("event `{name}` has no <termination>"),
+                        name_span,
+                    )
+                    .with_note("after its actions a handler must say how the mission goes on")
+                    .with_suggestion(
+                        "to resume the interrupted action, end with CONTINUE",
+                        vec![Edit {
+                            span: before_end,
+                            replacement: "<termination mode=\"CONTINUE\"/>".to_string(),
+                        }],
+                        Applicability::MaybeIncorrect,
+                    ),
+                );
+                None
+            }
+        };
+        self.events.push(Event {
+            name,
+            name_span,
+            span: element.span,
+            conditions,
+            actions,
+            termination: termination.unwrap_or(Termination {
+                mode: Mode::AbortMission,
+                target: None,
+                span: element.name_span,
+            }),
+        });
+    }
+
+    fn termination(&mut self, el: ElementId) -> Option<Termination> {
+        self.check_attributes(el);
+        let legacy = self.name(el) == "ending";
+        let attr = self.attr(el, if legacy { "step" } else { "mode" })?;
+        let written = attr.value.trim();
+        let span = attr.value_span;
+        let mode = match Mode::ALL.iter().find(|(_, s)| *s == written) {
+            Some((m, _)) => *m,
+            None => match Mode::ALL
+                .iter()
+                .find(|(_, s)| crate::profile::names_fold(s) == crate::profile::names_fold(written))
+            {
+                Some((m, s)) => {
+                    self.report(
+                        Diagnostic::warning(
+                            codes::NAME_CASE,
+                            format!("termination mode `{written}` is spelt `{s}`"),
+                            span,
+                        )
+                        .with_replacement(
+                            format!("write `{s}`"),
+                            span,
+                            *s,
+                            Applicability::MachineApplicable,
+                        ),
+                    );
+                    *m
+                }
+                None => {
+                    let mut d = Diagnostic::error(
+                        codes::UNKNOWN_MODE,
+                        format!("TML has no termination mode `{written}`"),
+                        span,
+                    );
+                    if let Some(better) =
+                        crate::suggest::closest(written, Mode::ALL.iter().map(|(_, s)| *s))
+                    {
+                        d = d.with_replacement(
+                            format!("did you mean `{better}`?"),
+                            span,
+                            better,
+                            Applicability::MaybeIncorrect,
+                        );
+                    }
+                    self.report(d.with_note(format!(
+                            "modes: {}",
+                            Mode::ALL
+                                .iter()
+                                .map(|(_, s)| *s)
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )));
+                    return None;
+                }
+            },
+        };
+        if legacy {
+            let element = self.doc.element(el);
+            let spelling = Mode::ALL
+                .iter()
+                .find(|(m, _)| *m == mode)
+                .map(|(_, s)| *s)
+                .unwrap_or(written);
+            let replacement = format!("<termination mode=\"{spelling}\"/>");
+            self.report(
+                Diagnostic::warning(
+                    codes::DEPRECATED_D0,
+                    format!("`<ending step=\"{written}\">` is the D0 form of `{replacement}`"),
+                    element.name_span,
+                )
+                .with_replacement(
+                    format!("write `{replacement}`"),
+                    element.span,
+                    replacement,
+                    Applicability::MachineApplicable,
+                ),
+            );
+        }
+        let task_attr = self.attr(el, "task");
+        let target = match (mode, task_attr) {
+            (Mode::JumpToTask, Some(t)) => Some(self.resolve(&t.value, t.value_span)?),
+            (Mode::JumpToTask, None) => {
+                self.missing_attribute(el, "task", "path/of/task");
+                return None;
+            }
+            (_, Some(t)) => {
+                self.report(
+                    Diagnostic::warning(
+                        codes::TARGET_IGNORED,
+                        format!("`{written}` takes no `task`: it is ignored"),
+                        t.name_span,
+                    )
+                    .with_note("only JUMP_TO_TASK goes to a named task")
+                    .with_replacement(
+                        "remove it",
+                        t.span(),
+                        "",
+                        Applicability::MachineApplicable,
+                    ),
+                );
+                None
+            }
+            (_, None) => None,
+        };
+        Some(Termination { mode, target, span })
+    }
+}

@@ -1,0 +1,302 @@
+//! Checking: the element tree to a [`Mission`], reporting every problem on the way.
+//!
+//! Like rust-analyzer's front end, checking never stops at the first problem: each check
+//! reports and recovers, so one run shows everything that is wrong. Names are resolved against
+//! the vehicle profile; task references are resolved after all tasks are known (the task tree is
+//! collected first); memory labels are analysed last, over the whole mission.
+
+mod actions;
+mod conditions;
+mod dialect;
+mod events;
+mod labels;
+mod references;
+mod schema;
+mod tasks;
+
+use crate::codes;
+use crate::diagnostic::{self, Applicability, Diagnostic};
+use crate::limits::Limits;
+use crate::mission::{Event, Label, LabelId, Mission, Task, TaskId};
+use crate::profile::Profile;
+use crate::span::Span;
+use crate::suggest;
+use crate::syntax::{self, Attribute, Document, ElementId};
+use std::collections::HashMap;
+
+/// What checking gives: the mission when there were no errors, and every diagnostic in source
+/// order.
+pub struct Checked {
+    pub mission: Option<Mission>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Checked {
+    pub fn error_count(&self) -> usize {
+        self.diagnostics.iter().filter(|d| d.is_error()).count()
+    }
+}
+
+/// Reads, parses and checks raw bytes.
+pub fn check_bytes(bytes: &[u8], profile: &Profile, limits: &Limits) -> Checked {
+    match syntax::decode(bytes, limits) {
+        Ok(source) => check_source(source, profile, limits),
+        Err(d) => Checked {
+            mission: None,
+            diagnostics: vec![*d],
+        },
+    }
+}
+
+pub fn check_source(source: &str, profile: &Profile, limits: &Limits) -> Checked {
+    let (doc, mut diagnostics) = syntax::parse(source, limits);
+    let mut checked = if doc.well_formed {
+        check_document(&doc, profile)
+    } else {
+        Checked {
+            mission: None,
+            diagnostics: Vec::new(),
+        }
+    };
+    diagnostics.append(&mut checked.diagnostics);
+    diagnostic::sort(&mut diagnostics);
+    let has_errors = diagnostics.iter().any(Diagnostic::is_error);
+    Checked {
+        mission: if has_errors { None } else { checked.mission },
+        diagnostics,
+    }
+}
+
+pub fn check_document(doc: &Document, profile: &Profile) -> Checked {
+    let Some(root) = doc.root else {
+        return Checked {
+            mission: None,
+            diagnostics: Vec::new(),
+        };
+    };
+    if let Some(refusal) = dialect::refuse(doc, root) {
+        return Checked {
+            mission: None,
+            diagnostics: vec![refusal],
+        };
+    }
+    let mut checker = Checker::new(doc, profile);
+    let head = checker.mission(root);
+    labels::analyse(&mut checker);
+    let mission = Some(checker.finish(head));
+    let mut diagnostics = checker.diagnostics;
+    diagnostic::sort(&mut diagnostics);
+    let has_errors = diagnostics.iter().any(Diagnostic::is_error);
+    Checked {
+        mission: if has_errors { None } else { mission },
+        diagnostics,
+    }
+}
+
+/// Where a condition or an action stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Site {
+    Task(TaskId),
+    Event(usize),
+}
+
+pub(crate) struct Checker<'d, 'a> {
+    doc: &'d Document<'a>,
+    profile: &'d Profile,
+    diagnostics: Vec<Diagnostic>,
+    tasks: Vec<Task>,
+    /// The task built from each `<task>` element, by element index.
+    task_of_element: Vec<u32>,
+    tasks_by_name: Option<HashMap<String, Vec<TaskId>>>,
+    labels: Vec<Label>,
+    label_ids: HashMap<String, LabelId>,
+    label_uses: Vec<labels::LabelUse>,
+    events: Vec<Event>,
+}
+
+impl<'d, 'a> Checker<'d, 'a> {
+    fn new(doc: &'d Document<'a>, profile: &'d Profile) -> Self {
+        Checker {
+            doc,
+            profile,
+            diagnostics: Vec::new(),
+            tasks: Vec::new(),
+            task_of_element: vec![u32::MAX; doc.elements.len()],
+            tasks_by_name: None,
+            labels: Vec::new(),
+            label_ids: HashMap::new(),
+            label_uses: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    fn report(&mut self, d: Diagnostic) {
+        self.diagnostics.push(d);
+    }
+
+    fn name(&self, el: ElementId) -> &'a str {
+        self.doc.element(el).name
+    }
+
+    fn attr(&self, el: ElementId, name: &str) -> Option<&'d Attribute<'a>> {
+        self.doc.attribute(el, name)
+    }
+
+    /// Checks an element's attributes against its spec: unknown, missing, empty.
+    fn check_attributes(&mut self, el: ElementId) {
+        let element = self.doc.element(el);
+        let Some(spec) = schema::spec(element.name) else {
+            return;
+        };
+        for attr in self.doc.attributes(el) {
+            if !spec.attributes.contains(&attr.name) {
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_ATTRIBUTE,
+                    format!("`<{}>` has no attribute `{}`", element.name, attr.name),
+                    attr.name_span,
+                );
+                let known = spec
+                    .attributes
+                    .iter()
+                    .filter(|a| self.attr(el, a).is_none());
+                if let Some(better) = suggest::closest(attr.name, known.copied()) {
+                    d = d.with_replacement(
+                        format!("did you mean `{better}`?"),
+                        attr.name_span,
+                        better,
+                        Applicability::MaybeIncorrect,
+                    );
+                }
+                d = d.with_note(if spec.attributes.is_empty() {
+                    format!("`<{}>` takes no attributes", element.name)
+                } else {
+                    format!("`<{}>` takes: {}", element.name, list(spec.attributes))
+                });
+                self.report(d);
+            } else if attr.value.trim().is_empty() && attr.name != "value" {
+                self.report(
+                    Diagnostic::error(
+                        codes::EMPTY_VALUE,
+                        format!("`{}` of `<{}>` is empty", attr.name, element.name),
+                        attr.value_span.to(attr.name_span),
+                    )
+                    .with_primary_message("write a value between the quotes"),
+                );
+            }
+        }
+        for required in spec.required {
+            if self.attr(el, required).is_none() {
+                self.missing_attribute(el, required, "");
+            }
+        }
+    }
+
+    fn missing_attribute(&mut self, el: ElementId, attribute: &str, example: &str) {
+        let element = self.doc.element(el);
+        let at = Span::new(
+            element.name_span.end as usize,
+            element.name_span.end as usize,
+        );
+        let example = if example.is_empty() { "..." } else { example };
+        self.report(
+            Diagnostic::error(
+                codes::MISSING_ATTRIBUTE,
+                format!("`<{}>` needs a `{attribute}` attribute", element.name),
+                element.name_span,
+            )
+            .with_suggestion(
+                format!("add `{attribute}=\"{example}\"`"),
+                vec![diagnostic::Edit {
+                    span: at,
+                    replacement: format!(" {attribute}=\"{example}\""),
+                }],
+                Applicability::MaybeIncorrect,
+            ),
+        );
+    }
+
+    /// Child elements, with unknown and misplaced ones reported and left out.
+    fn children(&mut self, el: ElementId) -> Vec<ElementId> {
+        let parent = self.name(el);
+        let allowed = schema::spec(parent).map(|s| s.children).unwrap_or(&[]);
+        let mut out = Vec::new();
+        let children: Vec<ElementId> = self.doc.children(el).collect();
+        for child in children {
+            let element = self.doc.element(child);
+            if allowed.contains(&element.name) {
+                out.push(child);
+            } else if schema::spec(element.name).is_some() {
+                let parents = schema::parents_of(element.name);
+                let mut d = Diagnostic::error(
+                    codes::MISPLACED_ELEMENT,
+                    format!("`<{}>` cannot stand inside `<{parent}>`", element.name),
+                    element.name_span,
+                );
+                if !parents.is_empty() {
+                    d = d.with_help(format!(
+                        "`<{}>` belongs in {}",
+                        element.name,
+                        parents
+                            .iter()
+                            .map(|p| format!("<{p}>"))
+                            .collect::<Vec<_>>()
+                            .join(" or ")
+                    ));
+                }
+                self.report(d.with_label(
+                    self.doc.element(el).name_span,
+                    format!("inside this `<{parent}>`"),
+                ));
+            } else {
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_ELEMENT,
+                    format!("TML has no element `<{}>`", element.name),
+                    element.name_span,
+                );
+                if let Some(better) = suggest::closest(element.name, allowed.iter().copied()) {
+                    d = d.with_replacement(
+                        format!("did you mean `<{better}>`?"),
+                        element.name_span,
+                        better,
+                        Applicability::MaybeIncorrect,
+                    );
+                }
+                if !allowed.is_empty() {
+                    d = d.with_note(format!(
+                        "`<{parent}>` may hold: {}",
+                        allowed
+                            .iter()
+                            .filter(|a| **a != "behavior" && **a != "ending")
+                            .map(|a| format!("<{a}>"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ));
+                }
+                self.report(d);
+            }
+        }
+        out
+    }
+
+    fn label(&mut self, name: &str, span: Span) -> LabelId {
+        let key = name.trim();
+        if let Some(&id) = self.label_ids.get(key) {
+            return id;
+        }
+        let id = LabelId(self.labels.len() as u32);
+        self.labels.push(Label {
+            name: key.to_string(),
+            span,
+        });
+        self.label_ids.insert(key.to_string(), id);
+        id
+    }
+}
+
+pub(crate) fn list(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

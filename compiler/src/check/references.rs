@@ -1,0 +1,227 @@
+//! Task references: `currentTask`, JUMP_TO_TASK's `task`, CURRENT_TASK values.
+//!
+//! A reference is a `/`-separated path of task names. It denotes every task whose chain of
+//! names from the root ends with those segments; a chain that is the whole path from the root
+//! wins over chains that only end with it. Names repeat in real files, so a reference that
+//! still denotes several tasks is an error listing them all.
+
+use super::Checker;
+use crate::codes;
+use crate::diagnostic::{Applicability, Diagnostic};
+use crate::mission::TaskId;
+use crate::profile::names_fold;
+use crate::span::Span;
+use std::collections::HashMap;
+
+const MAX_LISTED: usize = 8;
+
+impl Checker<'_, '_> {
+    pub(super) fn resolve(&mut self, path: &str, span: Span) -> Option<TaskId> {
+        let segments: Vec<&str> = path
+            .split('/')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
+        if segments.is_empty() {
+            self.report(
+                Diagnostic::error(codes::UNKNOWN_TASK, "an empty task reference", span)
+                    .with_help("write the task's path, as in \"Parent task/Task\""),
+            );
+            return None;
+        }
+        let exact = self.matches(&segments, |a, b| a == b);
+        match exact.as_slice() {
+            [one] => return Some(*one),
+            [] => {}
+            many => {
+                self.ambiguous(path, span, many.to_vec());
+                return None;
+            }
+        }
+        let folded = self.matches(&segments, |a, b| names_fold(a) == names_fold(b));
+        match folded.as_slice() {
+            [one] => {
+                let fixed = self.written_path(*one, segments.len());
+                self.report(
+                    Diagnostic::warning(
+                        codes::TASK_CASE,
+                        format!(
+                            "task reference `{}` differs from the task's name in case",
+                            path.trim()
+                        ),
+                        span,
+                    )
+                    .with_label(self.tasks[one.0 as usize].name_span, "this task")
+                    .with_replacement(
+                        format!("write `{fixed}`"),
+                        span,
+                        fixed,
+                        Applicability::MachineApplicable,
+                    ),
+                );
+                Some(*one)
+            }
+            [] => {
+                self.unknown(path, span);
+                None
+            }
+            many => {
+                self.ambiguous(path, span, many.to_vec());
+                None
+            }
+        }
+    }
+
+    /// Tasks whose name chain ends with `segments`, root-anchored ones preferred.
+    fn matches(&mut self, segments: &[&str], same: impl Fn(&str, &str) -> bool) -> Vec<TaskId> {
+        let last = segments[segments.len() - 1];
+        let index = self.name_index();
+        let candidates: Vec<TaskId> = if same("a", "A") {
+            let key = names_fold(last);
+            let mut all: Vec<TaskId> = index
+                .iter()
+                .filter(|(name, _)| names_fold(name) == key)
+                .flat_map(|(_, ids)| ids.iter().copied())
+                .collect();
+            all.sort();
+            all
+        } else {
+            index.get(last).cloned().unwrap_or_default()
+        };
+        let mut anchored = Vec::new();
+        let mut suffix = Vec::new();
+        for id in candidates {
+            let mut at = Some(id);
+            let mut ok = true;
+            for segment in segments.iter().rev() {
+                match at {
+                    Some(t) if same(&self.tasks[t.0 as usize].name, segment) => {
+                        at = self.tasks[t.0 as usize].parent
+                    }
+                    _ => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if ok {
+                if at.is_none() {
+                    anchored.push(id)
+                } else {
+                    suffix.push(id)
+                }
+            }
+        }
+        if anchored.len() == 1 {
+            anchored
+        } else {
+            anchored.into_iter().chain(suffix).collect()
+        }
+    }
+
+    fn name_index(&mut self) -> &HashMap<String, Vec<TaskId>> {
+        let tasks = &self.tasks;
+        self.tasks_by_name.get_or_insert_with(|| {
+            let mut index: HashMap<String, Vec<TaskId>> = HashMap::new();
+            for (i, task) in tasks.iter().enumerate() {
+                index
+                    .entry(task.name.clone())
+                    .or_default()
+                    .push(TaskId(i as u32));
+            }
+            index
+        })
+    }
+
+    fn path_of(&self, id: TaskId) -> String {
+        let mut names = Vec::new();
+        let mut at = Some(id);
+        while let Some(t) = at {
+            names.push(self.tasks[t.0 as usize].name.as_str());
+            at = self.tasks[t.0 as usize].parent;
+        }
+        names.reverse();
+        names.join("/")
+    }
+
+    /// The last `segments` names of the task's chain, as the mission spells them.
+    fn written_path(&self, id: TaskId, segments: usize) -> String {
+        let path = self.path_of(id);
+        let parts: Vec<&str> = path.split('/').collect();
+        parts[parts.len().saturating_sub(segments)..].join("/")
+    }
+
+    fn ambiguous(&mut self, path: &str, span: Span, candidates: Vec<TaskId>) {
+        let mut d = Diagnostic::error(
+            codes::AMBIGUOUS_TASK,
+            format!(
+                "task reference `{}` matches {} tasks",
+                path.trim(),
+                candidates.len()
+            ),
+            span,
+        );
+        for id in candidates.iter().take(MAX_LISTED) {
+            d = d.with_label(
+                self.tasks[id.0 as usize].name_span,
+                format!("`{}`", self.path_of(*id)),
+            );
+        }
+        let listed: Vec<String> = candidates
+            .iter()
+            .take(MAX_LISTED)
+            .map(|id| format!("`{}`", self.path_of(*id)))
+            .collect();
+        d = d.with_note(format!(
+            "candidates: {}{}",
+            listed.join(", "),
+            if candidates.len() > MAX_LISTED {
+                ", ..."
+            } else {
+                ""
+            }
+        ));
+        let distinct: std::collections::BTreeSet<String> =
+            candidates.iter().map(|id| self.path_of(*id)).collect();
+        d = if distinct.len() == candidates.len() {
+            d.with_help("write more of the path, from the root task down, separated by `/`")
+        } else {
+            d.with_help(
+                "tasks with the same path cannot be told apart: give one of them another name",
+            )
+        };
+        self.report(d);
+    }
+
+    fn unknown(&mut self, path: &str, span: Span) {
+        let mut d = Diagnostic::error(
+            codes::UNKNOWN_TASK,
+            format!("no task matches the reference `{}`", path.trim()),
+            span,
+        );
+        let paths: Vec<String> = (0..self.tasks.len())
+            .map(|i| self.path_of(TaskId(i as u32)))
+            .collect();
+        let last = path.rsplit('/').next().unwrap_or(path).trim();
+        let names: Vec<&str> = self.tasks.iter().map(|t| t.name.as_str()).collect();
+        if let Some(better) = crate::suggest::closest(path.trim(), paths.iter().map(String::as_str))
+        {
+            d = d.with_replacement(
+                format!("did you mean `{better}`?"),
+                span,
+                better,
+                Applicability::MaybeIncorrect,
+            );
+        } else if let Some(name) = crate::suggest::closest(last, names.iter().copied()) {
+            let i = names.iter().position(|n| *n == name).unwrap_or(0);
+            let better = paths[i].clone();
+            d = d.with_replacement(
+                format!("did you mean `{better}`?"),
+                span,
+                better,
+                Applicability::MaybeIncorrect,
+            );
+        }
+        self.report(d.with_note("a reference is a path of task names from the root, separated by `/`; its last names are enough when they are unique"));
+    }
+}

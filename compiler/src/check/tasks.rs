@@ -1,0 +1,466 @@
+//! The mission element and the task tree: structure, skills, `repeat`, element order.
+
+use super::{Checker, Site};
+use crate::codes;
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::mission::{Body, Mission, Repeat, SkillUse, Task, TaskId};
+use crate::profile::{Found, SkillId};
+use crate::span::Span;
+use crate::syntax::ElementId;
+use crate::value;
+
+pub(super) struct MissionHead {
+    name: String,
+    name_span: Span,
+    skills: Vec<SkillUse>,
+    roots: Vec<TaskId>,
+}
+
+/// Where each child element kind belongs in a task's canonical order.
+fn rank(name: &str) -> u8 {
+    match name {
+        "skill" | "behavior" => 0,
+        "repeat" => 1,
+        "condition" => 2,
+        _ => 3,
+    }
+}
+
+impl<'a> Checker<'_, 'a> {
+    pub(super) fn mission(&mut self, root: ElementId) -> MissionHead {
+        self.check_attributes(root);
+        let name_attr = self.attr(root, "name");
+        let (name, name_span) = name_attr
+            .map(|a| (a.value.trim().to_string(), a.value_span))
+            .unwrap_or_default();
+        let children = self.children(root);
+        let mut roots = Vec::new();
+        for &child in &children {
+            if self.name(child) == "task" {
+                roots.push(self.collect(child, None));
+            }
+        }
+        let mut skills = Vec::new();
+        let mut event_handling: Option<ElementId> = None;
+        let mut seen_task: Option<ElementId> = None;
+        for &child in &children {
+            match self.name(child) {
+                "skill" | "behavior" => {
+                    if let Some(task) = seen_task {
+                        self.out_of_order(child, task);
+                    }
+                    if let Some(skill) = self.skill(child) {
+                        skills.push(skill);
+                    }
+                }
+                "task" => {
+                    seen_task.get_or_insert(child);
+                    let id = TaskId(self.task_of_element[child.0 as usize]);
+                    self.task(child, id);
+                }
+                "event_handling" => {
+                    if let Some(first) = event_handling {
+                        self.duplicate(child, first);
+                    } else {
+                        event_handling = Some(child);
+                        self.event_handling(child);
+                    }
+                }
+                _ => {}
+            }
+        }
+        if roots.is_empty() {
+            self.report(
+                Diagnostic::error(
+                    codes::NO_TASKS,
+                    "the mission has no task",
+                    self.doc.element(root).name_span,
+                )
+                .with_help("add at least one <task name=\"...\"> with an <action>"),
+            );
+        }
+        MissionHead {
+            name,
+            name_span,
+            skills,
+            roots,
+        }
+    }
+
+    pub(super) fn finish(&mut self, head: MissionHead) -> Mission {
+        Mission {
+            name: head.name,
+            name_span: head.name_span,
+            skills: head.skills,
+            tasks: std::mem::take(&mut self.tasks),
+            roots: head.roots,
+            events: std::mem::take(&mut self.events),
+            labels: std::mem::take(&mut self.labels),
+        }
+    }
+
+    /// First pass: the task tree's shape and names, so references can resolve anywhere.
+    fn collect(&mut self, el: ElementId, parent: Option<TaskId>) -> TaskId {
+        let id = TaskId(self.tasks.len() as u32);
+        let element = self.doc.element(el);
+        let (name, name_span) = match self.attr(el, "name") {
+            Some(a) => (a.value.trim(), a.value_span),
+            None => ("", element.name_span),
+        };
+        self.tasks.push(Task {
+            name: name.to_string(),
+            name_span,
+            span: element.span,
+            parent,
+            skills: Vec::new(),
+            repeat: None,
+            conditions: Vec::new(),
+            body: Body::Tasks(Vec::new()),
+        });
+        self.task_of_element[el.0 as usize] = id.0;
+        let subtasks: Vec<ElementId> = self
+            .doc
+            .children(el)
+            .filter(|&c| self.doc.element(c).name == "task")
+            .collect();
+        let mut children = Vec::with_capacity(subtasks.len());
+        for child in subtasks {
+            children.push(self.collect(child, Some(id)));
+        }
+        self.tasks[id.0 as usize].body = Body::Tasks(children);
+        id
+    }
+
+    fn task(&mut self, el: ElementId, id: TaskId) {
+        self.check_attributes(el);
+        let children = self.children(el);
+        let mut highest: Option<ElementId> = None;
+        let mut repeat_el: Option<ElementId> = None;
+        let mut action: Option<(ElementId, Vec<ElementId>)> = None;
+        let mut first_subtask: Option<ElementId> = None;
+        let mut skills = Vec::new();
+        let mut conditions = Vec::new();
+        let groups = self.group_arguments(&children);
+        for (child, adopted) in groups {
+            let name = self.name(child);
+            if let Some(high) = highest
+                && rank(name) < rank(self.name(high))
+            {
+                self.out_of_order(child, high);
+            }
+            if highest.is_none_or(|h| rank(name) > rank(self.name(h))) {
+                highest = Some(child);
+            }
+            match name {
+                "skill" | "behavior" => skills.extend(self.skill(child)),
+                "repeat" => {
+                    if let Some(first) = repeat_el {
+                        self.duplicate(child, first);
+                    } else {
+                        repeat_el = Some(child);
+                        self.tasks[id.0 as usize].repeat = self.repeat(child);
+                    }
+                }
+                "condition" => conditions.extend(self.condition(child, Site::Task(id))),
+                "action" => {
+                    if let Some((first, _)) = &action {
+                        let first = *first;
+                        self.report(
+                            Diagnostic::error(
+                                codes::SEVERAL_ACTIONS,
+                                "a task has more than one action",
+                                self.doc.element(child).name_span,
+                            )
+                            .with_label(self.doc.element(first).name_span, "the task's action")
+                            .with_help(
+                                "a task performs one action: put each action in a task of its own",
+                            ),
+                        );
+                    } else {
+                        action = Some((child, adopted));
+                    }
+                }
+                "task" => {
+                    first_subtask.get_or_insert(child);
+                    let child_id = TaskId(self.task_of_element[child.0 as usize]);
+                    self.task(child, child_id);
+                }
+                _ => {}
+            }
+        }
+        let task_name_span = self.doc.element(el).name_span;
+        match (&action, first_subtask) {
+            (Some((action_el, _)), Some(subtask)) => {
+                let action_span = self.doc.element(*action_el).name_span;
+                self.report(
+                    Diagnostic::error(
+                        codes::ACTION_AND_SUBTASKS,
+                        "a task has both an action and subtasks",
+                        task_name_span,
+                    )
+                    .with_label(action_span, "its action")
+                    .with_label(self.doc.element(subtask).name_span, "its first subtask")
+                    .with_help("move the action into a subtask of its own"),
+                );
+            }
+            (None, None) => self.report(
+                Diagnostic::error(
+                    codes::EMPTY_TASK,
+                    "a task has neither an action nor subtasks",
+                    self.tasks[id.0 as usize].name_span,
+                )
+                .with_help("give it an <action name=\"...\"/> or subtasks, or remove it"),
+            ),
+            _ => {}
+        }
+        let body_action =
+            action.and_then(|(el, adopted)| self.action(el, &adopted, Site::Task(id)));
+        let task = &mut self.tasks[id.0 as usize];
+        task.skills = skills;
+        task.conditions = conditions;
+        if first_subtask.is_none()
+            && let Some(action) = body_action
+        {
+            task.body = Body::Action(action);
+        }
+    }
+
+    /// Pairs each `<action>` with the `<argument>`s that stand right after it when it is
+    /// self-closed (the paper's Appendix A slip); reports arguments that belong to no action.
+    pub(super) fn group_arguments(
+        &mut self,
+        children: &[ElementId],
+    ) -> Vec<(ElementId, Vec<ElementId>)> {
+        let mut out: Vec<(ElementId, Vec<ElementId>)> = Vec::new();
+        for &child in children {
+            if self.name(child) != "argument" {
+                out.push((child, Vec::new()));
+                continue;
+            }
+            match out.last_mut() {
+                Some((prev, adopted))
+                    if self.doc.element(*prev).name == "action"
+                        && self.doc.element(*prev).self_closing =>
+                {
+                    adopted.push(child);
+                }
+                _ => {
+                    self.report(
+                        Diagnostic::error(
+                            codes::STRAY_ARGUMENT,
+                            "an <argument> outside any action",
+                            self.doc.element(child).name_span,
+                        )
+                        .with_help("move it inside the <action> it belongs to"),
+                    );
+                }
+            }
+        }
+        for (action, adopted) in &out {
+            if let Some(last) = adopted.last() {
+                self.adopted_arguments(*action, adopted[0], *last, adopted.len());
+            }
+        }
+        out
+    }
+
+    fn adopted_arguments(
+        &mut self,
+        action: ElementId,
+        first: ElementId,
+        last: ElementId,
+        count: usize,
+    ) {
+        let tag = self.doc.element(action).start_tag;
+        let close = Span::new(tag.end as usize - 2, tag.end as usize);
+        let after = self.doc.element(last).span.end_point();
+        let line_start = self.doc.source[..tag.start as usize]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let indent: String = self.doc.source[line_start..tag.start as usize]
+            .chars()
+            .take_while(|c| c.is_whitespace())
+            .collect();
+        let what = if count == 1 {
+            "an <argument> stands"
+        } else {
+            "<argument>s stand"
+        };
+        self.report(
+            Diagnostic::warning(
+                codes::ARGUMENT_AFTER_ACTION,
+                format!("{what} after a self-closed <action/>"),
+                self.doc.element(first).start_tag,
+            )
+            .with_primary_message("outside the action")
+            .with_label(close, "the action is closed here, before its argument")
+            .with_note("the argument is taken as this action's, as the author surely meant")
+            .with_suggestion(
+                "move the argument inside the action",
+                vec![
+                    Edit {
+                        span: close,
+                        replacement: ">".to_string(),
+                    },
+                    Edit {
+                        span: after,
+                        replacement: format!("\n{indent}</action>"),
+                    },
+                ],
+                Applicability::MachineApplicable,
+            ),
+        );
+    }
+
+    pub(super) fn skill(&mut self, el: ElementId) -> Option<SkillUse> {
+        self.check_attributes(el);
+        let attr = self.attr(el, "name")?;
+        let legacy_element = self.name(el) == "behavior";
+        let span = attr.value_span;
+        let written = attr.value.trim();
+        let found = self.profile.find_skill(written);
+        let id = match found {
+            None => {
+                let mut d = Diagnostic::error(
+                    codes::UNKNOWN_SKILL,
+                    format!("the vehicle profile has no skill `{written}`"),
+                    span,
+                );
+                if let Some(better) =
+                    crate::suggest::closest_name(written, &self.profile.skill_names)
+                {
+                    d = d.with_replacement(
+                        format!("did you mean `{better}`?"),
+                        span,
+                        better,
+                        Applicability::MaybeIncorrect,
+                    );
+                }
+                self.report(d.with_note(format!(
+                        "the profile `{}` has: {}",
+                        self.profile.name,
+                        self.profile
+                            .skill_spellings()
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                return None;
+            }
+            Some(found) => SkillId(found.id()),
+        };
+        let canonical = self.profile.skill(id).name.clone();
+        match found {
+            Some(Found::Case(..)) => self.report(
+                Diagnostic::warning(
+                    codes::NAME_CASE,
+                    format!("skill `{written}` is spelt `{canonical}`"),
+                    span,
+                )
+                .with_replacement(
+                    format!("write `{canonical}`"),
+                    span,
+                    canonical.clone(),
+                    Applicability::MachineApplicable,
+                ),
+            ),
+            Some(Found::Legacy(..)) | Some(Found::Current(_))
+                if legacy_element || matches!(found, Some(Found::Legacy(..))) =>
+            {
+                let element = self.doc.element(el);
+                let replacement = format!("<skill name=\"{canonical}\"/>");
+                self.report(
+                    Diagnostic::warning(
+                        codes::DEPRECATED_D0,
+                        format!(
+                            "`<{} name=\"{written}\">` is the D0 form of `{replacement}`",
+                            element.name
+                        ),
+                        if legacy_element {
+                            element.name_span
+                        } else {
+                            span
+                        },
+                    )
+                    .with_replacement(
+                        format!("write `{replacement}`"),
+                        element.span,
+                        replacement,
+                        Applicability::MachineApplicable,
+                    ),
+                );
+            }
+            _ => {}
+        }
+        Some(SkillUse { skill: id, span })
+    }
+
+    fn repeat(&mut self, el: ElementId) -> Option<Repeat> {
+        self.check_attributes(el);
+        let attr = self.attr(el, "times")?;
+        match value::parse_positive_integer(&attr.value) {
+            Some(times) => Some(Repeat {
+                times,
+                span: attr.value_span,
+            }),
+            None => {
+                let mut d = Diagnostic::error(
+                    codes::INVALID_REPEAT,
+                    format!(
+                        "`repeat times` must be a positive integer, not `{}`",
+                        attr.value
+                    ),
+                    attr.value_span,
+                );
+                if let Ok(v) = value::parse_number(&attr.value) {
+                    if v >= 1.0 && v < u32::MAX as f64 {
+                        let n = v.round() as u32;
+                        d = d.with_replacement(
+                            format!("write `{n}`"),
+                            attr.value_span,
+                            n.to_string(),
+                            Applicability::MaybeIncorrect,
+                        );
+                    } else if v < 1.0 {
+                        d = d.with_help(
+                            "a task runs at least once; to skip it, give it a <condition>",
+                        );
+                    }
+                }
+                self.report(d);
+                None
+            }
+        }
+    }
+
+    pub(super) fn out_of_order(&mut self, el: ElementId, before: ElementId) {
+        let (name, other) = (self.name(el), self.name(before));
+        self.report(
+            Diagnostic::warning(
+                codes::ELEMENT_ORDER,
+                format!("`<{name}>` stands after `<{other}>`"),
+                self.doc.element(el).name_span,
+            )
+            .with_label(self.doc.element(before).name_span, format!("this `<{other}>` should follow it"))
+            .with_note("the order does not change the meaning; TML writes skills, repeat, conditions, then the body")
+            .with_help(format!("move `<{name}>` before `<{other}>`")),
+        );
+    }
+
+    pub(super) fn duplicate(&mut self, el: ElementId, first: ElementId) {
+        let name = self.name(el);
+        self.report(
+            Diagnostic::error(
+                codes::DUPLICATE_ELEMENT,
+                format!("`<{name}>` may appear only once here"),
+                self.doc.element(el).name_span,
+            )
+            .with_label(self.doc.element(first).name_span, "first given here")
+            .with_replacement(
+                "remove this one",
+                self.doc.element(el).span,
+                "",
+                Applicability::MaybeIncorrect,
+            ),
+        );
+    }
+}

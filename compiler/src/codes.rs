@@ -1,0 +1,133 @@
+//! Diagnostic codes: one per kind of problem, never reused or renumbered.
+//!
+//! Each code has a long explanation in `compiler/explain/TMLnnnn.md` (what it means, a failing
+//! example, the fixed one), printed by `tmlc --explain`.
+
+use serde::{Serialize, Serializer};
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Code(pub u16);
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "TML{:04}", self.0)
+    }
+}
+
+impl Serialize for Code {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+pub struct CodeInfo {
+    pub code: Code,
+    pub name: &'static str,
+    pub summary: &'static str,
+    pub explanation: &'static str,
+}
+
+macro_rules! codes {
+    ($($name:ident = $num:literal, $file:literal, $summary:literal;)*) => {
+        $(pub const $name: Code = Code($num);)*
+
+        /// Every code, in numeric order.
+        pub static ALL: &[CodeInfo] = &[
+            $(CodeInfo {
+                code: $name,
+                name: stringify!($name),
+                summary: $summary,
+                explanation: include_str!(concat!("../explain/", $file, ".md")),
+            },)*
+        ];
+    };
+}
+
+codes! {
+    // Reading the file and its XML.
+    XML_SYNTAX = 1, "TML0001", "the file is not well-formed XML";
+    UNEXPECTED_EOF = 2, "TML0002", "the file ends inside an element";
+    INVALID_UTF8 = 3, "TML0003", "the file is not valid UTF-8";
+    DOCTYPE_REFUSED = 4, "TML0004", "a DOCTYPE or entity declaration is refused";
+    UNKNOWN_ENTITY = 5, "TML0005", "an entity reference is not one of XML's five";
+    TOO_DEEP = 6, "TML0006", "elements nest deeper than the limit";
+    TOO_LARGE = 7, "TML0007", "the file is larger than the limit";
+    EMPTY_DOCUMENT = 8, "TML0008", "the file holds no element";
+    UNEXPECTED_TEXT = 9, "TML0009", "text stands where only elements belong";
+    DUPLICATE_ATTRIBUTE = 10, "TML0010", "an attribute is given twice";
+    CONTENT_AFTER_ROOT = 11, "TML0011", "something follows the root element";
+    TOO_MANY = 12, "TML0012", "an element has more attributes or children than the limit";
+    MISMATCHED_END_TAG = 13, "TML0013", "a closing tag does not match the open element";
+    // Dialects and structure.
+    ROOT_NOT_MISSION = 100, "TML0100", "the root element is not <mission>";
+    DIALECT_D2 = 101, "TML0101", "a D2 (macro task) file";
+    DIALECT_D3 = 102, "TML0102", "a D3 (behaviours and beliefs) file";
+    UNKNOWN_ELEMENT = 103, "TML0103", "an element TML does not have";
+    MISPLACED_ELEMENT = 104, "TML0104", "an element stands where it is not allowed";
+    UNKNOWN_ATTRIBUTE = 105, "TML0105", "an attribute the element does not have";
+    MISSING_ATTRIBUTE = 106, "TML0106", "a required attribute is missing";
+    SEVERAL_ACTIONS = 107, "TML0107", "a task has more than one action";
+    EMPTY_TASK = 108, "TML0108", "a task has neither an action nor subtasks";
+    ACTION_AND_SUBTASKS = 109, "TML0109", "a task has both an action and subtasks";
+    DUPLICATE_ELEMENT = 110, "TML0110", "an element that may appear once appears again";
+    NO_TASKS = 111, "TML0111", "the mission has no task";
+    NO_TERMINATION = 112, "TML0112", "an event has no <termination>";
+    ARGUMENT_AFTER_ACTION = 113, "TML0113", "an <argument> stands after a self-closed <action/>";
+    ELEMENT_ORDER = 114, "TML0114", "an element stands after one that should follow it";
+    EMPTY_VALUE = 115, "TML0115", "an attribute value is empty";
+    STRAY_ARGUMENT = 116, "TML0116", "an <argument> outside any action";
+    EVENT_WITHOUT_CONDITION = 117, "TML0117", "an event has no condition";
+    // Names from the vehicle profile and the language.
+    UNKNOWN_ACTION = 200, "TML0200", "an action the vehicle profile does not have";
+    UNKNOWN_SKILL = 201, "TML0201", "a skill the vehicle profile does not have";
+    UNKNOWN_PARAMETER = 202, "TML0202", "a parameter the vehicle profile does not have";
+    UNKNOWN_COMPARISON = 203, "TML0203", "a comparison TML does not have";
+    UNKNOWN_MODE = 204, "TML0204", "a termination mode TML does not have";
+    NAME_CASE = 205, "TML0205", "a name differs from the profile's only in case";
+    DEPRECATED_D0 = 206, "TML0206", "a D0 (first release) form, deprecated";
+    // Arguments.
+    UNKNOWN_ARGUMENT = 300, "TML0300", "an argument the action does not take";
+    MISSING_ARGUMENT = 301, "TML0301", "a required argument is missing";
+    DUPLICATE_ARGUMENT = 302, "TML0302", "an argument is given twice";
+    EXPECTED_NUMBER = 303, "TML0303", "a value is not a number";
+    MALFORMED_POINT = 304, "TML0304", "a value is not a point (x, y, z)";
+    INVALID_ENUM = 305, "TML0305", "a value is not one of the allowed words";
+    EXPECTED_YES_NO = 306, "TML0306", "a value is not yes or no";
+    VALUE_AND_LABEL = 307, "TML0307", "an argument needs exactly one of value and label";
+    LABEL_NOT_ALLOWED = 308, "TML0308", "an argument that cannot be read from memory has a label";
+    OUT_OF_RANGE = 309, "TML0309", "a number is outside the allowed range";
+    CONFLICTING_ARGUMENTS = 310, "TML0310", "arguments that exclude each other are both given";
+    EXPECTED_LABEL = 311, "TML0311", "an argument that writes memory has no label";
+    // Conditions and repeat.
+    COMPARISON_TYPE = 400, "TML0400", "the comparison does not fit the parameter's type";
+    KNOWN_ON_PARAMETER = 401, "TML0401", "`known` is used on a parameter";
+    LABEL_NEEDS_KNOWN = 402, "TML0402", "a label condition uses a comparison other than `known`";
+    MALFORMED_CONDITION = 403, "TML0403", "a condition has no form TML knows";
+    SET_EQUAL = 404, "TML0404", "a set parameter is compared with `equal`";
+    CURRENT_TASK_IN_TASK = 405, "TML0405", "`currentTask` used in a task's condition";
+    INVALID_REPEAT = 410, "TML0410", "`repeat times` is not a positive integer";
+    // Task references.
+    UNKNOWN_TASK = 500, "TML0500", "a task reference matches no task";
+    AMBIGUOUS_TASK = 501, "TML0501", "a task reference matches several tasks";
+    TASK_CASE = 502, "TML0502", "a task reference differs from the task's name only in case";
+    TARGET_IGNORED = 503, "TML0503", "a `task` attribute on a termination mode that takes none";
+    // Memory labels.
+    LABEL_NEVER_WRITTEN = 600, "TML0600", "a label is read but never memorized";
+    LABEL_MAYBE_UNSET = 601, "TML0601", "a label may be unset when it is read";
+    LABEL_NEVER_READ = 602, "TML0602", "a label is memorized but never read";
+    // The vehicle profile.
+    PROFILE_SYNTAX = 700, "TML0700", "the profile is not valid TOML";
+    PROFILE_SCHEMA = 701, "TML0701", "the profile has a key or value of the wrong kind";
+    PROFILE_INVALID = 702, "TML0702", "the profile contradicts itself";
+}
+
+pub fn lookup(text: &str) -> Option<&'static CodeInfo> {
+    let digits = text
+        .trim()
+        .strip_prefix("TML")
+        .or_else(|| text.trim().strip_prefix("tml"))
+        .unwrap_or(text.trim());
+    let number: u16 = digits.parse().ok()?;
+    ALL.iter().find(|info| info.code.0 == number)
+}

@@ -1,0 +1,30 @@
+//! Limits on untrusted input, each with its own diagnostic.
+//!
+//! They bound the work and memory a hostile file can cause: the file is read whole (so memory is
+//! at most the file plus a tree of a few words per element), nesting is bounded so that no pass
+//! that walks the tree can run out of stack, and attributes per element are bounded so that the
+//! duplicate check stays linear.
+
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Largest accepted file, in bytes (TML0007).
+    pub max_file_bytes: usize,
+    /// Deepest element nesting, the root counting as depth 1 (TML0006).
+    pub max_depth: usize,
+    /// Most attributes on one element (TML0012).
+    pub max_attributes: usize,
+}
+
+impl Limits {
+    pub const DEFAULT: Limits = Limits {
+        max_file_bytes: 64 * 1024 * 1024,
+        max_depth: 128,
+        max_attributes: 64,
+    };
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits::DEFAULT
+    }
+}

@@ -1,0 +1,213 @@
+//! The checked mission: every name resolved against the profile, every argument typed, every
+//! task reference resolved to a task. Spans point back at the source for later diagnostics.
+//!
+//! Tasks live in one arena in document (depth-first) order, addressed by [`TaskId`]; a task's
+//! children always have larger ids than the task itself.
+
+use crate::profile::{ActionId, ParameterId, SkillId};
+use crate::span::Span;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TaskId(pub u32);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct LabelId(pub u32);
+
+#[derive(Debug, Clone)]
+pub struct Mission {
+    pub name: String,
+    pub name_span: Span,
+    pub skills: Vec<SkillUse>,
+    pub tasks: Vec<Task>,
+    pub roots: Vec<TaskId>,
+    pub events: Vec<Event>,
+    pub labels: Vec<Label>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Task {
+    pub name: String,
+    pub name_span: Span,
+    pub span: Span,
+    pub parent: Option<TaskId>,
+    pub skills: Vec<SkillUse>,
+    pub repeat: Option<Repeat>,
+    pub conditions: Vec<Condition>,
+    pub body: Body,
+}
+
+#[derive(Debug, Clone)]
+pub enum Body {
+    Action(Action),
+    Tasks(Vec<TaskId>),
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct SkillUse {
+    pub skill: SkillId,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct Repeat {
+    pub times: u32,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone)]
+pub struct Action {
+    pub action: ActionId,
+    pub span: Span,
+    pub name_span: Span,
+    /// The arguments given (or implied by a legacy name), in the order written.
+    pub arguments: Vec<Argument>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Argument {
+    /// Index into the profile action's `arguments`.
+    pub index: usize,
+    pub value: ArgValue,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArgValue {
+    Number(f64),
+    Point([f64; 3]),
+    /// Index into the profile argument's `values`.
+    Enum(usize),
+    Bool(bool),
+    Text(String),
+    /// Read from (or, for MEMORIZE_POINT, written to) the mission's memory.
+    Label(LabelId),
+}
+
+#[derive(Debug, Clone)]
+pub struct Label {
+    pub name: String,
+    /// Where the label first appears.
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparison {
+    Equal,
+    NotEqual,
+    Less,
+    LessOrEqual,
+    Greater,
+    GreaterOrEqual,
+    Includes,
+}
+
+impl Comparison {
+    pub const ALL: [(Comparison, &'static str); 7] = [
+        (Comparison::Equal, "equal"),
+        (Comparison::NotEqual, "not equal to"),
+        (Comparison::Less, "less than"),
+        (Comparison::LessOrEqual, "less than or equal to"),
+        (Comparison::Greater, "greater than"),
+        (Comparison::GreaterOrEqual, "greater than or equal to"),
+        (Comparison::Includes, "includes"),
+    ];
+
+    pub fn spelling(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(c, _)| *c == self)
+            .map(|(_, s)| *s)
+            .unwrap_or("equal")
+    }
+}
+
+#[derive(Debug, Clone)]
+pub enum Condition {
+    Compare {
+        parameter: ParameterId,
+        comparison: Comparison,
+        value: CondValue,
+        span: Span,
+    },
+    Known {
+        label: LabelId,
+        known: bool,
+        span: Span,
+    },
+    CurrentTask {
+        task: TaskId,
+        span: Span,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum CondValue {
+    Number(f64),
+    Enum(usize),
+    Bool(bool),
+    Task(TaskId),
+}
+
+#[derive(Debug, Clone)]
+pub struct Event {
+    pub name: String,
+    pub name_span: Span,
+    pub span: Span,
+    pub conditions: Vec<Condition>,
+    pub actions: Vec<Action>,
+    pub termination: Termination,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    NextTask,
+    RepeatTask,
+    AbortMission,
+    EndMission,
+    Continue,
+    AbortTask,
+    JumpToTask,
+}
+
+impl Mode {
+    pub const ALL: [(Mode, &'static str); 7] = [
+        (Mode::NextTask, "NEXT_TASK"),
+        (Mode::RepeatTask, "REPEAT_TASK"),
+        (Mode::AbortMission, "ABORT_MISSION"),
+        (Mode::EndMission, "END_MISSION"),
+        (Mode::Continue, "CONTINUE"),
+        (Mode::AbortTask, "ABORT_TASK"),
+        (Mode::JumpToTask, "JUMP_TO_TASK"),
+    ];
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct Termination {
+    pub mode: Mode,
+    /// The JUMP_TO_TASK target.
+    pub target: Option<TaskId>,
+    pub span: Span,
+}
+
+impl Mission {
+    pub fn task(&self, id: TaskId) -> &Task {
+        &self.tasks[id.0 as usize]
+    }
+
+    /// The task's path from the root, names joined by `/`.
+    pub fn path(&self, id: TaskId) -> String {
+        let mut names = Vec::new();
+        let mut at = Some(id);
+        while let Some(t) = at {
+            names.push(self.task(t).name.as_str());
+            at = self.task(t).parent;
+        }
+        names.reverse();
+        names.join("/")
+    }
+
+    /// The task and its ancestors, innermost first.
+    pub fn ancestry(&self, id: TaskId) -> impl Iterator<Item = TaskId> + '_ {
+        std::iter::successors(Some(id), |t| self.task(*t).parent)
+    }
+}

@@ -1,0 +1,178 @@
+//! The profile's TOML form, as serde reads it. Names keep their spans so that the loader can
+//! point at the one that is wrong.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileFile {
+    pub profile: Meta,
+    #[serde(default)]
+    pub action: Vec<ActionDef>,
+    #[serde(default)]
+    pub skill: Vec<SkillDef>,
+    #[serde(default)]
+    pub parameter: Vec<ParameterDef>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActionDef {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub aliases: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub legacy: Vec<LegacyActionDef>,
+    #[serde(default)]
+    pub doc: String,
+    pub category: Category,
+    #[serde(default)]
+    pub argument: Vec<ArgumentDef>,
+    /// Alternatives of which exactly one must be given, each a set of argument names.
+    #[serde(default)]
+    pub one_of: Vec<Vec<Spanned<String>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegacyActionDef {
+    pub name: Spanned<String>,
+    /// Arguments the old action implied, as in FLIP_FRONT = FLIP with direction front.
+    #[serde(default)]
+    pub set: BTreeMap<String, Spanned<String>>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Category {
+    Translation,
+    Rotation,
+    TakeoffLanding,
+    Manipulation,
+    Hover,
+    Memory,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArgumentDef {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub aliases: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub legacy: Vec<LegacyArgumentDef>,
+    #[serde(rename = "type")]
+    pub ty: Spanned<ArgType>,
+    #[serde(default)]
+    pub values: Vec<String>,
+    #[serde(default)]
+    pub unit: Option<String>,
+    #[serde(default)]
+    pub default: Option<Spanned<String>>,
+    #[serde(default)]
+    pub required: bool,
+    #[serde(default)]
+    pub label: LabelUse,
+    #[serde(default)]
+    pub min: Option<f64>,
+    #[serde(default)]
+    pub max: Option<f64>,
+    #[serde(default)]
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegacyArgumentDef {
+    pub name: Spanned<String>,
+    /// The old argument's `value` names a memory slot: it becomes `label`.
+    #[serde(default)]
+    pub value_is_label: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArgType {
+    Number,
+    Integer,
+    Point,
+    Enum,
+    Bool,
+    Text,
+}
+
+/// Whether an argument may name a memory slot instead of giving a value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LabelUse {
+    #[default]
+    None,
+    Read,
+    Write,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkillDef {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub aliases: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub legacy: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterDef {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub aliases: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub legacy: Vec<LegacyParameterDef>,
+    #[serde(rename = "type")]
+    pub ty: Spanned<ParamType>,
+    #[serde(default)]
+    pub values: Vec<String>,
+    #[serde(default)]
+    pub unit: Option<String>,
+    #[serde(default)]
+    pub min: Option<f64>,
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// The skill whose activity feeds this parameter; none means always available.
+    #[serde(default)]
+    pub skill: Option<Spanned<String>>,
+    #[serde(default)]
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegacyParameterDef {
+    pub name: Spanned<String>,
+    /// Comparisons whose meaning changed with the rename, old to new.
+    #[serde(default)]
+    pub comparisons: BTreeMap<String, String>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParamType {
+    Number,
+    Set,
+    Enum,
+    Bool,
+    Task,
+}

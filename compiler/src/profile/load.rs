@@ -1,0 +1,329 @@
+//! Loading a profile from TOML text, with diagnostics like a mission's: a syntax error, a key
+//! or value of the wrong kind, or a contradiction (a name declared twice, a default that does
+//! not fit its type) each point at the exact place in the file.
+
+use super::file::{self, ArgType, ParamType, ProfileFile};
+use super::names::NameIndex;
+use super::{
+    Action, Argument, LegacyAction, LegacyArgument, LegacyParameter, Parameter, Profile, Skill,
+    SkillId,
+};
+use crate::codes;
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+use crate::value;
+use toml::Spanned;
+
+pub fn load(text: &str) -> Result<Profile, Vec<Diagnostic>> {
+    if let Err(e) = text.parse::<toml::Table>() {
+        return Err(vec![toml_error(codes::PROFILE_SYNTAX, text, &e)]);
+    }
+    let parsed: ProfileFile = match toml::from_str(text) {
+        Ok(parsed) => parsed,
+        Err(e) => return Err(vec![toml_error(codes::PROFILE_SCHEMA, text, &e)]),
+    };
+    let mut builder = Builder::default();
+    let profile = builder.build(parsed);
+    if builder.diagnostics.is_empty() {
+        Ok(profile)
+    } else {
+        Err(builder.diagnostics)
+    }
+}
+
+fn toml_error(code: codes::Code, text: &str, e: &toml::de::Error) -> Diagnostic {
+    let span = e
+        .span()
+        .map(|r| Span::new(r.start, r.end))
+        .unwrap_or(Span::new(0, text.len().min(1)));
+    let message = e.message().trim().to_string();
+    let headline = if code == codes::PROFILE_SYNTAX {
+        "the profile is not valid TOML"
+    } else {
+        "the profile has a key or value of the wrong kind"
+    };
+    Diagnostic::error(code, headline, span)
+        .with_primary_message(message)
+        .with_help("compare with the built-in profile: `tmlc --print-profile` writes it out")
+}
+
+fn span_of<T>(s: &Spanned<T>) -> Span {
+    let r = s.span();
+    Span::new(r.start, r.end)
+}
+
+#[derive(Default)]
+struct Builder {
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl Builder {
+    fn invalid(&mut self, span: Span, message: String) {
+        self.diagnostics
+            .push(Diagnostic::error(codes::PROFILE_INVALID, message, span));
+    }
+
+    fn add_name(&mut self, index: &mut NameIndex, what: &str, name: &Spanned<String>, id: u32) {
+        if name.get_ref().trim().is_empty() {
+            self.invalid(span_of(name), format!("{what} name is empty"));
+        } else if !index.add_current(name.get_ref().trim(), id) {
+            self.invalid(
+                span_of(name),
+                format!("{what} `{}` is declared twice", name.get_ref()),
+            );
+        }
+    }
+
+    fn add_legacy(
+        &mut self,
+        index: &mut NameIndex,
+        what: &str,
+        name: &Spanned<String>,
+        id: u32,
+        legacy: usize,
+    ) {
+        if !index.add_legacy(name.get_ref().trim(), id, legacy) {
+            self.invalid(
+                span_of(name),
+                format!("{what} `{}` is declared twice", name.get_ref()),
+            );
+        }
+    }
+
+    fn build(&mut self, parsed: ProfileFile) -> Profile {
+        let mut skill_names = NameIndex::default();
+        let mut skills = Vec::new();
+        for (i, def) in parsed.skill.into_iter().enumerate() {
+            let id = i as u32;
+            self.add_name(&mut skill_names, "skill", &def.name, id);
+            for alias in &def.aliases {
+                self.add_name(&mut skill_names, "skill", alias, id);
+            }
+            for (l, legacy) in def.legacy.iter().enumerate() {
+                self.add_legacy(&mut skill_names, "skill", legacy, id, l);
+            }
+            skills.push(Skill {
+                name: def.name.into_inner().trim().to_string(),
+                aliases: strings(def.aliases),
+                legacy: strings(def.legacy),
+                doc: def.doc,
+            });
+        }
+
+        let mut parameter_names = NameIndex::default();
+        let mut parameters = Vec::new();
+        for (i, def) in parsed.parameter.into_iter().enumerate() {
+            let id = i as u32;
+            self.add_name(&mut parameter_names, "parameter", &def.name, id);
+            for alias in &def.aliases {
+                self.add_name(&mut parameter_names, "parameter", alias, id);
+            }
+            for (l, legacy) in def.legacy.iter().enumerate() {
+                self.add_legacy(&mut parameter_names, "parameter", &legacy.name, id, l);
+            }
+            let ty = *def.ty.get_ref();
+            if ty == ParamType::Enum && def.values.is_empty() {
+                self.invalid(
+                    span_of(&def.ty),
+                    format!("enum parameter `{}` lists no `values`", def.name.get_ref()),
+                );
+            }
+            self.check_range(span_of(&def.name), def.min, def.max);
+            let skill = def
+                .skill
+                .as_ref()
+                .and_then(|s| match skill_names.find(s.get_ref()) {
+                    Some(super::Found::Current(id)) => Some(SkillId(id)),
+                    _ => {
+                        self.invalid(span_of(s), format!("unknown skill `{}`", s.get_ref()));
+                        None
+                    }
+                });
+            parameters.push(Parameter {
+                name: def.name.into_inner().trim().to_string(),
+                aliases: strings(def.aliases),
+                legacy: def
+                    .legacy
+                    .into_iter()
+                    .map(|l| LegacyParameter {
+                        name: l.name.into_inner(),
+                        comparisons: l.comparisons.into_iter().collect(),
+                    })
+                    .collect(),
+                ty,
+                values: def.values,
+                unit: def.unit,
+                min: def.min,
+                max: def.max,
+                skill,
+                doc: def.doc,
+            });
+        }
+
+        let mut action_names = NameIndex::default();
+        let mut actions = Vec::new();
+        for (i, def) in parsed.action.into_iter().enumerate() {
+            let id = i as u32;
+            self.add_name(&mut action_names, "action", &def.name, id);
+            for alias in &def.aliases {
+                self.add_name(&mut action_names, "action", alias, id);
+            }
+            for (l, legacy) in def.legacy.iter().enumerate() {
+                self.add_legacy(&mut action_names, "action", &legacy.name, id, l);
+            }
+            actions.push(self.action(def));
+        }
+
+        Profile {
+            name: parsed.profile.name,
+            description: parsed.profile.description,
+            actions,
+            skills,
+            parameters,
+            action_names,
+            skill_names,
+            parameter_names,
+        }
+    }
+
+    fn action(&mut self, def: file::ActionDef) -> Action {
+        let mut argument_names = NameIndex::default();
+        let mut arguments = Vec::new();
+        for (i, arg) in def.argument.into_iter().enumerate() {
+            let id = i as u32;
+            self.add_name(&mut argument_names, "argument", &arg.name, id);
+            for alias in &arg.aliases {
+                self.add_name(&mut argument_names, "argument", alias, id);
+            }
+            for (l, legacy) in arg.legacy.iter().enumerate() {
+                self.add_legacy(&mut argument_names, "argument", &legacy.name, id, l);
+            }
+            arguments.push(self.argument(arg));
+        }
+        let mut one_of = Vec::new();
+        for group in def.one_of {
+            let mut indices = Vec::new();
+            for name in group {
+                match argument_names.find(name.get_ref()) {
+                    Some(super::Found::Current(id)) => indices.push(id as usize),
+                    _ => self.invalid(
+                        span_of(&name),
+                        format!(
+                            "`one_of` of action `{}` names unknown argument `{}`",
+                            def.name.get_ref(),
+                            name.get_ref()
+                        ),
+                    ),
+                }
+            }
+            one_of.push(indices);
+        }
+        let mut legacy = Vec::new();
+        for l in def.legacy {
+            let mut set = Vec::new();
+            for (name, value) in l.set {
+                match argument_names.find(&name) {
+                    Some(super::Found::Current(id)) => {
+                        let arg = &arguments[id as usize];
+                        if let Err(why) = check_value(arg, value.get_ref()) {
+                            self.invalid(span_of(&value), why);
+                        }
+                        set.push((id as usize, value.into_inner()));
+                    }
+                    _ => self.invalid(
+                        span_of(&l.name),
+                        format!(
+                            "legacy action `{}` sets unknown argument `{name}`",
+                            l.name.get_ref()
+                        ),
+                    ),
+                }
+            }
+            legacy.push(LegacyAction {
+                name: l.name.into_inner(),
+                set,
+            });
+        }
+        Action {
+            name: def.name.into_inner().trim().to_string(),
+            aliases: strings(def.aliases),
+            legacy,
+            doc: def.doc,
+            category: def.category,
+            arguments,
+            one_of,
+            argument_names,
+        }
+    }
+
+    fn argument(&mut self, def: file::ArgumentDef) -> Argument {
+        let ty = *def.ty.get_ref();
+        if ty == ArgType::Enum && def.values.is_empty() {
+            self.invalid(
+                span_of(&def.ty),
+                format!("enum argument `{}` lists no `values`", def.name.get_ref()),
+            );
+        }
+        self.check_range(span_of(&def.name), def.min, def.max);
+        let mut argument = Argument {
+            name: def.name.into_inner().trim().to_string(),
+            aliases: strings(def.aliases),
+            legacy: def
+                .legacy
+                .into_iter()
+                .map(|l| LegacyArgument {
+                    name: l.name.into_inner(),
+                    value_is_label: l.value_is_label,
+                })
+                .collect(),
+            ty,
+            values: def.values,
+            unit: def.unit,
+            default: None,
+            required: def.required,
+            label: def.label,
+            min: def.min,
+            max: def.max,
+            doc: def.doc,
+        };
+        if let Some(default) = def.default {
+            match check_value(&argument, default.get_ref()) {
+                Ok(()) => argument.default = Some(default.into_inner()),
+                Err(why) => self.invalid(span_of(&default), why),
+            }
+        }
+        argument
+    }
+
+    fn check_range(&mut self, span: Span, min: Option<f64>, max: Option<f64>) {
+        if let (Some(min), Some(max)) = (min, max)
+            && min > max
+        {
+            self.invalid(span, format!("`min` ({min}) is greater than `max` ({max})"));
+        }
+    }
+}
+
+/// Whether a value text (a default, a legacy setting) fits an argument.
+fn check_value(arg: &Argument, text: &str) -> Result<(), String> {
+    let fits = match arg.ty {
+        ArgType::Number => value::parse_number(text).is_ok(),
+        ArgType::Integer => value::parse_number(text).is_ok_and(|v| v.fract() == 0.0),
+        ArgType::Point => value::parse_point(text).is_ok(),
+        ArgType::Enum => value::match_enum(&arg.values, text).is_some(),
+        ArgType::Bool => value::parse_yes_no(text).is_some(),
+        ArgType::Text => true,
+    };
+    if fits {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{text}` does not fit argument `{}` of type {:?}",
+            arg.name, arg.ty
+        ))
+    }
+}
+
+fn strings(names: Vec<Spanned<String>>) -> Vec<String> {
+    names.into_iter().map(Spanned::into_inner).collect()
+}

@@ -1,0 +1,588 @@
+//! The XML reader: quick-xml events to the element tree, with TML's limits and refusals.
+
+use super::{Attribute, Document, Element, ElementId};
+use crate::codes;
+use crate::diagnostic::Diagnostic;
+use crate::limits::Limits;
+use crate::span::Span;
+use quick_xml::errors::{Error as XmlError, SyntaxError};
+use quick_xml::escape::{EscapeError, unescape};
+use quick_xml::events::attributes::AttrError;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::reader::Reader;
+
+/// Checks the size and the encoding of raw bytes before any parsing.
+pub fn decode<'a>(bytes: &'a [u8], limits: &Limits) -> Result<&'a str, Box<Diagnostic>> {
+    if bytes.len() > limits.max_file_bytes {
+        return Err(Box::new(
+            Diagnostic::error(
+                codes::TOO_LARGE,
+                format!(
+                    "the file is {} bytes, more than the limit of {} bytes",
+                    bytes.len(),
+                    limits.max_file_bytes
+                ),
+                Span::new(0, 0),
+            )
+            .with_help("split the mission, or check that this is the file you meant"),
+        ));
+    }
+    std::str::from_utf8(bytes).map_err(|e| Box::new(invalid_utf8(bytes, e)))
+}
+
+fn invalid_utf8(bytes: &[u8], e: std::str::Utf8Error) -> Diagnostic {
+    {
+        let at = e.valid_up_to();
+        let len = e.error_len().unwrap_or(bytes.len() - at).max(1);
+        Diagnostic::error(
+            codes::INVALID_UTF8,
+            "the file is not valid UTF-8",
+            Span::new(at, at),
+        )
+        .with_primary_message(format!(
+            "invalid byte sequence {} at byte {at}",
+            hex(&bytes[at..(at + len).min(bytes.len())])
+        ))
+        .with_help("TML files are UTF-8; convert the file, for example with `iconv -t UTF-8`")
+    }
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes
+        .iter()
+        .map(|b| format!("{b:#04x}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Parses the whole text; never fails, every problem becomes a diagnostic.
+pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnostic>) {
+    let mut parser = Parser {
+        source,
+        limits,
+        doc: Document {
+            source,
+            elements: Vec::new(),
+            attributes: Vec::new(),
+            root: None,
+            well_formed: true,
+        },
+        stack: Vec::new(),
+        diagnostics: Vec::new(),
+        root_closed: false,
+    };
+    if source.len() > limits.max_file_bytes {
+        parser.fatal(Diagnostic::error(
+            codes::TOO_LARGE,
+            format!(
+                "the file is {} bytes, more than the limit of {} bytes",
+                source.len(),
+                limits.max_file_bytes
+            ),
+            Span::new(0, 0),
+        ));
+    } else {
+        parser.run();
+    }
+    if !parser.doc.well_formed
+        && parser.doc.root.is_some()
+        && let Some(first) = parser.diagnostics.first_mut()
+    {
+        first
+            .notes
+            .push("the mission's meaning is checked once the XML is well formed".to_string());
+    }
+    (parser.doc, parser.diagnostics)
+}
+
+struct Open {
+    id: ElementId,
+    last_child: Option<ElementId>,
+}
+
+struct Parser<'a, 'l> {
+    source: &'a str,
+    limits: &'l Limits,
+    doc: Document<'a>,
+    stack: Vec<Open>,
+    diagnostics: Vec<Diagnostic>,
+    root_closed: bool,
+}
+
+impl<'a> Parser<'a, '_> {
+    fn run(&mut self) {
+        let mut reader = Reader::from_str(self.source);
+        let config = reader.config_mut();
+        config.trim_text(false);
+        config.check_end_names = false;
+        config.expand_empty_elements = false;
+        loop {
+            let before = reader.buffer_position() as usize;
+            let event = match reader.read_event() {
+                Ok(event) => event,
+                Err(e) => {
+                    let at = reader.error_position() as usize;
+                    self.xml_error(&e, at);
+                    return;
+                }
+            };
+            let after = reader.buffer_position() as usize;
+            let span = Span::new(before, after);
+            match event {
+                Event::Start(tag) => {
+                    if !self.start(&tag, span, false) {
+                        return;
+                    }
+                }
+                Event::Empty(tag) => {
+                    if !self.start(&tag, span, true) {
+                        return;
+                    }
+                }
+                Event::End(tag) => {
+                    let name = tag.name().0;
+                    self.end(name, span);
+                }
+                Event::Text(text) => self.text(text.as_bytes(), span),
+                Event::CData(_) => self.unexpected_text(span),
+                Event::GeneralRef(r) => {
+                    let known = r.is_char_ref()
+                        || matches!(&*r as &str, "lt" | "gt" | "amp" | "apos" | "quot");
+                    if known {
+                        self.unexpected_text(span);
+                    } else {
+                        self.unknown_entity(&r, span);
+                    }
+                }
+                Event::DocType(_) => self.doctype(span),
+                Event::Comment(_) | Event::Decl(_) | Event::PI(_) => {}
+                Event::Eof => {
+                    self.eof();
+                    return;
+                }
+            }
+        }
+    }
+
+    fn fatal(&mut self, diagnostic: Diagnostic) {
+        self.doc.well_formed = false;
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn xml_error(&mut self, e: &XmlError, at: usize) {
+        let end = self.source.len();
+        let diagnostic = match e {
+            XmlError::Syntax(kind) => {
+                let what = match kind {
+                    SyntaxError::InvalidBangMarkup => None,
+                    SyntaxError::UnclosedPI => Some("a processing instruction"),
+                    SyntaxError::UnclosedXmlDecl => Some("the XML declaration"),
+                    SyntaxError::UnclosedComment => Some("a comment"),
+                    SyntaxError::UnclosedDoctype => Some("a DOCTYPE"),
+                    SyntaxError::UnclosedCData => Some("a CDATA section"),
+                    SyntaxError::UnclosedTag => Some("a tag"),
+                    SyntaxError::UnclosedSingleQuotedAttributeValue
+                    | SyntaxError::UnclosedDoubleQuotedAttributeValue => Some("an attribute value"),
+                };
+                match what {
+                    Some(what) => Diagnostic::error(
+                        codes::UNEXPECTED_EOF,
+                        format!("the file ends inside {what}"),
+                        Span::new(end, end),
+                    )
+                    .with_label(
+                        Span::new(at, (at + 1).min(end)),
+                        format!("{what} starts here"),
+                    ),
+                    None => Diagnostic::error(
+                        codes::XML_SYNTAX,
+                        "`<!` starts neither a comment, a CDATA section nor a DOCTYPE",
+                        Span::new(at, (at + 2).min(end)),
+                    ),
+                }
+            }
+            other => Diagnostic::error(
+                codes::XML_SYNTAX,
+                format!("malformed XML: {other}"),
+                Span::new(at, (at + 1).min(end)),
+            ),
+        };
+        self.fatal(diagnostic);
+    }
+
+    /// Reads a start tag; false when parsing must stop.
+    fn start(&mut self, tag: &BytesStart<'a>, span: Span, self_closing: bool) -> bool {
+        let name_len = tag.name().0.len();
+        let name_start = span.start as usize + 1;
+        let name = &self.source[name_start..name_start + name_len];
+        let name_span = Span::new(name_start, name_start + name_len);
+        if self.stack.len() >= self.limits.max_depth {
+            self.fatal(
+                Diagnostic::error(
+                    codes::TOO_DEEP,
+                    format!(
+                        "elements nest deeper than the limit of {} levels",
+                        self.limits.max_depth
+                    ),
+                    name_span,
+                )
+                .with_help(
+                    "a real mission nests a few levels deep; check the file for runaway nesting",
+                ),
+            );
+            return false;
+        }
+        if self.stack.is_empty() && self.doc.root.is_some() {
+            let diagnostic = Diagnostic::error(
+                codes::CONTENT_AFTER_ROOT,
+                "a second top-level element",
+                name_span,
+            )
+            .with_help("a TML file holds exactly one <mission> element");
+            let diagnostic = match self.doc.root {
+                Some(root) => diagnostic.with_label(
+                    self.doc.element(root).name_span,
+                    "the root element is this one",
+                ),
+                None => diagnostic,
+            };
+            self.fatal(diagnostic);
+            return false;
+        }
+        let attrs_start = self.doc.attributes.len() as u32;
+        if !self.attributes(tag, span, name_span) {
+            return false;
+        }
+        let id = ElementId(self.doc.elements.len() as u32);
+        let parent = self.stack.last().map(|open| open.id);
+        self.doc.elements.push(Element {
+            name,
+            name_span,
+            span,
+            start_tag: span,
+            self_closing,
+            attrs: (attrs_start, self.doc.attributes.len() as u32),
+            parent,
+            first_child: None,
+            next_sibling: None,
+        });
+        match self.stack.last_mut() {
+            Some(open) => {
+                match open.last_child {
+                    Some(prev) => self.doc.elements[prev.0 as usize].next_sibling = Some(id),
+                    None => self.doc.elements[open.id.0 as usize].first_child = Some(id),
+                }
+                open.last_child = Some(id);
+            }
+            None => self.doc.root = Some(id),
+        }
+        if self_closing {
+            if self.stack.is_empty() {
+                self.root_closed = true;
+            }
+        } else {
+            self.stack.push(Open {
+                id,
+                last_child: None,
+            });
+        }
+        true
+    }
+
+    fn attributes(&mut self, tag: &BytesStart<'a>, span: Span, name_span: Span) -> bool {
+        let base = self.source.as_ptr() as usize;
+        let tag_content = span.start as usize + 1;
+        let first = self.doc.attributes.len();
+        for attr in tag.attributes().with_checks(false) {
+            let attr = match attr {
+                Ok(attr) => attr,
+                Err(e) => {
+                    self.attr_error(&e, tag_content, span);
+                    return false;
+                }
+            };
+            let key = attr.key.0;
+            let key_start = (key.as_ptr() as usize).wrapping_sub(base);
+            let name = match self.source.get(key_start..key_start + key.len()) {
+                Some(name) => name,
+                None => {
+                    self.fatal(Diagnostic::error(
+                        codes::XML_SYNTAX,
+                        "malformed attribute",
+                        span,
+                    ));
+                    return false;
+                }
+            };
+            let name_span = Span::new(key_start, key_start + key.len());
+            let raw_len = attr.value.len();
+            let value_start = (attr.value.as_ptr() as usize).wrapping_sub(base);
+            let Some(raw) = self
+                .source
+                .get(value_start..value_start.wrapping_add(raw_len))
+            else {
+                self.fatal(Diagnostic::error(
+                    codes::XML_SYNTAX,
+                    "malformed attribute value",
+                    name_span,
+                ));
+                return false;
+            };
+            let value_span = Span::new(value_start, value_start + raw_len);
+            if let Some(previous) = self.doc.attributes[first..].iter().find(|a| a.name == name) {
+                let previous = previous.name_span;
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_ATTRIBUTE,
+                        format!("attribute `{name}` is given twice"),
+                        name_span,
+                    )
+                    .with_label(previous, "first given here")
+                    .with_help("remove one of them"),
+                );
+                continue;
+            }
+            if self.doc.attributes.len() - first >= self.limits.max_attributes {
+                self.fatal(Diagnostic::error(
+                    codes::TOO_MANY,
+                    format!(
+                        "this element has more than {} attributes",
+                        self.limits.max_attributes
+                    ),
+                    name_span,
+                ));
+                return false;
+            }
+            let value = match unescape(raw) {
+                Ok(value) => value,
+                Err(e) => {
+                    self.escape_error(&e, value_span);
+                    std::borrow::Cow::Borrowed(raw)
+                }
+            };
+            self.doc.attributes.push(Attribute {
+                name,
+                name_span,
+                value,
+                value_span,
+            });
+        }
+        let _ = name_span;
+        true
+    }
+
+    fn attr_error(&mut self, e: &AttrError, tag_content: usize, span: Span) {
+        let (at, message) = match *e {
+            AttrError::ExpectedEq(p) => (p, "expected `=` after the attribute name".to_string()),
+            AttrError::ExpectedValue(p) => (p, "expected a quoted value after `=`".to_string()),
+            AttrError::UnquotedValue(p) => (p, "attribute values must be quoted".to_string()),
+            AttrError::ExpectedQuote(p, q) => (
+                p,
+                format!("the attribute value is not closed with `{}`", q as char),
+            ),
+            AttrError::Duplicated(p, _) => (p, "an attribute is given twice".to_string()),
+        };
+        let at = (tag_content + at).min(span.end as usize);
+        let mut d = Diagnostic::error(
+            codes::XML_SYNTAX,
+            message,
+            Span::new(at, at + 1).to(Span::new(at, at)),
+        );
+        if matches!(e, AttrError::UnquotedValue(_)) {
+            d = d.with_help("write the value in double quotes, as in name=\"value\"");
+        }
+        d.primary.span = Span::new(at, (at + 1).min(span.end as usize));
+        self.fatal(d);
+    }
+
+    fn escape_error(&mut self, e: &EscapeError, value_span: Span) {
+        let base = value_span.start as usize;
+        let diagnostic = match e {
+            EscapeError::UnrecognizedEntity(range, name) => Diagnostic::error(
+                codes::UNKNOWN_ENTITY,
+                format!("unknown entity `&{name};`"),
+                Span::new(base + range.start - 1, base + range.end + 1),
+            )
+            .with_help("TML expands only &lt; &gt; &amp; &apos; &quot; and character references such as &#233;; write the text itself"),
+            EscapeError::UnterminatedEntity(range) => Diagnostic::error(
+                codes::UNKNOWN_ENTITY,
+                "`&` starts a reference that has no `;`",
+                Span::new(base + range.start, base + range.end),
+            )
+            .with_help("write `&amp;` for a literal `&`"),
+            other => Diagnostic::error(
+                codes::UNKNOWN_ENTITY,
+                format!("invalid character reference: {other}"),
+                value_span,
+            ),
+        };
+        self.fatal(diagnostic);
+    }
+
+    fn end(&mut self, name: &str, span: Span) {
+        let name_span = Span::new(
+            (span.start as usize + 2).min(span.end as usize),
+            (span.start as usize + 2 + name.len()).min(span.end as usize),
+        );
+        let Some(depth) = self
+            .stack
+            .iter()
+            .rposition(|open| self.doc.element(open.id).name == name)
+        else {
+            let mut d = Diagnostic::error(
+                codes::MISMATCHED_END_TAG,
+                format!("closing tag `</{name}>` matches no open element"),
+                name_span,
+            );
+            if let Some(open) = self.stack.last() {
+                let element = self.doc.element(open.id);
+                d = d
+                    .with_label(
+                        element.name_span,
+                        format!("`<{}>` is open here", element.name),
+                    )
+                    .with_replacement(
+                        format!("close `<{}>` instead", element.name),
+                        name_span,
+                        element.name,
+                        crate::diagnostic::Applicability::MaybeIncorrect,
+                    );
+            } else {
+                d = d.with_help("remove it");
+            }
+            self.fatal(d);
+            return;
+        };
+        if depth + 1 != self.stack.len() {
+            let innermost = self.doc.element(self.stack[self.stack.len() - 1].id);
+            let mut d = Diagnostic::error(
+                codes::MISMATCHED_END_TAG,
+                format!(
+                    "closing tag `</{name}>` while `<{}>` is still open",
+                    innermost.name
+                ),
+                name_span,
+            );
+            for open in self.stack[depth + 1..].iter().rev() {
+                let element = self.doc.element(open.id);
+                d = d.with_label(
+                    element.name_span,
+                    format!("`<{}>` opened here is not closed", element.name),
+                );
+            }
+            d = d.with_help(format!("add `</{}>` before this tag", innermost.name));
+            self.fatal(d);
+        }
+        while self.stack.len() > depth {
+            let open = self.stack.pop().expect("depth is within the stack");
+            self.doc.elements[open.id.0 as usize].span.end = span.end;
+        }
+        if self.stack.is_empty() {
+            self.root_closed = true;
+        }
+    }
+
+    fn text(&mut self, text: &[u8], span: Span) {
+        if text.iter().all(|b| b.is_ascii_whitespace()) {
+            return;
+        }
+        let start =
+            span.start as usize + text.iter().take_while(|b| b.is_ascii_whitespace()).count();
+        let end = span.end as usize
+            - text
+                .iter()
+                .rev()
+                .take_while(|b| b.is_ascii_whitespace())
+                .count();
+        self.unexpected_text(Span::new(start, end));
+    }
+
+    fn unexpected_text(&mut self, span: Span) {
+        if self.root_closed && self.stack.is_empty() {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::CONTENT_AFTER_ROOT,
+                    "text after the root element",
+                    span,
+                )
+                .with_help("remove it, or make it a comment: <!-- ... -->"),
+            );
+        } else {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::UNEXPECTED_TEXT,
+                    "text stands where only elements belong",
+                    span,
+                )
+                .with_help(
+                    "TML carries everything in attributes; make this a comment: <!-- ... -->",
+                ),
+            );
+        }
+    }
+
+    fn unknown_entity(&mut self, name: &str, span: Span) {
+        self.fatal(
+            Diagnostic::error(
+                codes::UNKNOWN_ENTITY,
+                format!("unknown entity `&{name};`"),
+                span,
+            )
+            .with_help("TML expands only &lt; &gt; &amp; &apos; &quot; and character references"),
+        );
+    }
+
+    fn doctype(&mut self, span: Span) {
+        let keyword = Span::new(
+            span.start as usize,
+            (span.start as usize + 9).min(span.end as usize),
+        );
+        self.fatal(
+            Diagnostic::error(
+                codes::DOCTYPE_REFUSED,
+                "a DOCTYPE is refused: TML files declare no entities and no DTD",
+                keyword,
+            )
+            .with_label(span, "nothing in this declaration is read or expanded")
+            .with_replacement(
+                "remove the declaration",
+                span,
+                "",
+                crate::diagnostic::Applicability::MachineApplicable,
+            ),
+        );
+    }
+
+    fn eof(&mut self) {
+        let end = self.source.len();
+        if let Some(open) = self.stack.last() {
+            let element = self.doc.element(open.id);
+            let mut d = Diagnostic::error(
+                codes::UNEXPECTED_EOF,
+                format!("the file ends while `<{}>` is open", element.name),
+                Span::new(end, end),
+            );
+            for open in self.stack.iter().rev().take(4) {
+                let element = self.doc.element(open.id);
+                d = d.with_label(
+                    element.name_span,
+                    format!("`<{}>` opened here", element.name),
+                );
+            }
+            d = d.with_help(format!(
+                "the file may be truncated; close it with `</{}>`",
+                element.name
+            ));
+            self.fatal(d);
+        } else if self.doc.root.is_none() && self.doc.well_formed {
+            self.fatal(
+                Diagnostic::error(
+                    codes::EMPTY_DOCUMENT,
+                    "the file holds no element",
+                    Span::new(0, 0),
+                )
+                .with_help("a TML file holds one <mission name=\"...\"> element"),
+            );
+        }
+    }
+}

@@ -1,0 +1,199 @@
+//! `tmlc`: the TML compiler's command line.
+
+use clap::{Parser, ValueEnum};
+use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
+use std::io::{IsTerminal, Read, Write};
+use std::process::ExitCode;
+use tml_compiler::check::{self, Checked};
+use tml_compiler::codes;
+use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::limits::Limits;
+use tml_compiler::profile::{self, Profile};
+use tml_compiler::render::{self, SourceFile};
+
+#[derive(Parser)]
+#[command(name = "tmlc", version, about = "The TML mission compiler", long_about = None)]
+struct Cli {
+    /// The mission file; `-` reads standard input.
+    file: Option<String>,
+    /// Check the mission and report every problem (the only mode so far).
+    #[arg(long)]
+    check: bool,
+    /// A vehicle profile (TOML) to use instead of the built-in one.
+    #[arg(long, value_name = "FILE")]
+    profile: Option<String>,
+    /// How diagnostics are written on standard error.
+    #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
+    error_format: ErrorFormat,
+    /// When to colour human-readable diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+    /// `-D warnings` makes warnings count as errors.
+    #[arg(short = 'D', value_name = "LINT")]
+    deny: Vec<String>,
+    /// Print the long explanation of a diagnostic code, such as TML0001.
+    #[arg(long, value_name = "CODE", conflicts_with_all = ["file", "print_profile"])]
+    explain: Option<String>,
+    /// Print the built-in vehicle profile (a starting point for `--profile`).
+    #[arg(long, conflicts_with = "file")]
+    print_profile: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ErrorFormat {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Color {
+    Auto,
+    Always,
+    Never,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    match run(&cli) {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, String> {
+    if let Some(code) = &cli.explain {
+        let info = codes::lookup(code)
+            .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
+        print!("{}", info.explanation);
+        return Ok(ExitCode::SUCCESS);
+    }
+    if cli.print_profile {
+        print!("{}", profile::BUILTIN_SOURCE);
+        return Ok(ExitCode::SUCCESS);
+    }
+    for lint in &cli.deny {
+        if lint != "warnings" {
+            return Err(format!(
+                "unknown lint group `{lint}`; `-D warnings` is the one there is"
+            ));
+        }
+    }
+    let deny_warnings = !cli.deny.is_empty();
+    let file = cli
+        .file
+        .as_deref()
+        .ok_or("no mission file given; try `tmlc mission.xml --check`")?;
+    let profile = match &cli.profile {
+        None => Profile::builtin(),
+        Some(path) => {
+            let text =
+                std::fs::read(path).map_err(|e| format!("cannot read profile `{path}`: {e}"))?;
+            let text = String::from_utf8_lossy(&text).into_owned();
+            match profile::load(&text) {
+                Ok(p) => p,
+                Err(diagnostics) => {
+                    emit(
+                        cli,
+                        &SourceFile {
+                            name: path,
+                            text: &text,
+                        },
+                        &diagnostics,
+                    )?;
+                    return Ok(ExitCode::from(1));
+                }
+            }
+        }
+    };
+    let limits = Limits::default();
+    let (name, bytes) = read_input(file, &limits)?;
+    let checked: Checked = check::check_bytes(&bytes, &profile, &limits);
+    let text = String::from_utf8_lossy(&bytes);
+    emit(
+        cli,
+        &SourceFile {
+            name: &name,
+            text: &text,
+        },
+        &checked.diagnostics,
+    )?;
+    let errors = checked.error_count();
+    let warnings = checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .count();
+    if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
+        eprintln!("{}", summary(errors, warnings));
+    }
+    Ok(if errors > 0 || (deny_warnings && warnings > 0) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn summary(errors: usize, warnings: usize) -> String {
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    match (errors, warnings) {
+        (0, w) => format!("warning: {} emitted", plural(w, "warning")),
+        (e, 0) => format!("error: could not check the mission: {}", plural(e, "error")),
+        (e, w) => format!(
+            "error: could not check the mission: {}, {}",
+            plural(e, "error"),
+            plural(w, "warning")
+        ),
+    }
+}
+
+/// Reads the mission, refusing more than the size limit without reading it all.
+fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), String> {
+    let cap = limits.max_file_bytes as u64 + 1;
+    let mut bytes = Vec::new();
+    if file == "-" {
+        std::io::stdin()
+            .take(cap)
+            .read_to_end(&mut bytes)
+            .map_err(|e| format!("cannot read standard input: {e}"))?;
+        Ok(("<stdin>".to_string(), bytes))
+    } else {
+        let f = std::fs::File::open(file).map_err(|e| format!("cannot read `{file}`: {e}"))?;
+        f.take(cap)
+            .read_to_end(&mut bytes)
+            .map_err(|e| format!("cannot read `{file}`: {e}"))?;
+        Ok((file.to_string(), bytes))
+    }
+}
+
+fn emit(cli: &Cli, file: &SourceFile, diagnostics: &[Diagnostic]) -> Result<(), String> {
+    match cli.error_format {
+        ErrorFormat::Json => {
+            let mut err = std::io::stderr().lock();
+            err.write_all(render::json_line(file, diagnostics).as_bytes())
+                .map_err(|e| e.to_string())
+        }
+        ErrorFormat::Human => {
+            let choice = match cli.color {
+                Color::Always => ColorChoice::Always,
+                Color::Never => ColorChoice::Never,
+                Color::Auto if std::io::stderr().is_terminal() => ColorChoice::Auto,
+                Color::Auto => ColorChoice::Never,
+            };
+            let mut out = StandardStream::stderr(choice);
+            render::write_human(&mut out, file, diagnostics).map_err(|e| e.to_string())
+        }
+    }
+}

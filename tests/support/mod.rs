@@ -1,0 +1,79 @@
+//! Helpers shared by the end-to-end tests: locating `../shared`, checking a file, rendering both
+//! ways, and keeping snapshots in the top-level `snapshots/` folder.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use tml_compiler::check::{self, Checked};
+use tml_compiler::limits::Limits;
+use tml_compiler::profile::Profile;
+use tml_compiler::render::{self, SourceFile};
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `../shared` beside the project, or None with a printed notice when it is absent.
+pub fn shared(test: &str) -> Option<PathBuf> {
+    let dir = root().join("../shared");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        println!("notice: {test} skipped: ../shared is absent beside the project");
+        None
+    }
+}
+
+pub fn check_file(path: &Path) -> (String, Checked) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
+    let checked = check::check_bytes(&bytes, &Profile::builtin(), &Limits::default());
+    (String::from_utf8_lossy(&bytes).into_owned(), checked)
+}
+
+/// A path as shown in rendered diagnostics: relative and stable across machines.
+pub fn display_name(path: &Path) -> String {
+    let text = path.to_string_lossy().replace('\\', "/");
+    for marker in ["/shared/", "/missions/"] {
+        if let Some(i) = text.rfind(marker) {
+            return text[i + 1..].to_string();
+        }
+    }
+    text
+}
+
+pub fn human(name: &str, text: &str, checked: &Checked) -> String {
+    render::render_human(&SourceFile { name, text }, &checked.diagnostics)
+}
+
+pub fn json(name: &str, text: &str, checked: &Checked) -> String {
+    render::json_line(&SourceFile { name, text }, &checked.diagnostics)
+}
+
+/// Codes and 1-based lines of every diagnostic, as `TML0113@11`.
+pub fn codes_and_lines(text: &str, checked: &Checked) -> Vec<String> {
+    let index = tml_compiler::span::LineIndex::new(text);
+    checked
+        .diagnostics
+        .iter()
+        .map(|d| {
+            format!(
+                "{}@{}",
+                d.code,
+                index.line_col(d.primary.span.start as usize).0
+            )
+        })
+        .collect()
+}
+
+#[macro_export]
+macro_rules! snapshot {
+    ($name:expr, $value:expr) => {
+        insta::with_settings!({
+            snapshot_path => concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"),
+            prepend_module_to_snapshot => false,
+            omit_expression => true,
+        }, {
+            insta::assert_snapshot!($name, $value);
+        })
+    };
+}
