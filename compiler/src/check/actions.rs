@@ -86,12 +86,13 @@ impl<'a> Checker<'_, 'a> {
         }
         let mut elements: Vec<ElementId> = self.children(el);
         elements.extend_from_slice(adopted);
+        let mut present: Vec<(usize, Span)> = arguments.iter().map(|a| (a.index, a.span)).collect();
         for arg in elements {
-            if let Some(argument) = self.argument(arg, def, &arguments, site) {
+            if let Some(argument) = self.argument(arg, def, &mut present, site) {
                 arguments.push(argument);
             }
         }
-        self.required_arguments(def, &arguments, name_span);
+        self.required_arguments(def, &present, name_span);
         Some(Action {
             action: id,
             span: self.doc.element(el).span,
@@ -180,7 +181,7 @@ impl<'a> Checker<'_, 'a> {
         &mut self,
         el: ElementId,
         def: &profile::Action,
-        given: &[Argument],
+        present: &mut Vec<(usize, Span)>,
         site: Site,
     ) -> Option<Argument> {
         self.check_attributes(el);
@@ -265,14 +266,14 @@ impl<'a> Checker<'_, 'a> {
             }
             Found::Current(_) => {}
         }
-        if let Some(previous) = given.iter().find(|g| g.index == index) {
+        if let Some(&(_, previous)) = present.iter().find(|g| g.0 == index) {
             self.report(
                 Diagnostic::error(
                     codes::DUPLICATE_ARGUMENT,
                     format!("argument `{}` is given twice", arg.name),
                     name_span,
                 )
-                .with_label(previous.span, "first given here")
+                .with_label(previous, "first given here")
                 .with_replacement(
                     "remove this one",
                     self.doc.element(el).span,
@@ -282,6 +283,7 @@ impl<'a> Checker<'_, 'a> {
             );
             return None;
         }
+        present.push((index, name_span));
         let (label_attr, value_attr) = if value_is_label {
             (value_attr, None)
         } else {
@@ -561,8 +563,8 @@ impl<'a> Checker<'_, 'a> {
         self.report(d);
     }
 
-    fn required_arguments(&mut self, def: &profile::Action, given: &[Argument], span: Span) {
-        let has = |i: usize| given.iter().any(|g| g.index == i);
+    fn required_arguments(&mut self, def: &profile::Action, given: &[(usize, Span)], span: Span) {
+        let has = |i: usize| given.iter().any(|g| g.0 == i);
         for (i, arg) in def.arguments.iter().enumerate() {
             if arg.required && arg.default.is_none() && !has(i) {
                 self.report(
@@ -585,29 +587,29 @@ impl<'a> Checker<'_, 'a> {
         self.one_of(def, given, span);
     }
 
-    fn one_of(&mut self, def: &profile::Action, given: &[Argument], span: Span) {
+    fn one_of(&mut self, def: &profile::Action, given: &[(usize, Span)], span: Span) {
         if def.one_of.is_empty() {
             return;
         }
         let alternative_of = |index: usize| def.one_of.iter().position(|alt| alt.contains(&index));
-        let mut first: Option<&Argument> = None;
+        let mut first: Option<&(usize, Span)> = None;
         for g in given {
-            let Some(alt) = alternative_of(g.index) else {
+            let Some(alt) = alternative_of(g.0) else {
                 continue;
             };
             match first {
                 None => first = Some(g),
-                Some(f) if alternative_of(f.index) != Some(alt) => {
+                Some(f) if alternative_of(f.0) != Some(alt) => {
                     self.report(
                         Diagnostic::error(
                             codes::CONFLICTING_ARGUMENTS,
                             format!(
                                 "`{}` and `{}` of `{}` exclude each other",
-                                def.arguments[f.index].name, def.arguments[g.index].name, def.name
+                                def.arguments[f.0].name, def.arguments[g.0].name, def.name
                             ),
-                            g.span,
+                            g.1,
                         )
-                        .with_label(f.span, "given here first")
+                        .with_label(f.1, "given here first")
                         .with_help("keep one of them"),
                     );
                     return;
@@ -621,7 +623,7 @@ impl<'a> Checker<'_, 'a> {
                 .collect::<Vec<_>>()
                 .join(" with ")
         };
-        match first.and_then(|f| alternative_of(f.index)) {
+        match first.and_then(|f| alternative_of(f.0)) {
             None => {
                 let options = def
                     .one_of
@@ -643,7 +645,7 @@ impl<'a> Checker<'_, 'a> {
             }
             Some(alt) => {
                 for &i in &def.one_of[alt] {
-                    if !given.iter().any(|g| g.index == i) && def.arguments[i].default.is_none() {
+                    if !given.iter().any(|g| g.0 == i) && def.arguments[i].default.is_none() {
                         self.report(
                             Diagnostic::error(
                                 codes::MISSING_ARGUMENT,

@@ -26,6 +26,7 @@ impl Found {
 pub struct NameIndex {
     exact: HashMap<String, Found>,
     folded: HashMap<String, (u32, usize)>,
+    folded_legacy: HashMap<String, (u32, usize)>,
     /// Current spellings in declaration order, for "did you mean" and case fixes.
     spellings: Vec<String>,
 }
@@ -60,9 +61,13 @@ impl NameIndex {
         if let Some(found) = self.exact.get(name) {
             return Some(*found);
         }
-        self.folded
-            .get(&fold(name))
-            .map(|&(id, index)| Found::Case(id, index))
+        let folded = fold(name);
+        if let Some(&(id, index)) = self.folded.get(&folded) {
+            return Some(Found::Case(id, index));
+        }
+        self.folded_legacy
+            .get(&folded)
+            .map(|&(id, legacy)| Found::Legacy(id, legacy))
     }
 
     pub fn spelling(&self, index: usize) -> &str {

@@ -111,22 +111,23 @@ struct Parser<'a, 'l> {
 
 impl<'a> Parser<'a, '_> {
     fn run(&mut self) {
-        let mut reader = Reader::from_str(self.source);
+        let bom = if self.source.starts_with('\u{feff}') { 3 } else { 0 };
+        let mut reader = Reader::from_str(&self.source[bom..]);
         let config = reader.config_mut();
         config.trim_text(false);
         config.check_end_names = false;
         config.expand_empty_elements = false;
         loop {
-            let before = reader.buffer_position() as usize;
+            let before = bom + reader.buffer_position() as usize;
             let event = match reader.read_event() {
                 Ok(event) => event,
                 Err(e) => {
-                    let at = reader.error_position() as usize;
+                    let at = bom + reader.error_position() as usize;
                     self.xml_error(&e, at);
                     return;
                 }
             };
-            let after = reader.buffer_position() as usize;
+            let after = bom + reader.buffer_position() as usize;
             let span = Span::new(before, after);
             match event {
                 Event::Start(tag) => {

@@ -1,0 +1,9 @@
+<!-- expect: TML0012 "waypoint_64" -->
+<mission name="Generated survey" waypoint_01="(1, 0, 1.5)" waypoint_02="(2, 0, 1.5)" waypoint_03="(3, 0, 1.5)" waypoint_04="(4, 0, 1.5)" waypoint_05="(5, 0, 1.5)" waypoint_06="(6, 0, 1.5)" waypoint_07="(7, 0, 1.5)" waypoint_08="(8, 0, 1.5)" waypoint_09="(9, 0, 1.5)" waypoint_10="(10, 0, 1.5)" waypoint_11="(11, 0, 1.5)" waypoint_12="(12, 0, 1.5)" waypoint_13="(13, 0, 1.5)" waypoint_14="(14, 0, 1.5)" waypoint_15="(15, 0, 1.5)" waypoint_16="(16, 0, 1.5)" waypoint_17="(17, 0, 1.5)" waypoint_18="(18, 0, 1.5)" waypoint_19="(19, 0, 1.5)" waypoint_20="(20, 0, 1.5)" waypoint_21="(21, 0, 1.5)" waypoint_22="(22, 0, 1.5)" waypoint_23="(23, 0, 1.5)" waypoint_24="(24, 0, 1.5)" waypoint_25="(25, 0, 1.5)" waypoint_26="(26, 0, 1.5)" waypoint_27="(27, 0, 1.5)" waypoint_28="(28, 0, 1.5)" waypoint_29="(29, 0, 1.5)" waypoint_30="(30, 0, 1.5)" waypoint_31="(31, 0, 1.5)" waypoint_32="(32, 0, 1.5)" waypoint_33="(33, 0, 1.5)" waypoint_34="(34, 0, 1.5)" waypoint_35="(35, 0, 1.5)" waypoint_36="(36, 0, 1.5)" waypoint_37="(37, 0, 1.5)" waypoint_38="(38, 0, 1.5)" waypoint_39="(39, 0, 1.5)" waypoint_40="(40, 0, 1.5)" waypoint_41="(41, 0, 1.5)" waypoint_42="(42, 0, 1.5)" waypoint_43="(43, 0, 1.5)" waypoint_44="(44, 0, 1.5)" waypoint_45="(45, 0, 1.5)" waypoint_46="(46, 0, 1.5)" waypoint_47="(47, 0, 1.5)" waypoint_48="(48, 0, 1.5)" waypoint_49="(49, 0, 1.5)" waypoint_50="(50, 0, 1.5)" waypoint_51="(51, 0, 1.5)" waypoint_52="(52, 0, 1.5)" waypoint_53="(53, 0, 1.5)" waypoint_54="(54, 0, 1.5)" waypoint_55="(55, 0, 1.5)" waypoint_56="(56, 0, 1.5)" waypoint_57="(57, 0, 1.5)" waypoint_58="(58, 0, 1.5)" waypoint_59="(59, 0, 1.5)" waypoint_60="(60, 0, 1.5)" waypoint_61="(61, 0, 1.5)" waypoint_62="(62, 0, 1.5)" waypoint_63="(63, 0, 1.5)" waypoint_64="(64, 0, 1.5)">
+  <task name="Take off">
+    <action name="TAKE_OFF"/>
+  </task>
+  <task name="Land">
+    <action name="LAND"/>
+  </task>
+</mission>
