@@ -64,8 +64,12 @@ fn every_error_is_reported_in_one_run() {
 
 #[test]
 fn json_lines_carry_positions_in_characters() {
-    let source = "<mission name=\"m\">\n  <task name=\"é\"><action name=\"LANDD\"/></task>\n</mission>\n";
-    let o = tmlc(&["-", "--check", "--error-format=json"], Some(source.as_bytes()));
+    let source =
+        "<mission name=\"m\">\n  <task name=\"é\"><action name=\"LANDD\"/></task>\n</mission>\n";
+    let o = tmlc(
+        &["-", "--check", "--error-format=json"],
+        Some(source.as_bytes()),
+    );
     assert_eq!(o.status.code(), Some(1));
     let lines: Vec<serde_json::Value> = stderr(&o)
         .lines()
@@ -77,7 +81,10 @@ fn json_lines_carry_positions_in_characters() {
     assert_eq!(d["code"], "TML0200");
     assert_eq!(d["file"], "<stdin>");
     assert_eq!(d["primary"]["line"], 2);
-    assert_eq!(d["primary"]["column"], 32, "columns count characters, not bytes");
+    assert_eq!(
+        d["primary"]["column"], 32,
+        "columns count characters, not bytes"
+    );
     assert_eq!(d["primary"]["end_column"], 37);
     assert_eq!(d["primary"]["byte_start"], 51);
     for key in ["labels", "notes", "help", "suggestions"] {
@@ -90,11 +97,24 @@ fn json_lines_carry_positions_in_characters() {
 
 #[test]
 fn usage_and_io_problems_exit_two() {
-    for args in [&["--check"][..], &["no/such/file.xml", "--check"], &["--bogus"], &["m.xml", "-D", "nonsense"]] {
+    for args in [
+        &["--check"][..],
+        &["no/such/file.xml", "--check"],
+        &["--bogus"],
+        &["m.xml", "-D", "nonsense"],
+    ] {
         let o = tmlc(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     }
-    let o = tmlc(&["missions/search_5_1.xml", "--check", "--profile", "no/such/profile.toml"], None);
+    let o = tmlc(
+        &[
+            "missions/search_5_1.xml",
+            "--check",
+            "--profile",
+            "no/such/profile.toml",
+        ],
+        None,
+    );
     assert_eq!(o.status.code(), Some(2));
 }
 
@@ -103,8 +123,20 @@ fn broken_profile_is_diagnosed_like_a_mission() {
     let dir = std::env::temp_dir().join(format!("tmlc-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("broken.toml");
-    std::fs::write(&path, "[profile]\nname = \"x\"\n[[action]]\nname = \"A\"\ncategory = \"flying\"\n").unwrap();
-    let o = tmlc(&["missions/search_5_1.xml", "--check", "--profile", path.to_str().unwrap()], None);
+    std::fs::write(
+        &path,
+        "[profile]\nname = \"x\"\n[[action]]\nname = \"A\"\ncategory = \"flying\"\n",
+    )
+    .unwrap();
+    let o = tmlc(
+        &[
+            "missions/search_5_1.xml",
+            "--check",
+            "--profile",
+            path.to_str().unwrap(),
+        ],
+        None,
+    );
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("error[TML0701]"), "{}", stderr(&o));
     assert!(stderr(&o).contains("broken.toml:5:"), "{}", stderr(&o));
@@ -119,7 +151,15 @@ fn the_printed_profile_loads_and_checks_our_missions() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("p.toml");
     std::fs::write(&path, &o.stdout).unwrap();
-    let o = tmlc(&["missions/imav2016.xml", "--check", "--profile", path.to_str().unwrap()], None);
+    let o = tmlc(
+        &[
+            "missions/imav2016.xml",
+            "--check",
+            "--profile",
+            path.to_str().unwrap(),
+        ],
+        None,
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -132,7 +172,10 @@ fn explain_prints_every_code() {
         assert_eq!(o.status.code(), Some(0), "{code}");
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.starts_with(&format!("# {code}")), "{code}: {text}");
-        assert!(text.contains("## Example") && text.contains("## Fix"), "{code} explains with examples");
+        assert!(
+            text.contains("## Example") && text.contains("## Fix"),
+            "{code} explains with examples"
+        );
     }
     let o = tmlc(&["--explain", "TML9999"], None);
     assert_eq!(o.status.code(), Some(2));
@@ -144,7 +187,11 @@ fn junk_never_crashes() {
     for input in inputs {
         let o = tmlc(&["-", "--check"], Some(input));
         let code = o.status.code();
-        assert!(matches!(code, Some(0) | Some(1)), "{input:?}: {code:?} {}", stderr(&o));
+        assert!(
+            matches!(code, Some(0) | Some(1)),
+            "{input:?}: {code:?} {}",
+            stderr(&o)
+        );
         let o = tmlc(&["-", "--check", "--error-format=json"], Some(input));
         for line in stderr(&o).lines() {
             serde_json::from_str::<serde_json::Value>(line).expect("JSON lines");

@@ -57,7 +57,7 @@ codes! {
     UNEXPECTED_TEXT = 9, "TML0009", "text stands where only elements belong";
     DUPLICATE_ATTRIBUTE = 10, "TML0010", "an attribute is given twice";
     CONTENT_AFTER_ROOT = 11, "TML0011", "something follows the root element";
-    TOO_MANY = 12, "TML0012", "an element has more attributes or children than the limit";
+    TOO_MANY = 12, "TML0012", "an element has more attributes than the limit";
     MISMATCHED_END_TAG = 13, "TML0013", "a closing tag does not match the open element";
     // Dialects and structure.
     ROOT_NOT_MISSION = 100, "TML0100", "the root element is not <mission>";

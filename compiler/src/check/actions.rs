@@ -5,10 +5,10 @@ use super::labels::{LabelUse, UseKind};
 use super::{Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
-use crate::mission::{Action, ArgValue, Argument};
+use crate::mission::{Action, ArgValue, Argument, LabelId};
 use crate::profile::{self, ActionId, ArgType, Found, LabelUse as LabelRule};
 use crate::span::Span;
-use crate::syntax::ElementId;
+use crate::syntax::{Attribute, ElementId};
 use crate::value::{self, PointError};
 
 impl<'a> Checker<'_, 'a> {
@@ -267,20 +267,22 @@ impl<'a> Checker<'_, 'a> {
             Found::Current(_) => {}
         }
         if let Some(&(_, previous)) = present.iter().find(|g| g.0 == index) {
-            self.report(
-                Diagnostic::error(
-                    codes::DUPLICATE_ARGUMENT,
-                    format!("argument `{}` is given twice", arg.name),
-                    name_span,
-                )
-                .with_label(previous, "first given here")
-                .with_replacement(
-                    "remove this one",
-                    self.doc.element(el).span,
-                    "",
-                    Applicability::MaybeIncorrect,
-                ),
+            let mut d = Diagnostic::error(
+                codes::DUPLICATE_ARGUMENT,
+                format!("argument `{}` is given twice", arg.name),
+                name_span,
+            )
+            .with_label(previous, "first given here")
+            .with_replacement(
+                "remove this one",
+                self.doc.element(el).span,
+                "",
+                Applicability::MaybeIncorrect,
             );
+            if written != arg.name {
+                d = d.with_note(format!("`{written}` is another name of `{}`", arg.name));
+            }
+            self.report(d);
             return None;
         }
         present.push((index, name_span));
@@ -296,6 +298,10 @@ impl<'a> Checker<'_, 'a> {
                         .with_label(v.name_span, "`value` given here")
                         .with_help("`value` gives the argument itself; `label` names a memorized point: keep one"),
                 );
+                // The label still counts as used, so that it is not also reported as never read.
+                if arg.label != LabelRule::None {
+                    self.label_use(arg, l, site);
+                }
                 None
             }
             (None, None) => {
@@ -312,23 +318,7 @@ impl<'a> Checker<'_, 'a> {
                 None
             }
             (None, Some(l)) => {
-                let kind = match arg.label {
-                    LabelRule::Write => UseKind::Write,
-                    LabelRule::Read => UseKind::Read,
-                    LabelRule::None => UseKind::ReadForbidden {
-                        argument: arg.name.clone(),
-                        ty: arg.ty,
-                        values: arg.values.clone(),
-                    },
-                };
-                let label = self.label(&l.value, l.value_span);
-                self.label_uses.push(LabelUse {
-                    label,
-                    span: l.value_span,
-                    attr_span: l.name_span,
-                    kind,
-                    site,
-                });
+                let label = self.label_use(arg, l, site);
                 Some(Argument {
                     index,
                     value: ArgValue::Label(label),
@@ -368,6 +358,28 @@ impl<'a> Checker<'_, 'a> {
                 })
             }
         }
+    }
+
+    /// Records a `label` attribute as a read or a write of memory, as the argument allows.
+    fn label_use(&mut self, arg: &profile::Argument, l: &Attribute<'a>, site: Site) -> LabelId {
+        let kind = match arg.label {
+            LabelRule::Write => UseKind::Write,
+            LabelRule::Read => UseKind::Read,
+            LabelRule::None => UseKind::ReadForbidden {
+                argument: arg.name.clone(),
+                ty: arg.ty,
+                values: arg.values.clone(),
+            },
+        };
+        let label = self.label(&l.value, l.value_span);
+        self.label_uses.push(LabelUse {
+            label,
+            span: l.value_span,
+            attr_span: l.name_span,
+            kind,
+            site,
+        });
+        label
     }
 
     /// Parses an argument value by its profile type; reports and gives None when it does not fit.
@@ -498,20 +510,24 @@ impl<'a> Checker<'_, 'a> {
         let what = format!("`{}` takes a point (x, y, z)", arg.name);
         let d = match e {
             PointError::Brackets => {
-                let fixed = text.trim().replacen('[', "(", 1);
-                let fixed = format!("{})", &fixed[..fixed.len() - 1]);
-                Diagnostic::error(
+                let trimmed = text.trim();
+                let fixed = format!("({})", &trimmed[1..trimmed.len() - 1]);
+                let d = Diagnostic::error(
                     codes::MALFORMED_POINT,
                     format!("{what}, written in parentheses"),
                     span,
                 )
-                .with_primary_message("brackets, as D3 wrote points")
-                .with_replacement(
-                    format!("write `{fixed}`"),
-                    span,
-                    fixed,
-                    Applicability::MachineApplicable,
-                )
+                .with_primary_message("brackets, as D3 wrote points");
+                if value::parse_point(&fixed).is_ok() {
+                    d.with_replacement(
+                        format!("write `{fixed}`"),
+                        span,
+                        fixed,
+                        Applicability::MachineApplicable,
+                    )
+                } else {
+                    d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
+                }
             }
             PointError::NotParenthesized => {
                 let d = Diagnostic::error(

@@ -60,7 +60,7 @@ impl<'a> Checker<'_, 'a> {
         if let Some(label) = label {
             return self.known(el, label, site);
         }
-        self.compare(el, parameter?)
+        self.compare(el, parameter?, site)
     }
 
     fn current_task(&mut self, attr: &Attribute<'a>, site: Site) -> Option<Condition> {
@@ -85,7 +85,10 @@ impl<'a> Checker<'_, 'a> {
             self.missing_attribute(el, "comparison", "known");
             return None;
         };
-        if !matches!(comparison(&c.value), Some(Written::Known)) {
+        // A label tested with another comparison is read as the `known` the fix writes, when
+        // its value is yes or no, so that the label's use is not reported again.
+        let wrong = !matches!(comparison(&c.value), Some(Written::Known));
+        if wrong {
             self.report(
                 Diagnostic::error(
                     codes::LABEL_NEEDS_KNOWN,
@@ -99,13 +102,17 @@ impl<'a> Checker<'_, 'a> {
                     Applicability::MachineApplicable,
                 ),
             );
-            return None;
         }
         let Some(v) = self.attr(el, "value") else {
-            self.missing_attribute(el, "value", "yes");
+            if !wrong {
+                self.missing_attribute(el, "value", "yes");
+            }
             return None;
         };
         let Some(known) = value::parse_yes_no(&v.value) else {
+            if wrong {
+                return None;
+            }
             self.report(Diagnostic::error(
                 codes::EXPECTED_YES_NO,
                 format!("`known` takes `yes` or `no`, not `{}`", v.value.trim()),
@@ -128,12 +135,28 @@ impl<'a> Checker<'_, 'a> {
         })
     }
 
-    fn compare(&mut self, el: ElementId, parameter: &Attribute<'a>) -> Option<Condition> {
+    fn compare(
+        &mut self,
+        el: ElementId,
+        parameter: &Attribute<'a>,
+        site: Site,
+    ) -> Option<Condition> {
         let written = parameter.value.trim();
         let pspan = parameter.value_span;
         let comparison_attr = self.attr(el, "comparison");
         let value_attr = self.attr(el, "value");
-        let Some(found) = self.profile.find_parameter(written) else {
+        let found = self.profile.find_parameter(written);
+        if let Some(c) = comparison_attr
+            && matches!(comparison(&c.value), Some(Written::Known))
+        {
+            self.known_on_parameter(parameter, c, found.is_some());
+            // A name the profile does not have is the label the author meant: read it as one.
+            return match found {
+                None => self.known(el, parameter, site),
+                Some(_) => None,
+            };
+        }
+        let Some(found) = found else {
             let mut d = Diagnostic::error(
                 codes::UNKNOWN_PARAMETER,
                 format!("the vehicle profile has no parameter `{written}`"),
@@ -148,10 +171,6 @@ impl<'a> Checker<'_, 'a> {
                     better,
                     Applicability::MaybeIncorrect,
                 );
-            }
-            if comparison_attr.is_some_and(|c| matches!(comparison(&c.value), Some(Written::Known)))
-            {
-                d = d.with_help(format!("to test a memory label, write label=\"{written}\""));
             }
             self.report(d.with_note(format!(
                     "the profile `{}` has: {}",
@@ -247,23 +266,8 @@ impl<'a> Checker<'_, 'a> {
                 );
                 cmp
             }
-            (Some(Written::Known), None) => {
-                self.report(
-                    Diagnostic::error(
-                        codes::KNOWN_ON_PARAMETER,
-                        "`known` tests a memory label, not a parameter",
-                        c.value_span,
-                    )
-                    .with_label(parameter.name_span, "a parameter is always known")
-                    .with_replacement(
-                        format!("to test the label `{written}`, write `label`"),
-                        parameter.name_span,
-                        "label",
-                        Applicability::MaybeIncorrect,
-                    ),
-                );
-                return None;
-            }
+            // Reported by `known_on_parameter` above.
+            (Some(Written::Known), None) => return None,
             (None, None) => {
                 let mut d = Diagnostic::error(
                     codes::UNKNOWN_COMPARISON,
@@ -280,7 +284,7 @@ impl<'a> Checker<'_, 'a> {
                     );
                 }
                 self.report(d.with_note(format!(
-                        "comparisons: {}, known",
+                        "comparisons: {}, `known`",
                         Comparison::ALL
                             .iter()
                             .map(|(_, s)| format!("`{s}`"))
@@ -304,6 +308,37 @@ impl<'a> Checker<'_, 'a> {
             value,
             span: pspan.to(v.value_span),
         })
+    }
+
+    fn known_on_parameter(
+        &mut self,
+        parameter: &Attribute<'a>,
+        c: &Attribute<'a>,
+        in_profile: bool,
+    ) {
+        let written = parameter.value.trim();
+        let (label, applicability) = if in_profile {
+            ("a parameter is always known", Applicability::MaybeIncorrect)
+        } else {
+            (
+                "the profile has no such parameter: this names a memory label",
+                Applicability::MachineApplicable,
+            )
+        };
+        self.report(
+            Diagnostic::error(
+                codes::KNOWN_ON_PARAMETER,
+                "`known` tests a memory label, not a parameter",
+                c.value_span,
+            )
+            .with_label(parameter.name_span, label)
+            .with_replacement(
+                format!("to test the label `{written}`, write `label`"),
+                parameter.name_span,
+                "label",
+                applicability,
+            ),
+        );
     }
 
     fn comparison_fits(

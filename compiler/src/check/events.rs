@@ -4,6 +4,7 @@ use super::{Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::mission::{Event, Mode, Termination};
+use crate::span::Span;
 use crate::syntax::ElementId;
 
 fn rank(name: &str) -> u8 {
@@ -67,16 +68,13 @@ impl<'a> Checker<'_, 'a> {
                     .with_help("add the <condition> that should trigger it"),
             );
         }
+        // An unknown or misplaced child (a misspelt `<termination>`) was reported already.
+        let dropped = self.doc.children(el).count() > children.len();
         let termination = match termination {
             Some((_, t)) => t,
+            None if dropped => None,
             None => {
-                let before_end = if element.self_closing {
-                    element.span.end_point()
-                } else {
-                    let end = element.span.end as usize;
-                    let close = self.doc.source[..end].rfind("</").unwrap_or(end);
-                    crate::span::Span::new(close, close)
-                };
+                let edit = self.termination_edit(el);
                 self.report(
                     Diagnostic::error(
                         codes::NO_TERMINATION,
@@ -86,10 +84,7 @@ impl<'a> Checker<'_, 'a> {
                     .with_note("after its actions a handler must say how the mission goes on")
                     .with_suggestion(
                         "to resume the interrupted action, end with CONTINUE",
-                        vec![Edit {
-                            span: before_end,
-                            replacement: "<termination mode=\"CONTINUE\"/>".to_string(),
-                        }],
+                        vec![edit],
                         Applicability::MaybeIncorrect,
                     ),
                 );
@@ -108,6 +103,44 @@ impl<'a> Checker<'_, 'a> {
                 span: element.name_span,
             }),
         });
+    }
+
+    /// Adds `<termination mode="CONTINUE"/>` as the event's last child, on a line of its own
+    /// when the closing tag stands on its own line.
+    fn termination_edit(&self, el: ElementId) -> Edit {
+        let termination = "<termination mode=\"CONTINUE\"/>";
+        let element = self.doc.element(el);
+        let source = self.doc.source;
+        let end = element.span.end as usize;
+        if element.self_closing {
+            return Edit {
+                span: Span::new(end - 2, end),
+                replacement: format!(">{termination}</event>"),
+            };
+        }
+        let close = source[..end].rfind("</").unwrap_or(end);
+        let indent_of = |at: usize| {
+            let line = source[..at].rfind('\n').map_or(0, |i| i + 1);
+            (line, &source[line..at])
+        };
+        let (line, indent) = indent_of(close);
+        if !indent.chars().all(char::is_whitespace) {
+            return Edit {
+                span: Span::new(close, close),
+                replacement: termination.to_string(),
+            };
+        }
+        let child_indent = self
+            .doc
+            .children(el)
+            .last()
+            .map(|child| indent_of(self.doc.element(child).span.start as usize).1)
+            .filter(|i| i.chars().all(char::is_whitespace))
+            .map_or_else(|| format!("{indent}  "), str::to_string);
+        Edit {
+            span: Span::new(line, line),
+            replacement: format!("{child_indent}{termination}\n"),
+        }
     }
 
     fn termination(&mut self, el: ElementId) -> Option<Termination> {
@@ -205,7 +238,13 @@ impl<'a> Checker<'_, 'a> {
                     .with_note("only JUMP_TO_TASK goes to a named task")
                     .with_replacement(
                         "remove it",
-                        t.span(),
+                        {
+                            // With the space before it.
+                            let span = t.span();
+                            let before = &self.doc.source[..span.start as usize];
+                            let start = before.trim_end().len();
+                            Span::new(start, span.end as usize)
+                        },
                         "",
                         Applicability::MachineApplicable,
                     ),

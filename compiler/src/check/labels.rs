@@ -82,14 +82,19 @@ pub(super) fn analyse(checker: &mut Checker) {
             checker.report(never_written(u, &label, &written_names));
             continue;
         }
-        if let UseKind::ReadForbidden { argument, .. } = &u.kind {
+        if let UseKind::ReadForbidden { argument, ty, .. } = &u.kind {
+            let why = if *ty == ArgType::Point {
+                "this argument takes a written point, not a memorized one"
+            } else {
+                "memory holds points; this argument is not one"
+            };
             checker.report(
                 Diagnostic::error(
                     codes::LABEL_NOT_ALLOWED,
                     format!("`{argument}` cannot be read from memory"),
                     u.attr_span,
                 )
-                .with_label(u.span, "memory holds points; this argument is not one")
+                .with_label(u.span, why)
                 .with_help("give the argument with `value=\"...\"`"),
             );
             continue;
@@ -115,9 +120,20 @@ pub(super) fn analyse(checker: &mut Checker) {
             _ => None,
         };
         if let Some(why) = unset_why {
-            let mut d = Diagnostic::warning(codes::LABEL_MAYBE_UNSET, format!("label `{label}` may be unset when it is read"), u.span)
-                .with_note(why.to_string())
-                .with_help(format!("guard the task with <condition label=\"{label}\" comparison=\"known\" value=\"yes\"/>"));
+            let help = if why.starts_with("this task runs before") {
+                "move this task after the task that memorizes it".to_string()
+            } else {
+                format!(
+                    "guard the task with <condition label=\"{label}\" comparison=\"known\" value=\"yes\"/>"
+                )
+            };
+            let mut d = Diagnostic::warning(
+                codes::LABEL_MAYBE_UNSET,
+                format!("label `{label}` may be unset when it is read"),
+                u.span,
+            )
+            .with_note(why.to_string())
+            .with_help(help);
             if let Some(w) = first_write[l] {
                 d = d.with_label(w, "memorized here");
             }

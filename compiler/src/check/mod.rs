@@ -112,6 +112,8 @@ pub(crate) struct Checker<'d, 'a> {
     label_ids: HashMap<String, LabelId>,
     label_uses: Vec<labels::LabelUse>,
     events: Vec<Event>,
+    /// Spans of attributes reported as empty, start to end.
+    empty_values: std::collections::BTreeMap<u32, u32>,
 }
 
 impl<'d, 'a> Checker<'d, 'a> {
@@ -127,11 +129,22 @@ impl<'d, 'a> Checker<'d, 'a> {
             label_ids: HashMap::new(),
             label_uses: Vec::new(),
             events: Vec::new(),
+            empty_values: Default::default(),
         }
     }
 
+    /// Records a diagnostic, unless it falls inside an attribute already reported as empty:
+    /// an empty value draws one diagnostic, not one from every check that reads it.
     fn report(&mut self, d: Diagnostic) {
-        self.diagnostics.push(d);
+        let span = d.primary.span;
+        let inside_empty = self
+            .empty_values
+            .range(..=span.start)
+            .next_back()
+            .is_some_and(|(_, &end)| span.end <= end);
+        if !inside_empty {
+            self.diagnostics.push(d);
+        }
     }
 
     fn name(&self, el: ElementId) -> &'a str {
@@ -148,6 +161,9 @@ impl<'d, 'a> Checker<'d, 'a> {
         let Some(spec) = schema::spec(element.name) else {
             return;
         };
+        // Required attributes that a misspelt one stands for: "did you mean" says they are
+        // missing already.
+        let mut meant: Vec<&str> = Vec::new();
         for attr in self.doc.attributes(el) {
             if !spec.attributes.contains(&attr.name) {
                 let mut d = Diagnostic::error(
@@ -160,6 +176,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     .iter()
                     .filter(|a| self.attr(el, a).is_none());
                 if let Some(better) = suggest::closest(attr.name, known.copied()) {
+                    meant.push(better);
                     d = d.with_replacement(
                         format!("did you mean `{better}`?"),
                         attr.name_span,
@@ -178,14 +195,15 @@ impl<'d, 'a> Checker<'d, 'a> {
                     Diagnostic::error(
                         codes::EMPTY_VALUE,
                         format!("`{}` of `<{}>` is empty", attr.name, element.name),
-                        attr.value_span.to(attr.name_span),
+                        attr.span(),
                     )
                     .with_primary_message("write a value between the quotes"),
                 );
+                self.empty_values.insert(attr.span().start, attr.span().end);
             }
         }
         for required in spec.required {
-            if self.attr(el, required).is_none() {
+            if self.attr(el, required).is_none() && !meant.contains(required) {
                 self.missing_attribute(el, required, "");
             }
         }
@@ -266,7 +284,8 @@ impl<'d, 'a> Checker<'d, 'a> {
                         "`<{parent}>` may hold: {}",
                         allowed
                             .iter()
-                            .filter(|a| **a != "behavior" && **a != "ending")
+                            .filter(|a| !matches!(**a, "behavior" | "ending"))
+                            .filter(|a| **a != "argument" || parent == "action")
                             .map(|a| format!("<{a}>"))
                             .collect::<Vec<_>>()
                             .join(", ")

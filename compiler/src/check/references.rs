@@ -181,6 +181,15 @@ impl Checker<'_, '_> {
                 ""
             }
         ));
+        for id in candidates.iter().take(MAX_LISTED) {
+            let path = self.path_of(*id);
+            d = d.with_replacement(
+                format!("write `{path}`"),
+                span,
+                path,
+                Applicability::MaybeIncorrect,
+            );
+        }
         let distinct: std::collections::BTreeSet<String> =
             candidates.iter().map(|id| self.path_of(*id)).collect();
         d = if distinct.len() == candidates.len() {

@@ -189,6 +189,8 @@ impl<'a> Checker<'_, 'a> {
             }
         }
         let task_name_span = self.doc.element(el).name_span;
+        // An unknown or misplaced child (a misspelt `<action>`) was reported already.
+        let dropped = self.doc.children(el).count() > children.len();
         match (&action, first_subtask) {
             (Some((action_el, _)), Some(subtask)) => {
                 let action_span = self.doc.element(*action_el).name_span;
@@ -203,7 +205,7 @@ impl<'a> Checker<'_, 'a> {
                     .with_help("move the action into a subtask of its own"),
                 );
             }
-            (None, None) => self.report(
+            (None, None) if !dropped => self.report(
                 Diagnostic::error(
                     codes::EMPTY_TASK,
                     "a task has neither an action nor subtasks",

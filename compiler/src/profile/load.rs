@@ -27,7 +27,25 @@ pub fn load(text: &str) -> Result<Profile, Vec<Diagnostic>> {
     if builder.diagnostics.is_empty() {
         Ok(profile)
     } else {
+        // Contradictions are about names and values: point inside their quotes.
+        for d in &mut builder.diagnostics {
+            d.primary.span = unquoted(text, d.primary.span);
+        }
         Err(builder.diagnostics)
+    }
+}
+
+/// A string's span without its quotes, as mission diagnostics point at attribute values.
+fn unquoted(text: &str, span: Span) -> Span {
+    let inner = text.get(span.range()).unwrap_or("");
+    let quoted = inner.len() >= 2
+        && [('"', '"'), ('\'', '\'')]
+            .iter()
+            .any(|&(a, b)| inner.starts_with(a) && inner.ends_with(b));
+    if quoted {
+        Span::new(span.start as usize + 1, span.end as usize - 1)
+    } else {
+        span
     }
 }
 
@@ -286,7 +304,10 @@ impl Builder {
             max: def.max,
             doc: def.doc,
         };
-        if let Some(default) = def.default {
+        // An enum without values is reported above: its default cannot be checked.
+        if let Some(default) = def.default
+            && !(ty == ArgType::Enum && argument.values.is_empty())
+        {
             match check_value(&argument, default.get_ref()) {
                 Ok(()) => argument.default = Some(default.into_inner()),
                 Err(why) => self.invalid(span_of(&default), why),
@@ -316,10 +337,17 @@ fn check_value(arg: &Argument, text: &str) -> Result<(), String> {
     };
     if fits {
         Ok(())
-    } else {
+    } else if arg.ty == ArgType::Enum {
         Err(format!(
-            "`{text}` does not fit argument `{}` of type {:?}",
-            arg.name, arg.ty
+            "`{text}` is not a value of argument `{}`, which takes one of: {}",
+            arg.name,
+            arg.values.join(", ")
+        ))
+    } else {
+        let ty = format!("{:?}", arg.ty).to_lowercase();
+        Err(format!(
+            "`{text}` does not fit argument `{}` of type `{ty}`",
+            arg.name
         ))
     }
 }

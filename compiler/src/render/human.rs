@@ -30,7 +30,10 @@ fn convert(d: &Diagnostic, text: &str) -> CsDiagnostic<()> {
     notes.extend(d.help.iter().map(|h| format!("help: {h}")));
     for s in &d.suggestions {
         match preview(text, s) {
-            Some(fixed) => notes.push(format!("help: {}:\n{fixed}", s.message)),
+            Some(fixed) => {
+                let colon = if s.message.ends_with('?') { "" } else { ":" };
+                notes.push(format!("help: {}{colon}\n{fixed}", s.message))
+            }
             None => notes.push(format!("help: {}", s.message)),
         }
     }

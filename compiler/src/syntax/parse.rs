@@ -95,6 +95,16 @@ pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnos
     (parser.doc, parser.diagnostics)
 }
 
+/// An attribute value with its character and entity references replaced, borrowed when it has
+/// none (the usual case, and the cheap one).
+fn unescape_if_needed(raw: &str) -> Result<std::borrow::Cow<'_, str>, EscapeError> {
+    if raw.as_bytes().contains(&b'&') {
+        unescape(raw)
+    } else {
+        Ok(std::borrow::Cow::Borrowed(raw))
+    }
+}
+
 struct Open {
     id: ElementId,
     last_child: Option<ElementId>,
@@ -111,8 +121,14 @@ struct Parser<'a, 'l> {
 
 impl<'a> Parser<'a, '_> {
     fn run(&mut self) {
-        let bom = if self.source.starts_with('\u{feff}') { 3 } else { 0 };
-        let mut reader = Reader::from_str(&self.source[bom..]);
+        let bom = if self.source.starts_with('\u{feff}') {
+            3
+        } else {
+            0
+        };
+        // quick-xml drops one leading BOM itself and counts positions from after it; given the
+        // text after our own BOM check it would drop a second BOM too and shift every span.
+        let mut reader = Reader::from_str(self.source);
         let config = reader.config_mut();
         config.trim_text(false);
         config.check_end_names = false;
@@ -142,7 +158,9 @@ impl<'a> Parser<'a, '_> {
                 }
                 Event::End(tag) => {
                     let name = tag.name().0;
-                    self.end(name, span);
+                    if !self.end(name, span) {
+                        return;
+                    }
                 }
                 Event::Text(text) => self.text(text.as_bytes(), span),
                 Event::CData(_) => self.unexpected_text(span),
@@ -163,6 +181,17 @@ impl<'a> Parser<'a, '_> {
                 }
             }
         }
+    }
+
+    /// The one character at byte `at` (moved back to a character boundary), or the empty span
+    /// at the end of the text: a span for "here" that never cuts a character.
+    fn char_at(&self, at: usize) -> Span {
+        let mut at = at.min(self.source.len());
+        while !self.source.is_char_boundary(at) {
+            at -= 1;
+        }
+        let len = self.source[at..].chars().next().map_or(0, char::len_utf8);
+        Span::new(at, at + len)
     }
 
     fn fatal(&mut self, diagnostic: Diagnostic) {
@@ -191,21 +220,21 @@ impl<'a> Parser<'a, '_> {
                         format!("the file ends inside {what}"),
                         Span::new(end, end),
                     )
-                    .with_label(
-                        Span::new(at, (at + 1).min(end)),
-                        format!("{what} starts here"),
-                    ),
-                    None => Diagnostic::error(
-                        codes::XML_SYNTAX,
-                        "`<!` starts neither a comment, a CDATA section nor a DOCTYPE",
-                        Span::new(at, (at + 2).min(end)),
-                    ),
+                    .with_label(self.char_at(at), format!("{what} starts here")),
+                    None => {
+                        let bang = self.char_at(at);
+                        Diagnostic::error(
+                            codes::XML_SYNTAX,
+                            "`<!` starts neither a comment, a CDATA section nor a DOCTYPE",
+                            bang.to(self.char_at(bang.end as usize)),
+                        )
+                    }
                 }
             }
             other => Diagnostic::error(
                 codes::XML_SYNTAX,
                 format!("malformed XML: {other}"),
-                Span::new(at, (at + 1).min(end)),
+                self.char_at(at),
             ),
         };
         self.fatal(diagnostic);
@@ -294,6 +323,9 @@ impl<'a> Parser<'a, '_> {
         let base = self.source.as_ptr() as usize;
         let tag_content = span.start as usize + 1;
         let first = self.doc.attributes.len();
+        // Every attribute written counts toward the limit, duplicates too: otherwise a file of
+        // one attribute repeated could make one diagnostic per copy.
+        let mut written = 0;
         for attr in tag.attributes().with_checks(false) {
             let attr = match attr {
                 Ok(attr) => attr,
@@ -330,6 +362,18 @@ impl<'a> Parser<'a, '_> {
                 return false;
             };
             let value_span = Span::new(value_start, value_start + raw_len);
+            written += 1;
+            if written > self.limits.max_attributes {
+                self.fatal(Diagnostic::error(
+                    codes::TOO_MANY,
+                    format!(
+                        "this element has more than {} attributes",
+                        self.limits.max_attributes
+                    ),
+                    name_span,
+                ));
+                return false;
+            }
             if let Some(previous) = self.doc.attributes[first..].iter().find(|a| a.name == name) {
                 let previous = previous.name_span;
                 self.diagnostics.push(
@@ -343,18 +387,8 @@ impl<'a> Parser<'a, '_> {
                 );
                 continue;
             }
-            if self.doc.attributes.len() - first >= self.limits.max_attributes {
-                self.fatal(Diagnostic::error(
-                    codes::TOO_MANY,
-                    format!(
-                        "this element has more than {} attributes",
-                        self.limits.max_attributes
-                    ),
-                    name_span,
-                ));
-                return false;
-            }
-            let value = match unescape(raw) {
+            // Most values hold no reference: borrow them without quick-xml's unescape.
+            let value = match unescape_if_needed(raw) {
                 Ok(value) => value,
                 Err(e) => {
                     self.escape_error(&e, value_span);
@@ -384,15 +418,35 @@ impl<'a> Parser<'a, '_> {
             AttrError::Duplicated(p, _) => (p, "an attribute is given twice".to_string()),
         };
         let at = (tag_content + at).min(span.end as usize);
-        let mut d = Diagnostic::error(
-            codes::XML_SYNTAX,
-            message,
-            Span::new(at, at + 1).to(Span::new(at, at)),
-        );
-        if matches!(e, AttrError::UnquotedValue(_)) {
-            d = d.with_help("write the value in double quotes, as in name=\"value\"");
+        // One character, never cutting one nor passing the tag's end.
+        let mut here = self.char_at(at);
+        if here.end > span.end {
+            here = Span::new(here.start as usize, here.start as usize);
         }
-        d.primary.span = Span::new(at, (at + 1).min(span.end as usize));
+        let mut d = Diagnostic::error(codes::XML_SYNTAX, message, here);
+        if matches!(e, AttrError::UnquotedValue(_)) {
+            // The unquoted value runs to the next space or the end of the tag.
+            let rest = &self.source[at..span.end as usize];
+            let mut len = rest
+                .find(|c: char| c.is_ascii_whitespace() || c == '>')
+                .unwrap_or(rest.len());
+            if rest[..len].ends_with('/') && rest[len..].starts_with('>') {
+                len -= 1;
+            }
+            if len > 0 {
+                let value = &rest[..len];
+                let value_span = Span::new(at, at + len);
+                d.primary.span = value_span;
+                d = d.with_replacement(
+                    format!("write `\"{value}\"`"),
+                    value_span,
+                    format!("\"{value}\""),
+                    crate::diagnostic::Applicability::MachineApplicable,
+                );
+            } else {
+                d = d.with_help("write the value in double quotes, as in name=\"value\"");
+            }
+        }
         self.fatal(d);
     }
 
@@ -420,7 +474,9 @@ impl<'a> Parser<'a, '_> {
         self.fatal(diagnostic);
     }
 
-    fn end(&mut self, name: &str, span: Span) {
+    /// Closes elements up to the one named; false when the tag closes nothing, which stops
+    /// parsing (every later closing tag would be reported against the wrong element).
+    fn end(&mut self, name: &str, span: Span) -> bool {
         let name_span = Span::new(
             (span.start as usize + 2).min(span.end as usize),
             (span.start as usize + 2 + name.len()).min(span.end as usize),
@@ -452,7 +508,7 @@ impl<'a> Parser<'a, '_> {
                 d = d.with_help("remove it");
             }
             self.fatal(d);
-            return;
+            return false;
         };
         if depth + 1 != self.stack.len() {
             let innermost = self.doc.element(self.stack[self.stack.len() - 1].id);
@@ -481,6 +537,7 @@ impl<'a> Parser<'a, '_> {
         if self.stack.is_empty() {
             self.root_closed = true;
         }
+        true
     }
 
     fn text(&mut self, text: &[u8], span: Span) {

@@ -1,0 +1,15 @@
+<!-- expect: TML0410 "2.5" -->
+<mission name="Laps">
+  <task name="Take off">
+    <action name="TAKE_OFF"/>
+  </task>
+  <task name="Lap">
+    <repeat times="2.5"/>
+    <action name="ROTATE_YAW">
+      <argument name="rotation angle" value="360"/>
+    </action>
+  </task>
+  <task name="Land">
+    <action name="LAND"/>
+  </task>
+</mission>

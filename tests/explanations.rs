@@ -1,0 +1,195 @@
+//! The long explanations (`compiler/explain/TMLnnnn.md`, printed by `tmlc --explain`) are
+//! tested as code. Each file's first line is `# TMLnnnn: <summary>` with its code's summary, its
+//! prose says "This is an error." or "This is a warning.", and the first code block under
+//! `## Example` and under `## Fix` behaves as claimed:
+//!
+//! - a ```xml Example draws its code with the stated severity, and no code the prose does not
+//!   name (a cascade the reader is told of); a ```xml Fix checks with no diagnostic at all;
+//! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads.
+
+use tml_compiler::check;
+use tml_compiler::codes::{self, Code, CodeInfo};
+use tml_compiler::limits::Limits;
+use tml_compiler::profile::{self, Profile};
+use tml_compiler::{Diagnostic, Severity};
+
+/// Codes whose Example cannot be written inline and checked with the default limits; their Fix
+/// is still checked. Keep this list minimal: every other code's Example is run.
+const EXAMPLE_NOT_INLINE: &[Code] = &[
+    // The example stands for Latin-1 bytes, which a UTF-8 Markdown file cannot hold.
+    codes::INVALID_UTF8,
+    // 129 nested elements would bury the point of the example.
+    codes::TOO_DEEP,
+    // A 64 MiB file cannot stand in a Markdown file.
+    codes::TOO_LARGE,
+    // 65 attributes on one element would bury the point of the example.
+    codes::TOO_MANY,
+];
+
+/// A fenced code block: its language tag and its text.
+struct Block<'t> {
+    lang: &'t str,
+    text: String,
+}
+
+/// The first fenced block of the section under the heading `## {heading}` (up to the next `## `
+/// heading), or why there is none.
+fn block<'t>(explanation: &'t str, heading: &str) -> Result<Block<'t>, String> {
+    let title = format!("## {heading}");
+    let mut lines = explanation
+        .lines()
+        .skip_while(|line| line.trim_end() != title);
+    if lines.next().is_none() {
+        return Err(format!("no `{title}` heading"));
+    }
+    while let Some(line) = lines.next() {
+        if line.starts_with("## ") {
+            break;
+        }
+        if let Some(lang) = line.strip_prefix("```") {
+            let mut text = String::new();
+            for line in lines.by_ref() {
+                if line.trim_end() == "```" {
+                    return Ok(Block {
+                        lang: lang.trim(),
+                        text,
+                    });
+                }
+                text.push_str(line);
+                text.push('\n');
+            }
+            return Err(format!("the code block under `{title}` is not closed"));
+        }
+    }
+    Err(format!("no code block under `{title}`"))
+}
+
+fn describe(diagnostics: &[Diagnostic]) -> String {
+    if diagnostics.is_empty() {
+        return "nothing".to_string();
+    }
+    let all: Vec<String> = diagnostics
+        .iter()
+        .map(|d| format!("{:?} {}: {}", d.severity, d.code, d.message))
+        .collect();
+    all.join("; ")
+}
+
+/// The severity the prose states, with its lines joined.
+fn stated_severity(prose: &str) -> Result<Severity, String> {
+    let prose = prose.split_whitespace().collect::<Vec<_>>().join(" ");
+    match (
+        prose.contains("This is an error."),
+        prose.contains("This is a warning."),
+    ) {
+        (true, false) => Ok(Severity::Error),
+        (false, true) => Ok(Severity::Warning),
+        _ => Err(r#"the prose must say either "This is an error." or "This is a warning.""#.into()),
+    }
+}
+
+/// What is wrong with an Example's diagnostics, if anything.
+fn example_problem(
+    code: Code,
+    prose: &str,
+    severity: Option<Severity>,
+    found: &[Diagnostic],
+) -> Option<String> {
+    let Some(own) = found.iter().find(|d| d.code == code) else {
+        return Some(format!(
+            "the Example draws no {code}, but {}",
+            describe(found)
+        ));
+    };
+    if let Some(other) = found.iter().find(|d| !prose.contains(&d.code.to_string())) {
+        return Some(format!(
+            "the Example also draws {}, which the prose does not mention: {}",
+            other.code,
+            describe(found)
+        ));
+    }
+    match severity {
+        Some(stated) if own.severity != stated => Some(format!(
+            "the prose says {stated:?}, but the Example draws {}",
+            describe(found)
+        )),
+        _ => None,
+    }
+}
+
+fn check_xml(text: &str) -> Vec<Diagnostic> {
+    check::check_source(text, &Profile::builtin(), &Limits::default()).diagnostics
+}
+
+/// The problems with one code's explanation, if any.
+fn problems(info: &CodeInfo) -> Vec<String> {
+    let mut out = Vec::new();
+    let code = info.code;
+    let title = format!("# {code}: {}", info.summary);
+    let first = info.explanation.lines().next().unwrap_or_default();
+    if first != title {
+        out.push(format!("the first line is {first:?}, not {title:?}"));
+    }
+    let example_at = info.explanation.find("\n## Example\n");
+    let fix_at = info.explanation.find("\n## Fix\n");
+    if !matches!((example_at, fix_at), (Some(e), Some(f)) if e < f) {
+        out.push("the headings must be `## Example`, then `## Fix`".to_string());
+    }
+    let prose = &info.explanation[..example_at.unwrap_or(0)];
+    let severity = stated_severity(prose).map_err(|e| out.push(e)).ok();
+
+    match block(info.explanation, "Example") {
+        Err(e) => out.push(e),
+        Ok(_) if EXAMPLE_NOT_INLINE.contains(&code) => {}
+        Ok(Block { lang: "xml", text }) => {
+            out.extend(example_problem(code, prose, severity, &check_xml(&text)));
+        }
+        Ok(Block { lang: "toml", text }) => match profile::load(&text) {
+            Ok(_) => out.push(format!("the Example profile loads; expected {code}")),
+            Err(found) => out.extend(example_problem(code, prose, severity, &found)),
+        },
+        Ok(Block { lang, .. }) => out.push(format!("the Example is ```{lang}, not xml or toml")),
+    }
+
+    match block(info.explanation, "Fix") {
+        Err(e) => out.push(e),
+        Ok(Block { lang: "xml", text }) => {
+            let found = check_xml(&text);
+            if !found.is_empty() {
+                out.push(format!("the Fix is not clean: {}", describe(&found)));
+            }
+        }
+        Ok(Block { lang: "toml", text }) => {
+            if let Err(found) = profile::load(&text) {
+                out.push(format!(
+                    "the Fix profile does not load: {}",
+                    describe(&found)
+                ));
+            }
+        }
+        Ok(Block { lang, .. }) => out.push(format!("the Fix is ```{lang}, not xml or toml")),
+    }
+    out
+}
+
+#[test]
+fn every_explanation_behaves_as_it_says() {
+    let failures: Vec<String> = codes::ALL
+        .iter()
+        .flat_map(|info| {
+            problems(info)
+                .into_iter()
+                .map(move |p| format!("compiler/explain/{}.md: {p}", info.code))
+        })
+        .collect();
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn blocks_are_found_in_their_section() {
+    let text = "# T\n\nProse.\n\n## Example\n\n```xml\n<a/>\n```\n\n## Fix\n\nNo block.\n";
+    let example = block(text, "Example").unwrap();
+    assert_eq!((example.lang, example.text.as_str()), ("xml", "<a/>\n"));
+    assert!(block(text, "Fix").is_err());
+    assert!(block(text, "Missing").is_err());
+}
