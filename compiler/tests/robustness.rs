@@ -152,10 +152,7 @@ fn spans(checked: &Checked) -> impl Iterator<Item = Span> + '_ {
 /// Spans within the input and on character boundaries; the edits of one suggestion apart;
 /// diagnostics sorted by position; both renderers accept the result.
 fn assert_sane(input: &[u8], checked: &Checked) -> Result<(), TestCaseError> {
-    let text = match std::str::from_utf8(input) {
-        Ok(text) => Some(text),
-        Err(_) => None,
-    };
+    let text = std::str::from_utf8(input).ok();
     for span in spans(checked) {
         prop_assert!(span.start <= span.end, "span {span:?} is reversed");
         prop_assert!(
@@ -1156,6 +1153,10 @@ fn large_mission_is_clean_and_its_tree_is_small() {
         + doc.attributes.capacity() * size_of::<Attribute>()
         + owned;
     let ratio = tree as f64 / text.len() as f64;
+    println!(
+        "tree: {tree} bytes for {} bytes of input ({ratio:.2}x)",
+        text.len()
+    );
     assert!(
         ratio <= 16.0,
         "the tree takes {tree} bytes for {} bytes of input ({ratio:.1}x)",
@@ -1166,6 +1167,7 @@ fn large_mission_is_clean_and_its_tree_is_small() {
     let (checked, heap) = peak_heap(|| check::check_source(text, profile(), &Limits::default()));
     assert!(checked.diagnostics.is_empty());
     let ratio = heap as f64 / text.len() as f64;
+    println!("check: peak heap {heap} bytes ({ratio:.2}x the input)");
     assert!(
         ratio <= 16.0,
         "checking took {heap} bytes of heap for {} bytes of input ({ratio:.1}x)",

@@ -390,11 +390,12 @@ impl<'a> Checker<'_, 'a> {
         span: Span,
         exact_offsets: bool,
     ) -> Option<ArgValue> {
-        let unit = arg
-            .unit
-            .as_deref()
-            .map(|u| format!(" ({u})"))
-            .unwrap_or_default();
+        let unit = || {
+            arg.unit
+                .as_deref()
+                .map(|u| format!(" ({u})"))
+                .unwrap_or_default()
+        };
         match arg.ty {
             ArgType::Number | ArgType::Integer => match value::parse_number(text) {
                 Ok(v) if arg.ty == ArgType::Integer && v.fract() != 0.0 => {
@@ -406,14 +407,21 @@ impl<'a> Checker<'_, 'a> {
                     None
                 }
                 Ok(v) => {
-                    self.range(arg.min, arg.max, v, span, &format!("`{}`{unit}", arg.name));
+                    self.range(arg.min, arg.max, v, span, || {
+                        format!("`{}`{}", arg.name, unit())
+                    });
                     Some(ArgValue::Number(v))
                 }
                 Err(e) => {
                     self.report(
                         Diagnostic::error(
                             codes::EXPECTED_NUMBER,
-                            format!("`{}` takes a number{unit}, not `{}`", arg.name, text.trim()),
+                            format!(
+                                "`{}` takes a number{}, not `{}`",
+                                arg.name,
+                                unit(),
+                                text.trim()
+                            ),
                             span,
                         )
                         .with_primary_message(e.describe()),
@@ -456,7 +464,7 @@ impl<'a> Checker<'_, 'a> {
         max: Option<f64>,
         v: f64,
         span: Span,
-        what: &str,
+        what: impl FnOnce() -> String,
     ) {
         let below = min.is_some_and(|m| v < m);
         let above = max.is_some_and(|m| v > m);
@@ -470,7 +478,7 @@ impl<'a> Checker<'_, 'a> {
             self.report(
                 Diagnostic::error(
                     codes::OUT_OF_RANGE,
-                    format!("{what} must be {bounds}, not {v}"),
+                    format!("{} must be {bounds}, not {v}", what()),
                     span,
                 )
                 .with_primary_message(if below {
@@ -511,23 +519,13 @@ impl<'a> Checker<'_, 'a> {
         let d = match e {
             PointError::Brackets => {
                 let trimmed = text.trim();
-                let fixed = format!("({})", &trimmed[1..trimmed.len() - 1]);
                 let d = Diagnostic::error(
                     codes::MALFORMED_POINT,
                     format!("{what}, written in parentheses"),
                     span,
                 )
                 .with_primary_message("brackets, as D3 wrote points");
-                if value::parse_point(&fixed).is_ok() {
-                    d.with_replacement(
-                        format!("write `{fixed}`"),
-                        span,
-                        fixed,
-                        Applicability::MachineApplicable,
-                    )
-                } else {
-                    d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
-                }
+                with_point_fix(d, format!("({})", &trimmed[1..trimmed.len() - 1]), span)
             }
             PointError::NotParenthesized => {
                 let d = Diagnostic::error(
@@ -535,19 +533,7 @@ impl<'a> Checker<'_, 'a> {
                     format!("{what}, not `{}`", text.trim()),
                     span,
                 );
-                if text.split(',').count() == 3
-                    && text.split(',').all(|c| value::parse_number(c).is_ok())
-                {
-                    let fixed = format!("({})", text.trim());
-                    d.with_replacement(
-                        format!("write `{fixed}`"),
-                        span,
-                        fixed,
-                        Applicability::MachineApplicable,
-                    )
-                } else {
-                    d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
-                }
+                with_point_fix(d, format!("({})", text.trim()), span)
             }
             PointError::Arity(n) => Diagnostic::error(
                 codes::MALFORMED_POINT,
@@ -682,5 +668,19 @@ impl<'a> Checker<'_, 'a> {
                 }
             }
         }
+    }
+}
+
+/// Offers `fixed` as the replacement when it is a valid point, and a general help otherwise.
+fn with_point_fix(d: Diagnostic, fixed: String, span: Span) -> Diagnostic {
+    if value::parse_point(&fixed).is_ok() {
+        d.with_replacement(
+            format!("write `{fixed}`"),
+            span,
+            fixed,
+            Applicability::MachineApplicable,
+        )
+    } else {
+        d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
     }
 }

@@ -407,7 +407,7 @@ impl<'a> Checker<'_, 'a> {
         match def.ty {
             ParamType::Number | ParamType::Set => match value::parse_number(text) {
                 Ok(v) => {
-                    self.range(def.min, def.max, v, span, &format!("`{}`", def.name));
+                    self.range(def.min, def.max, v, span, || format!("`{}`", def.name));
                     Some(CondValue::Number(v))
                 }
                 Err(e) => {

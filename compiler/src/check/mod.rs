@@ -107,7 +107,7 @@ pub(crate) struct Checker<'d, 'a> {
     tasks: Vec<Task>,
     /// The task built from each `<task>` element, by element index.
     task_of_element: Vec<u32>,
-    tasks_by_name: Option<HashMap<String, Vec<TaskId>>>,
+    tasks_by_name: Option<references::TaskNames>,
     labels: Vec<Label>,
     label_ids: HashMap<String, LabelId>,
     label_uses: Vec<labels::LabelUse>,
@@ -238,8 +238,8 @@ impl<'d, 'a> Checker<'d, 'a> {
         let parent = self.name(el);
         let allowed = schema::spec(parent).map(|s| s.children).unwrap_or(&[]);
         let mut out = Vec::new();
-        let children: Vec<ElementId> = self.doc.children(el).collect();
-        for child in children {
+        let doc = self.doc;
+        for child in doc.children(el) {
             let element = self.doc.element(child);
             if allowed.contains(&element.name) {
                 out.push(child);

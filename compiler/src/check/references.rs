@@ -11,7 +11,7 @@ use crate::diagnostic::{Applicability, Diagnostic};
 use crate::mission::TaskId;
 use crate::profile::names_fold;
 use crate::span::Span;
-use std::collections::HashMap;
+use std::hash::{BuildHasher, BuildHasherDefault};
 
 const MAX_LISTED: usize = 8;
 
@@ -75,18 +75,14 @@ impl Checker<'_, '_> {
     /// Tasks whose name chain ends with `segments`, root-anchored ones preferred.
     fn matches(&mut self, segments: &[&str], same: impl Fn(&str, &str) -> bool) -> Vec<TaskId> {
         let last = segments[segments.len() - 1];
-        let index = self.name_index();
         let candidates: Vec<TaskId> = if same("a", "A") {
             let key = names_fold(last);
-            let mut all: Vec<TaskId> = index
-                .iter()
-                .filter(|(name, _)| names_fold(name) == key)
-                .flat_map(|(_, ids)| ids.iter().copied())
-                .collect();
-            all.sort();
-            all
+            (0..self.tasks.len())
+                .filter(|&i| names_fold(&self.tasks[i].name) == key)
+                .map(|i| TaskId(i as u32))
+                .collect()
         } else {
-            index.get(last).cloned().unwrap_or_default()
+            self.tasks_named(last)
         };
         let mut anchored = Vec::new();
         let mut suffix = Vec::new();
@@ -119,18 +115,21 @@ impl Checker<'_, '_> {
         }
     }
 
-    fn name_index(&mut self) -> &HashMap<String, Vec<TaskId>> {
+    /// The tasks called `name`, in document order, from an index built on the first reference.
+    fn tasks_named(&mut self, name: &str) -> Vec<TaskId> {
         let tasks = &self.tasks;
-        self.tasks_by_name.get_or_insert_with(|| {
-            let mut index: HashMap<String, Vec<TaskId>> = HashMap::new();
-            for (i, task) in tasks.iter().enumerate() {
-                index
-                    .entry(task.name.clone())
-                    .or_default()
-                    .push(TaskId(i as u32));
+        let index = self
+            .tasks_by_name
+            .get_or_insert_with(|| TaskNames::new(tasks));
+        let mut out = Vec::new();
+        let mut at = index.heads.get(&hash(name)).copied();
+        while let Some(i) = at {
+            if tasks[i as usize].name == name {
+                out.push(TaskId(i));
             }
-            index
-        })
+            at = index.next[i as usize];
+        }
+        out
     }
 
     fn path_of(&self, id: TaskId) -> String {
@@ -233,4 +232,26 @@ impl Checker<'_, '_> {
         }
         self.report(d.with_note("a reference is a path of task names from the root, separated by `/`; its last names are enough when they are unique"));
     }
+}
+
+/// Tasks by name without a key string or a vector per name: the first task of each name hash,
+/// and for each task the next one with the same hash.
+pub(super) struct TaskNames {
+    heads: rustc_hash::FxHashMap<u64, u32>,
+    next: Vec<Option<u32>>,
+}
+
+impl TaskNames {
+    fn new(tasks: &[crate::mission::Task]) -> Self {
+        let mut heads = rustc_hash::FxHashMap::default();
+        let mut next = vec![None; tasks.len()];
+        for (i, task) in tasks.iter().enumerate().rev() {
+            next[i] = heads.insert(hash(&task.name), i as u32);
+        }
+        TaskNames { heads, next }
+    }
+}
+
+fn hash(name: &str) -> u64 {
+    BuildHasherDefault::<rustc_hash::FxHasher>::default().hash_one(name)
 }

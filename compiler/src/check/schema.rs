@@ -98,7 +98,22 @@ pub const ELEMENTS: &[ElementSpec] = &[
 ];
 
 pub fn spec(name: &str) -> Option<&'static ElementSpec> {
-    ELEMENTS.iter().find(|s| s.name == name)
+    let index = match name {
+        "mission" => 0,
+        "task" => 1,
+        "skill" => 2,
+        "behavior" => 3,
+        "repeat" => 4,
+        "condition" => 5,
+        "action" => 6,
+        "argument" => 7,
+        "event_handling" => 8,
+        "event" => 9,
+        "termination" => 10,
+        "ending" => 11,
+        _ => return None,
+    };
+    Some(&ELEMENTS[index])
 }
 
 /// The elements under which `name` may stand, for "belongs in" help.
@@ -108,4 +123,15 @@ pub fn parents_of(name: &str) -> Vec<&'static str> {
         .filter(|s| s.children.contains(&name))
         .map(|s| s.name)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn spec_finds_every_element_by_its_name() {
+        for spec in super::ELEMENTS {
+            assert_eq!(super::spec(spec.name).map(|s| s.name), Some(spec.name));
+        }
+        assert!(super::spec("speed").is_none());
+    }
 }

@@ -1,35 +1,9 @@
 //! Name lookup with the four ways a written name can match: exactly, by a current alias, by a
 //! deprecated (D0) spelling, or only when case is ignored.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
-
-/// FNV-1a, for the name tables. They hold only the profile's own names and are never filled
-/// from a mission, so a keyed hash (std's SipHash, most of the cost of a lookup) buys nothing:
-/// an untrusted name only probes.
-#[derive(Default)]
-struct Fnv(u64);
-
-impl Hasher for Fnv {
-    fn write(&mut self, bytes: &[u8]) {
-        let mut h = if self.0 == 0 {
-            0xcbf2_9ce4_8422_2325
-        } else {
-            self.0
-        };
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        self.0 = h;
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-type Map<V> = HashMap<String, V, BuildHasherDefault<Fnv>>;
+/// The name tables hold only the profile's own names and are never filled from a mission, so a
+/// keyed hash buys nothing: an untrusted name only probes. FxHash is several times cheaper.
+type Map<V> = rustc_hash::FxHashMap<String, V>;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Found {
@@ -54,7 +28,7 @@ impl Found {
 pub struct NameIndex {
     exact: Map<Found>,
     folded: Map<(u32, usize)>,
-    folded_legacy: HashMap<String, (u32, usize)>,
+    folded_legacy: Map<(u32, usize)>,
     /// Current spellings in declaration order, for "did you mean" and case fixes.
     spellings: Vec<String>,
 }
@@ -78,9 +52,7 @@ impl NameIndex {
         }
         self.exact
             .insert(name.to_string(), Found::Legacy(id, legacy));
-        self.folded_legacy
-            .entry(fold(name))
-            .or_insert((id, legacy));
+        self.folded_legacy.entry(fold(name)).or_insert((id, legacy));
         true
     }
 
