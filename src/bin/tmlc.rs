@@ -67,7 +67,7 @@ fn main() -> ExitCode {
     match run(&cli) {
         Ok(code) => code,
         Err(message) => {
-            eprintln!("error: {message}");
+            let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(2)
         }
     }
@@ -77,11 +77,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if let Some(code) = &cli.explain {
         let info = codes::lookup(code)
             .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
-        print!("{}", info.explanation);
+        write_stdout(info.explanation)?;
         return Ok(ExitCode::SUCCESS);
     }
     if cli.print_profile {
-        print!("{}", profile::BUILTIN_SOURCE);
+        write_stdout(profile::BUILTIN_SOURCE)?;
         return Ok(ExitCode::SUCCESS);
     }
     for lint in &cli.deny {
@@ -137,13 +137,21 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         .filter(|d| d.severity == Severity::Warning)
         .count();
     if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
-        eprintln!("{}", summary(errors, warnings));
+        let _ = writeln!(std::io::stderr(), "{}", summary(errors, warnings));
     }
     Ok(if errors > 0 || (deny_warnings && warnings > 0) {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Writes to standard output; a closed pipe is an I/O problem (exit 2), never a panic.
+fn write_stdout(text: &str) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| format!("cannot write to standard output: {e}"))
 }
 
 fn summary(errors: usize, warnings: usize) -> String {
