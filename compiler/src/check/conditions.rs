@@ -378,9 +378,6 @@ impl<'a> Checker<'_, 'a> {
                 c.value_span,
             )
             .with_note(format!("`{name}` takes: {allowed}"));
-            if ty == ParamType::Set && cmp == Includes {
-                unreachable!("includes fits a set");
-            }
             if ty != ParamType::Number && cmp == Includes {
                 d = d.with_replacement(
                     "write `equal`",

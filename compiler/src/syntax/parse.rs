@@ -280,7 +280,7 @@ impl<'a> Parser<'a, '_> {
             return false;
         }
         let attrs_start = self.doc.attributes.len() as u32;
-        if !self.attributes(tag, span, name_span) {
+        if !self.attributes(tag, span) {
             return false;
         }
         let id = ElementId(self.doc.elements.len() as u32);
@@ -319,7 +319,7 @@ impl<'a> Parser<'a, '_> {
         true
     }
 
-    fn attributes(&mut self, tag: &BytesStart<'a>, span: Span, name_span: Span) -> bool {
+    fn attributes(&mut self, tag: &BytesStart<'a>, span: Span) -> bool {
         let base = self.source.as_ptr() as usize;
         let tag_content = span.start as usize + 1;
         let first = self.doc.attributes.len();
@@ -402,7 +402,6 @@ impl<'a> Parser<'a, '_> {
                 value_span,
             });
         }
-        let _ = name_span;
         true
     }
 
