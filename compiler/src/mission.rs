@@ -60,7 +60,7 @@ pub struct Action {
     pub span: Span,
     pub name_span: Span,
     /// The arguments given (or implied by a legacy name), in the order written.
-    pub arguments: Vec<Argument>,
+    pub arguments: smallvec::SmallVec<[Argument; 2]>,
 }
 
 #[derive(Debug, Clone)]

@@ -11,6 +11,9 @@ use crate::span::Span;
 use crate::syntax::{Attribute, ElementId};
 use crate::value::{self, PointError};
 
+/// The arguments given to one action, valid or not, with where each was named.
+type Present = smallvec::SmallVec<[(usize, Span); 4]>;
+
 impl<'a> Checker<'_, 'a> {
     pub(super) fn action(
         &mut self,
@@ -54,7 +57,7 @@ impl<'a> Checker<'_, 'a> {
         };
         let id = ActionId(found.id());
         let def = self.profile.action(id);
-        let mut arguments = Vec::new();
+        let mut arguments: smallvec::SmallVec<[Argument; 2]> = smallvec::SmallVec::new();
         match found {
             Found::Case(..) => self.report(
                 Diagnostic::warning(
@@ -84,9 +87,9 @@ impl<'a> Checker<'_, 'a> {
             }
             Found::Current(_) => {}
         }
-        let mut elements: Vec<ElementId> = self.children(el);
+        let mut elements = self.children(el);
         elements.extend_from_slice(adopted);
-        let mut present: Vec<(usize, Span)> = arguments.iter().map(|a| (a.index, a.span)).collect();
+        let mut present: Present = arguments.iter().map(|a| (a.index, a.span)).collect();
         for arg in elements {
             if let Some(argument) = self.argument(arg, def, &mut present, site) {
                 arguments.push(argument);
@@ -181,7 +184,7 @@ impl<'a> Checker<'_, 'a> {
         &mut self,
         el: ElementId,
         def: &profile::Action,
-        present: &mut Vec<(usize, Span)>,
+        present: &mut Present,
         site: Site,
     ) -> Option<Argument> {
         self.check_attributes(el);

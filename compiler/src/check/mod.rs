@@ -93,6 +93,11 @@ pub fn check_document(doc: &Document, profile: &Profile) -> Checked {
     }
 }
 
+/// Child elements of one element: inline, since most elements have a handful.
+pub(crate) type Elements = smallvec::SmallVec<[ElementId; 16]>;
+/// Arguments standing after a self-closed action (the paper's Appendix A slip).
+pub(crate) type Adopted = smallvec::SmallVec<[ElementId; 2]>;
+
 /// Where a condition or an action stands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Site {
@@ -234,10 +239,10 @@ impl<'d, 'a> Checker<'d, 'a> {
     }
 
     /// Child elements, with unknown and misplaced ones reported and left out.
-    fn children(&mut self, el: ElementId) -> Vec<ElementId> {
+    fn children(&mut self, el: ElementId) -> Elements {
         let parent = self.name(el);
         let allowed = schema::spec(parent).map(|s| s.children).unwrap_or(&[]);
-        let mut out = Vec::new();
+        let mut out = Elements::new();
         let doc = self.doc;
         for child in doc.children(el) {
             let element = self.doc.element(child);

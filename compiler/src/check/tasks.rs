@@ -1,6 +1,6 @@
 //! The mission element and the task tree: structure, skills, `repeat`, element order.
 
-use super::{Checker, Site};
+use super::{Adopted, Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::mission::{Body, Mission, Repeat, SkillUse, Task, TaskId};
@@ -118,14 +118,12 @@ impl<'a> Checker<'_, 'a> {
             body: Body::Tasks(Vec::new()),
         });
         self.task_of_element[el.0 as usize] = id.0;
-        let subtasks: Vec<ElementId> = self
-            .doc
-            .children(el)
-            .filter(|&c| self.doc.element(c).name == "task")
-            .collect();
-        let mut children = Vec::with_capacity(subtasks.len());
-        for child in subtasks {
-            children.push(self.collect(child, Some(id)));
+        let doc = self.doc;
+        let mut children = Vec::new();
+        for child in doc.children(el) {
+            if doc.element(child).name == "task" {
+                children.push(self.collect(child, Some(id)));
+            }
         }
         self.tasks[id.0 as usize].body = Body::Tasks(children);
         id
@@ -136,7 +134,7 @@ impl<'a> Checker<'_, 'a> {
         let children = self.children(el);
         let mut highest: Option<ElementId> = None;
         let mut repeat_el: Option<ElementId> = None;
-        let mut action: Option<(ElementId, Vec<ElementId>)> = None;
+        let mut action: Option<(ElementId, Adopted)> = None;
         let mut first_subtask: Option<ElementId> = None;
         let mut skills = Vec::new();
         let mut conditions = Vec::new();
@@ -232,11 +230,11 @@ impl<'a> Checker<'_, 'a> {
     pub(super) fn group_arguments(
         &mut self,
         children: &[ElementId],
-    ) -> Vec<(ElementId, Vec<ElementId>)> {
-        let mut out: Vec<(ElementId, Vec<ElementId>)> = Vec::new();
+    ) -> smallvec::SmallVec<[(ElementId, Adopted); 16]> {
+        let mut out: smallvec::SmallVec<[(ElementId, Adopted); 16]> = smallvec::SmallVec::new();
         for &child in children {
             if self.name(child) != "argument" {
-                out.push((child, Vec::new()));
+                out.push((child, Adopted::new()));
                 continue;
             }
             match out.last_mut() {

@@ -34,9 +34,32 @@ pub struct Element<'a> {
     pub start_tag: Span,
     pub self_closing: bool,
     attrs: (u32, u32),
-    pub parent: Option<ElementId>,
-    first_child: Option<ElementId>,
-    next_sibling: Option<ElementId>,
+    parent: Link,
+    first_child: Link,
+    next_sibling: Link,
+}
+
+/// An optional element in four bytes (`u32::MAX` is none): elements stay small, and the tree
+/// is most of the memory a large mission costs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Link(u32);
+
+impl Link {
+    const NONE: Link = Link(u32::MAX);
+
+    fn to(id: ElementId) -> Link {
+        Link(id.0)
+    }
+
+    fn get(self) -> Option<ElementId> {
+        (self != Link::NONE).then_some(ElementId(self.0))
+    }
+}
+
+impl Element<'_> {
+    pub fn parent(&self) -> Option<ElementId> {
+        self.parent.get()
+    }
 }
 
 #[derive(Debug)]
@@ -76,7 +99,7 @@ impl<'a> Document<'a> {
     pub fn children(&self, id: ElementId) -> Children<'_, 'a> {
         Children {
             doc: self,
-            next: self.element(id).first_child,
+            next: self.element(id).first_child.get(),
         }
     }
 
@@ -95,7 +118,7 @@ impl Iterator for Children<'_, '_> {
 
     fn next(&mut self) -> Option<ElementId> {
         let id = self.next?;
-        self.next = self.doc.element(id).next_sibling;
+        self.next = self.doc.element(id).next_sibling.get();
         Some(id)
     }
 }

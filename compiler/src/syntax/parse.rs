@@ -1,6 +1,6 @@
 //! The XML reader: quick-xml events to the element tree, with TML's limits and refusals.
 
-use super::{Attribute, Document, Element, ElementId};
+use super::{Attribute, Document, Element, ElementId, Link};
 use crate::codes;
 use crate::diagnostic::Diagnostic;
 use crate::limits::Limits;
@@ -284,7 +284,10 @@ impl<'a> Parser<'a, '_> {
             return false;
         }
         let id = ElementId(self.doc.elements.len() as u32);
-        let parent = self.stack.last().map(|open| open.id);
+        let parent = self
+            .stack
+            .last()
+            .map_or(Link::NONE, |open| Link::to(open.id));
         self.doc.elements.push(Element {
             name,
             name_span,
@@ -293,14 +296,14 @@ impl<'a> Parser<'a, '_> {
             self_closing,
             attrs: (attrs_start, self.doc.attributes.len() as u32),
             parent,
-            first_child: None,
-            next_sibling: None,
+            first_child: Link::NONE,
+            next_sibling: Link::NONE,
         });
         match self.stack.last_mut() {
             Some(open) => {
                 match open.last_child {
-                    Some(prev) => self.doc.elements[prev.0 as usize].next_sibling = Some(id),
-                    None => self.doc.elements[open.id.0 as usize].first_child = Some(id),
+                    Some(prev) => self.doc.elements[prev.0 as usize].next_sibling = Link::to(id),
+                    None => self.doc.elements[open.id.0 as usize].first_child = Link::to(id),
                 }
                 open.last_child = Some(id);
             }
