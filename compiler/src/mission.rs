@@ -196,18 +196,25 @@ impl Mission {
 
     /// The task's path from the root, names joined by `/`.
     pub fn path(&self, id: TaskId) -> String {
-        let mut names = Vec::new();
-        let mut at = Some(id);
-        while let Some(t) = at {
-            names.push(self.task(t).name.as_str());
-            at = self.task(t).parent;
-        }
-        names.reverse();
-        names.join("/")
+        path(&self.tasks, id)
     }
 
     /// The task and its ancestors, innermost first.
     pub fn ancestry(&self, id: TaskId) -> impl Iterator<Item = TaskId> + '_ {
-        std::iter::successors(Some(id), |t| self.task(*t).parent)
+        ancestry(&self.tasks, id)
     }
+}
+
+/// The task and its ancestors in a task arena, innermost first.
+pub fn ancestry(tasks: &[Task], id: TaskId) -> impl Iterator<Item = TaskId> + '_ {
+    std::iter::successors(Some(id), |t| tasks[t.0 as usize].parent)
+}
+
+/// The task's path from the root in a task arena, names joined by `/`.
+pub fn path(tasks: &[Task], id: TaskId) -> String {
+    let mut names: Vec<&str> = ancestry(tasks, id)
+        .map(|t| tasks[t.0 as usize].name.as_str())
+        .collect();
+    names.reverse();
+    names.join("/")
 }

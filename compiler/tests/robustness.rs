@@ -16,6 +16,8 @@
 
 #[path = "support/generate.rs"]
 mod generate;
+#[path = "support/invariants.rs"]
+mod invariants;
 
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -24,11 +26,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::OnceLock;
 use tml_compiler::check::{self, Checked};
-use tml_compiler::codes;
 use tml_compiler::limits::Limits;
+use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::{ArgType, LabelUse, ParamType, Profile};
 use tml_compiler::render::{self, SourceFile};
-use tml_compiler::span::Span;
 use tml_compiler::syntax::{self, Attribute, Element};
 
 // ---- Measuring memory ---------------------------------------------------------------------------
@@ -136,84 +137,17 @@ fn missions() -> &'static [Vec<u8>] {
     })
 }
 
-/// Every span a diagnostic carries: primary, labels, suggestion edits.
-fn spans(checked: &Checked) -> impl Iterator<Item = Span> + '_ {
-    checked.diagnostics.iter().flat_map(|d| {
-        std::iter::once(d.primary.span)
-            .chain(d.labels.iter().map(|l| l.span))
-            .chain(
-                d.suggestions
-                    .iter()
-                    .flat_map(|s| s.edits.iter().map(|e| e.span)),
-            )
-    })
-}
-
-/// Spans within the input and on character boundaries; the edits of one suggestion apart;
-/// diagnostics sorted by position; both renderers accept the result.
+/// The shared invariants, and that each JSON line is a diagnostic object.
 fn assert_sane(input: &[u8], checked: &Checked) -> Result<(), TestCaseError> {
-    let text = std::str::from_utf8(input).ok();
-    for span in spans(checked) {
-        prop_assert!(span.start <= span.end, "span {span:?} is reversed");
-        prop_assert!(
-            span.end as usize <= input.len(),
-            "span {span:?} ends past the input's {} bytes",
-            input.len()
-        );
-        if let Some(text) = text {
-            prop_assert!(
-                text.is_char_boundary(span.start as usize)
-                    && text.is_char_boundary(span.end as usize),
-                "span {span:?} cuts a character"
-            );
-        }
+    if let Some(violation) = invariants::violation(input, checked) {
+        return Err(TestCaseError::fail(violation));
     }
-    if text.is_none() {
-        prop_assert_eq!(
-            checked.diagnostics.len(),
-            1,
-            "invalid UTF-8 is one diagnostic"
-        );
-        prop_assert_eq!(checked.diagnostics[0].code, codes::INVALID_UTF8);
-    }
-    for d in &checked.diagnostics {
-        for s in &d.suggestions {
-            let mut edits: Vec<Span> = s.edits.iter().map(|e| e.span).collect();
-            edits.sort();
-            for pair in edits.windows(2) {
-                prop_assert!(
-                    pair[0].end <= pair[1].start,
-                    "{}: the edits of `{}` overlap",
-                    d.code,
-                    s.message
-                );
-            }
-        }
-    }
-    let keys: Vec<_> = checked
-        .diagnostics
-        .iter()
-        .map(|d| (d.primary.span.start, d.primary.span.end, d.code))
-        .collect();
-    prop_assert!(
-        keys.windows(2).all(|w| w[0] <= w[1]),
-        "diagnostics are not sorted: {keys:?}"
-    );
-    prop_assert_eq!(
-        checked.mission.is_some(),
-        checked.error_count() == 0,
-        "a mission is given exactly when there is no error"
-    );
-    if let Some(text) = text {
+    if let Ok(text) = std::str::from_utf8(input) {
         let file = SourceFile {
             name: "fuzz.xml",
             text,
         };
-        let human = render::render_human(&file, &checked.diagnostics);
-        prop_assert_eq!(checked.diagnostics.is_empty(), human.is_empty());
-        let json = render::json_line(&file, &checked.diagnostics);
-        prop_assert_eq!(json.lines().count(), checked.diagnostics.len());
-        for line in json.lines() {
+        for line in render::json_line(&file, &checked.diagnostics).lines() {
             let value: serde_json::Value = serde_json::from_str(line).unwrap();
             prop_assert!(value["code"].as_str().is_some_and(|c| c.starts_with("TML")));
         }
@@ -434,6 +368,8 @@ struct Vocabulary {
     skills: Vec<String>,
     parameters: Vec<String>,
     words: Vec<String>,
+    comparisons: Vec<&'static str>,
+    modes: Vec<&'static str>,
 }
 
 fn vocabulary() -> &'static Vocabulary {
@@ -446,6 +382,16 @@ fn vocabulary() -> &'static Vocabulary {
             skills: Vec::new(),
             parameters: Vec::new(),
             words: Vec::new(),
+            comparisons: Comparison::ALL
+                .iter()
+                .map(|(_, s)| *s)
+                .chain(OTHER_COMPARISONS.iter().copied())
+                .collect(),
+            modes: Mode::ALL
+                .iter()
+                .map(|(_, s)| *s)
+                .chain(OTHER_MODES.iter().copied())
+                .collect(),
         };
         for a in &p.actions {
             v.actions.push(a.name.clone());
@@ -510,30 +456,10 @@ const PATHS: &[&str] = &[
     "A//B",
 ];
 const LABELS: &[&str] = &["home", "start", "Home", "90", "yes", "(1, 2, 3)", " home "];
-const COMPARISONS: &[&str] = &[
-    "equal",
-    "not equal to",
-    "less than",
-    "less than or equal to",
-    "greater than",
-    "greater than or equal to",
-    "includes",
-    "known",
-    "less",
-    "Equal",
-    "bigger",
-];
-const MODES: &[&str] = &[
-    "NEXT_TASK",
-    "REPEAT_TASK",
-    "ABORT_MISSION",
-    "END_MISSION",
-    "CONTINUE",
-    "ABORT_TASK",
-    "JUMP_TO_TASK",
-    "next_task",
-    "STOP",
-];
+/// Spellings the language does not have, next to the ones it does (from `Comparison::ALL` and
+/// `Mode::ALL`): `known` and D0's `less`, case variants, junk.
+const OTHER_COMPARISONS: &[&str] = &["known", "less", "Equal", "bigger"];
+const OTHER_MODES: &[&str] = &["next_task", "STOP"];
 const NUMBERS: &[&str] = &[
     "0",
     "1",
@@ -658,7 +584,7 @@ fn comparison(c: &mut Choices, kind: Kind) -> String {
         _ => &["equal", "not equal to"],
     };
     if c.one_in(5) {
-        c.select(COMPARISONS).to_string()
+        c.select(&vocabulary().comparisons).to_string()
     } else {
         c.select(fitting).to_string()
     }
@@ -734,7 +660,7 @@ fn usual_attributes(
             }
         },
         "termination" | "ending" => {
-            let mode = c.select(MODES).to_string();
+            let mode = c.select(&vocabulary().modes).to_string();
             let jump = mode == "JUMP_TO_TASK";
             push(if element == "ending" { "step" } else { "mode" }, mode);
             if jump != c.one_in(5) {
@@ -760,8 +686,8 @@ fn value(c: &mut Choices, element: &str, attr: &str) -> String {
         ("argument", "name") => vocabulary_word(c, &v.arguments),
         ("skill" | "behavior", "name") => vocabulary_word(c, &v.skills),
         (_, "parameter") => vocabulary_word(c, &v.parameters),
-        (_, "comparison") => c.select(COMPARISONS).to_string(),
-        (_, "mode" | "step") => c.select(MODES).to_string(),
+        (_, "comparison") => c.select(&vocabulary().comparisons).to_string(),
+        (_, "mode" | "step") => c.select(&vocabulary().modes).to_string(),
         (_, "currentTask" | "current_task" | "task") => c.select(PATHS).to_string(),
         (_, "label") => c.select(LABELS).to_string(),
         (_, "times") => c.select(NUMBERS).to_string(),

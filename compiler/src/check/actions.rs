@@ -14,7 +14,7 @@ use crate::value::{self, PointError};
 /// The arguments given to one action, valid or not, with where each was named.
 type Present = smallvec::SmallVec<[(usize, Span); 4]>;
 
-impl<'a> Checker<'_, 'a> {
+impl<'d, 'a> Checker<'d, 'a> {
     pub(super) fn action(
         &mut self,
         el: ElementId,
@@ -183,7 +183,7 @@ impl<'a> Checker<'_, 'a> {
     fn argument(
         &mut self,
         el: ElementId,
-        def: &profile::Action,
+        def: &'d profile::Action,
         present: &mut Present,
         site: Site,
     ) -> Option<Argument> {
@@ -364,15 +364,11 @@ impl<'a> Checker<'_, 'a> {
     }
 
     /// Records a `label` attribute as a read or a write of memory, as the argument allows.
-    fn label_use(&mut self, arg: &profile::Argument, l: &Attribute<'a>, site: Site) -> LabelId {
+    fn label_use(&mut self, arg: &'d profile::Argument, l: &Attribute<'a>, site: Site) -> LabelId {
         let kind = match arg.label {
             LabelRule::Write => UseKind::Write,
             LabelRule::Read => UseKind::Read,
-            LabelRule::None => UseKind::ReadForbidden {
-                argument: arg.name.clone(),
-                ty: arg.ty,
-                values: arg.values.clone(),
-            },
+            LabelRule::None => UseKind::ReadForbidden(arg),
         };
         let label = self.label(&l.value, l.value_span);
         self.label_uses.push(LabelUse {

@@ -32,6 +32,16 @@ pub struct Checked {
 }
 
 impl Checked {
+    /// Sorts the diagnostics by position and keeps the mission only when none is an error.
+    fn new(mission: Option<Mission>, mut diagnostics: Vec<Diagnostic>) -> Checked {
+        diagnostic::sort(&mut diagnostics);
+        let has_errors = diagnostics.iter().any(Diagnostic::is_error);
+        Checked {
+            mission: mission.filter(|_| !has_errors),
+            diagnostics,
+        }
+    }
+
     pub fn error_count(&self) -> usize {
         self.diagnostics.iter().filter(|d| d.is_error()).count()
     }
@@ -41,56 +51,39 @@ impl Checked {
 pub fn check_bytes(bytes: &[u8], profile: &Profile, limits: &Limits) -> Checked {
     match syntax::decode(bytes, limits) {
         Ok(source) => check_source(source, profile, limits),
-        Err(d) => Checked {
-            mission: None,
-            diagnostics: vec![*d],
-        },
+        Err(d) => Checked::new(None, vec![*d]),
     }
 }
 
 pub fn check_source(source: &str, profile: &Profile, limits: &Limits) -> Checked {
     let (doc, mut diagnostics) = syntax::parse(source, limits);
-    let mut checked = if doc.well_formed {
-        check_document(&doc, profile)
-    } else {
-        Checked {
-            mission: None,
-            diagnostics: Vec::new(),
-        }
-    };
-    diagnostics.append(&mut checked.diagnostics);
-    diagnostic::sort(&mut diagnostics);
-    let has_errors = diagnostics.iter().any(Diagnostic::is_error);
-    Checked {
-        mission: if has_errors { None } else { checked.mission },
-        diagnostics,
+    let mut mission = None;
+    if doc.well_formed {
+        let (checked, mut more) = check_tree(&doc, profile);
+        mission = checked;
+        diagnostics.append(&mut more);
     }
+    Checked::new(mission, diagnostics)
 }
 
 pub fn check_document(doc: &Document, profile: &Profile) -> Checked {
+    let (mission, diagnostics) = check_tree(doc, profile);
+    Checked::new(mission, diagnostics)
+}
+
+/// The mission and the diagnostics in the order the checks found them.
+fn check_tree(doc: &Document, profile: &Profile) -> (Option<Mission>, Vec<Diagnostic>) {
     let Some(root) = doc.root else {
-        return Checked {
-            mission: None,
-            diagnostics: Vec::new(),
-        };
+        return (None, Vec::new());
     };
     if let Some(refusal) = dialect::refuse(doc, root) {
-        return Checked {
-            mission: None,
-            diagnostics: vec![refusal],
-        };
+        return (None, vec![refusal]);
     }
     let mut checker = Checker::new(doc, profile);
     let head = checker.mission(root);
     labels::analyse(&mut checker);
-    let mission = Some(checker.finish(head));
-    let mut diagnostics = checker.diagnostics;
-    diagnostic::sort(&mut diagnostics);
-    let has_errors = diagnostics.iter().any(Diagnostic::is_error);
-    Checked {
-        mission: if has_errors { None } else { mission },
-        diagnostics,
-    }
+    let mission = checker.finish(head);
+    (Some(mission), checker.diagnostics)
 }
 
 /// Child elements of one element: inline, since most elements have a handful.
@@ -115,7 +108,7 @@ pub(crate) struct Checker<'d, 'a> {
     tasks_by_name: Option<references::TaskNames>,
     labels: Vec<Label>,
     label_ids: HashMap<String, LabelId>,
-    label_uses: Vec<labels::LabelUse>,
+    label_uses: Vec<labels::LabelUse<'d>>,
     events: Vec<Event>,
     /// Spans of attributes reported as empty, start to end.
     empty_values: std::collections::BTreeMap<u32, u32>,

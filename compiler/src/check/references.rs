@@ -87,21 +87,16 @@ impl Checker<'_, '_> {
         let mut anchored = Vec::new();
         let mut suffix = Vec::new();
         for id in candidates {
-            let mut at = Some(id);
-            let mut ok = true;
-            for segment in segments.iter().rev() {
-                match at {
-                    Some(t) if same(&self.tasks[t.0 as usize].name, segment) => {
-                        at = self.tasks[t.0 as usize].parent
-                    }
-                    _ => {
-                        ok = false;
-                        break;
-                    }
-                }
-            }
-            if ok {
-                if at.is_none() {
+            let chain: Vec<TaskId> = crate::mission::ancestry(&self.tasks, id)
+                .take(segments.len() + 1)
+                .collect();
+            let ends_with_path = chain.len() >= segments.len()
+                && chain
+                    .iter()
+                    .zip(segments.iter().rev())
+                    .all(|(t, segment)| same(&self.tasks[t.0 as usize].name, segment));
+            if ends_with_path {
+                if chain.len() == segments.len() {
                     anchored.push(id)
                 } else {
                     suffix.push(id)
@@ -133,14 +128,7 @@ impl Checker<'_, '_> {
     }
 
     fn path_of(&self, id: TaskId) -> String {
-        let mut names = Vec::new();
-        let mut at = Some(id);
-        while let Some(t) = at {
-            names.push(self.tasks[t.0 as usize].name.as_str());
-            at = self.tasks[t.0 as usize].parent;
-        }
-        names.reverse();
-        names.join("/")
+        crate::mission::path(&self.tasks, id)
     }
 
     /// The last `segments` names of the task's chain, as the mission spells them.

@@ -14,20 +14,21 @@ use quick_xml::reader::Reader;
 /// Checks the size and the encoding of raw bytes before any parsing.
 pub fn decode<'a>(bytes: &'a [u8], limits: &Limits) -> Result<&'a str, Box<Diagnostic>> {
     if bytes.len() > limits.max_file_bytes {
-        return Err(Box::new(
-            Diagnostic::error(
-                codes::TOO_LARGE,
-                format!(
-                    "the file is {} bytes, more than the limit of {} bytes",
-                    bytes.len(),
-                    limits.max_file_bytes
-                ),
-                Span::new(0, 0),
-            )
-            .with_help("split the mission, or check that this is the file you meant"),
-        ));
+        return Err(Box::new(too_large(bytes.len(), limits)));
     }
     std::str::from_utf8(bytes).map_err(|e| Box::new(invalid_utf8(bytes, e)))
+}
+
+fn too_large(len: usize, limits: &Limits) -> Diagnostic {
+    Diagnostic::error(
+        codes::TOO_LARGE,
+        format!(
+            "the file is {len} bytes, more than the limit of {} bytes",
+            limits.max_file_bytes
+        ),
+        Span::new(0, 0),
+    )
+    .with_help("split the mission, or check that this is the file you meant")
 }
 
 fn invalid_utf8(bytes: &[u8], e: std::str::Utf8Error) -> Diagnostic {
@@ -72,15 +73,7 @@ pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnos
         root_closed: false,
     };
     if source.len() > limits.max_file_bytes {
-        parser.fatal(Diagnostic::error(
-            codes::TOO_LARGE,
-            format!(
-                "the file is {} bytes, more than the limit of {} bytes",
-                source.len(),
-                limits.max_file_bytes
-            ),
-            Span::new(0, 0),
-        ));
+        parser.fatal(too_large(source.len(), limits));
     } else {
         parser.run();
     }
