@@ -198,3 +198,225 @@ fn junk_never_crashes() {
         }
     }
 }
+
+fn temp_dir(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("tmlc-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// What the library prints for a mission, for comparing with what `tmlc` prints.
+fn library_ir(path: &str, optimize: bool) -> String {
+    use tml_compiler::compile::{Options, compile_bytes};
+    use tml_compiler::profile::Profile;
+    let profile = Profile::builtin();
+    let bytes = std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    let compiled = compile_bytes(
+        &bytes,
+        &profile,
+        &tml_compiler::limits::Limits::default(),
+        Options { optimize },
+    );
+    tml_compiler::ir::text::print(&compiled.module.expect("compiles"), &profile)
+}
+
+#[test]
+fn emit_ir_prints_the_state_machine() {
+    let o = tmlc(&["missions/search_5_1.xml", "--emit=ir"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.starts_with("module \"Search for a subject (section 5.1)\"\n"),
+        "{text}"
+    );
+    for part in [
+        "\nstates\n",
+        "compound \"Search the square\"",
+        "entry +AVOID_OBSTACLES +RECOGNIZE_ARUCO_MARKERS",
+        "do GO_TO_POINT(coordinates: label \"start\")",
+        "\"Subject found\"  scope [5] \"Search the square\"  if RECOGNIZED_ARUCO_MARKERS includes 1",
+        "\nfinals\n",
+    ] {
+        assert!(text.contains(part), "{part:?} in\n{text}");
+    }
+    assert_eq!(text, library_ir("missions/search_5_1.xml", true));
+}
+
+#[test]
+fn o0_prints_the_unoptimized_machine() {
+    for path in ["missions/search_5_1.xml", "missions/imav2016.xml"] {
+        let o = tmlc(&[path, "--emit=ir", "-O0"], None);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_eq!(stdout(&o), library_ir(path, false), "{path}");
+        let o = tmlc(&[path, "--emit", "ir", "-O", "1"], None);
+        assert_eq!(stdout(&o), library_ir(path, true), "{path}");
+    }
+}
+
+#[test]
+fn emit_dot_prints_a_graph() {
+    let o = tmlc(&["missions/search_5_1.xml", "--emit=dot"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.starts_with("digraph \"Search for a subject (section 5.1)\" {\n"),
+        "{text}"
+    );
+    assert!(text.ends_with("}\n"), "{text}");
+    for part in [
+        "compound=true;",
+        "subgraph cluster_5 {",
+        "label=\"Search the square\\n+AVOID_OBSTACLES +RECOGNIZE_ARUCO_MARKERS\";",
+        "shape=doublecircle",
+        "[ltail=cluster_5, style=dashed, label=\"Subject found\"]",
+    ] {
+        assert!(text.contains(part), "{part:?} in\n{text}");
+    }
+    let o = tmlc(&["missions/search_5_1.xml", "--emit=dot", "-O0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn output_file_is_written_atomically() {
+    let dir = temp_dir("output");
+    let out = dir.join("search.ir");
+    std::fs::write(&out, "old contents").unwrap();
+    let o = tmlc(
+        &[
+            "missions/search_5_1.xml",
+            "--emit=ir",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let printed = tmlc(&["missions/search_5_1.xml", "--emit=ir"], None);
+    assert_eq!(std::fs::read(&out).unwrap(), printed.stdout);
+    let dash = tmlc(&["missions/search_5_1.xml", "--emit=ir", "-o", "-"], None);
+    assert_eq!(dash.stdout, printed.stdout, "`-o -` is standard output");
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["search.ir"], "no temporary file is left behind");
+    let o = tmlc(
+        &[
+            "missions/search_5_1.xml",
+            "--emit=dot",
+            "-o",
+            dir.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2), "a folder is not overwritten");
+    assert!(dir.is_dir());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn output_never_overwrites_the_mission() {
+    let dir = temp_dir("refuse");
+    let mission = dir.join("m.xml");
+    let original = std::fs::read("missions/search_5_1.xml").unwrap();
+    std::fs::write(&mission, &original).unwrap();
+    let m = mission.to_str().unwrap();
+    let dotted = format!("{}/./m.xml", dir.display());
+    let mut aliases = vec![m.to_string(), dotted];
+    #[cfg(unix)]
+    {
+        let link = dir.join("link.xml");
+        std::os::unix::fs::symlink(&mission, &link).unwrap();
+        let hard = dir.join("hard.xml");
+        std::fs::hard_link(&mission, &hard).unwrap();
+        aliases.push(link.to_string_lossy().into_owned());
+        aliases.push(hard.to_string_lossy().into_owned());
+    }
+    for out in &aliases {
+        let o = tmlc(&[m, "--emit=ir", "-o", out], None);
+        assert_eq!(o.status.code(), Some(2), "{out}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("refusing to overwrite"),
+            "{}",
+            stderr(&o)
+        );
+        assert_eq!(std::fs::read(&mission).unwrap(), original, "{out}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn errors_and_denied_warnings_emit_nothing() {
+    let dir = temp_dir("errors");
+    let out = dir.join("out.ir");
+    let o = tmlc(
+        &["-", "--emit=ir", "-o", out.to_str().unwrap()],
+        Some(BROKEN.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("could not compile the mission: 2 errors"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let o = tmlc(&["-", "--emit=dot"], Some(BROKEN.as_bytes()));
+    assert_eq!(o.status.code(), Some(1));
+    assert!(o.stdout.is_empty());
+    let o = tmlc(
+        &["-", "--emit=ir", "-D", "warnings"],
+        Some(WARNS.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(o.stdout.is_empty());
+    let o = tmlc(&["-", "--emit=ir"], Some(WARNS.as_bytes()));
+    assert_eq!(o.status.code(), Some(0));
+    assert!(
+        stdout(&o).contains("do WAIT(duration: 2)"),
+        "{}",
+        stdout(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn emit_options_are_checked() {
+    for args in [
+        &["missions/search_5_1.xml", "-o", "x.ir"][..],
+        &["missions/search_5_1.xml", "--check", "--emit=ir"],
+        &["missions/search_5_1.xml", "--emit=ir", "-O2"],
+        &["missions/search_5_1.xml", "--emit=bytecode"],
+        &["missions/search_5_1.xml", "--check", "-O0"],
+    ] {
+        let o = tmlc(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn junk_never_crashes_when_emitting() {
+    let inputs: [&[u8]; 4] = [
+        b"",
+        b"\x00\x01\x02\xff\xfe",
+        b"<mission name=\"\\\"\"><task name=\"\\\"\"><action name=\"LAND\"/></task></mission>",
+        b"<mission name=\"m\"><task name=\"t\"><repeat times=\"4294967295\"/><action name=\"LAND\"/></task></mission>",
+    ];
+    for input in inputs {
+        for form in ["--emit=ir", "--emit=dot"] {
+            let o = tmlc(&["-", form], Some(input));
+            let code = o.status.code();
+            assert!(
+                matches!(code, Some(0) | Some(1)),
+                "{input:?}: {code:?} {}",
+                stderr(&o)
+            );
+        }
+    }
+}

@@ -6,9 +6,13 @@
 //! - a ```xml Example draws its code with the stated severity, and no code the prose does not
 //!   name (a cascade the reader is told of); a ```xml Fix checks with no diagnostic at all;
 //! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads.
+//!
+//! The graph checks' examples (TML08xx) go through the whole compiler (`compile::compile_source`),
+//! since their findings need the lowered mission; the others through `check` alone.
 
 use tml_compiler::check;
 use tml_compiler::codes::{self, Code, CodeInfo};
+use tml_compiler::compile::{self, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::{Diagnostic, Severity};
@@ -24,6 +28,8 @@ const EXAMPLE_NOT_INLINE: &[Code] = &[
     codes::TOO_LARGE,
     // 65 attributes on one element would bury the point of the example.
     codes::TOO_MANY,
+    // Millions of (event, task) pairs would bury it too.
+    codes::ANALYSIS_SKIPPED,
 ];
 
 /// A fenced code block: its language tag and its text.
@@ -117,8 +123,13 @@ fn example_problem(
     }
 }
 
-fn check_xml(text: &str) -> Vec<Diagnostic> {
-    check::check_source(text, &Profile::builtin(), &Limits::default()).diagnostics
+fn check_xml(code: Code, text: &str) -> Vec<Diagnostic> {
+    let (profile, limits) = (Profile::builtin(), Limits::default());
+    if code.0 / 100 == 8 {
+        compile::compile_source(text, &profile, &limits, Options::default()).diagnostics
+    } else {
+        check::check_source(text, &profile, &limits).diagnostics
+    }
 }
 
 /// The problems with one code's explanation, if any.
@@ -142,7 +153,12 @@ fn problems(info: &CodeInfo) -> Vec<String> {
         Err(e) => out.push(e),
         Ok(_) if EXAMPLE_NOT_INLINE.contains(&code) => {}
         Ok(Block { lang: "xml", text }) => {
-            out.extend(example_problem(code, prose, severity, &check_xml(&text)));
+            out.extend(example_problem(
+                code,
+                prose,
+                severity,
+                &check_xml(code, &text),
+            ));
         }
         Ok(Block { lang: "toml", text }) => match profile::load(&text) {
             Ok(_) => out.push(format!("the Example profile loads; expected {code}")),
@@ -154,7 +170,7 @@ fn problems(info: &CodeInfo) -> Vec<String> {
     match block(info.explanation, "Fix") {
         Err(e) => out.push(e),
         Ok(Block { lang: "xml", text }) => {
-            let found = check_xml(&text);
+            let found = check_xml(code, &text);
             if !found.is_empty() {
                 out.push(format!("the Fix is not clean: {}", describe(&found)));
             }

@@ -120,6 +120,13 @@ codes! {
     PROFILE_SYNTAX = 700, "TML0700", "the profile is not valid TOML";
     PROFILE_SCHEMA = 701, "TML0701", "the profile has a key or value of the wrong kind";
     PROFILE_INVALID = 702, "TML0702", "the profile contradicts itself";
+    // Graph checks over the state machine.
+    DEAD_TASK = 800, "TML0800", "a task can never run";
+    DEAD_EVENT = 801, "TML0801", "an event can never fire";
+    IDLE_LOOP = 802, "TML0802", "a jump or repeat can loop without moving the vehicle";
+    ENDS_AIRBORNE = 803, "TML0803", "the mission may complete with the vehicle in the air";
+    GROUNDED_MOVE = 804, "TML0804", "an action that needs the air may run on the ground";
+    ANALYSIS_SKIPPED = 805, "TML0805", "the graph checks were skipped: too many events watch too many tasks";
 }
 
 pub fn lookup(text: &str) -> Option<&'static CodeInfo> {

@@ -1,15 +1,22 @@
-//! The TML front end.
+//! The TML compiler's front and middle ends.
 //!
 //! Text flows one way: [`syntax`] reads XML into an element tree with spans, [`check`] resolves
 //! names against the vehicle [`profile`], types every argument and reports every problem it finds
-//! as a [`Diagnostic`], giving a [`mission::Mission`] that later stages lower to the state-machine
-//! IR. Nothing here prints; [`render`] turns diagnostics into text or JSON lines.
+//! as a [`Diagnostic`], giving a [`mission::Mission`]; [`ir::lower`] turns it into a hierarchical
+//! state machine ([`ir::Module`]), [`analysis`] checks it as a graph, [`opt`] optimizes it, and
+//! [`interp`] executes it (the reference semantics). [`compile`] runs them in order. Nothing here
+//! prints; [`render`] turns diagnostics into text or JSON lines.
 
+pub mod analysis;
 pub mod check;
 pub mod codes;
+pub mod compile;
 pub mod diagnostic;
+pub mod interp;
+pub mod ir;
 pub mod limits;
 pub mod mission;
+pub mod opt;
 pub mod profile;
 pub mod render;
 pub mod span;

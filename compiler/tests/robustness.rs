@@ -139,7 +139,7 @@ fn missions() -> &'static [Vec<u8>] {
 
 /// The shared invariants, and that each JSON line is a diagnostic object.
 fn assert_sane(input: &[u8], checked: &Checked) -> Result<(), TestCaseError> {
-    if let Some(violation) = invariants::violation(input, checked) {
+    if let Some(violation) = invariants::violation(input, checked, profile()) {
         return Err(TestCaseError::fail(violation));
     }
     if let Ok(text) = std::str::from_utf8(input) {

@@ -3,10 +3,12 @@
 use clap::{Parser, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 use std::io::{IsTerminal, Read, Write};
+use std::path::Path;
 use std::process::ExitCode;
-use tml_compiler::check::{self, Checked};
 use tml_compiler::codes;
+use tml_compiler::compile::{self, Options};
 use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::ir;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::render::{self, SourceFile};
@@ -16,9 +18,29 @@ use tml_compiler::render::{self, SourceFile};
 struct Cli {
     /// The mission file; `-` reads standard input.
     file: Option<String>,
-    /// Check the mission and report every problem (the only mode so far).
-    #[arg(long)]
+    /// Check the mission, graph checks included, and report every problem; write nothing.
+    #[arg(long, conflicts_with = "emit")]
     check: bool,
+    /// Write the compiled state machine: `ir` as text, `dot` as a Graphviz graph.
+    #[arg(long, value_enum, value_name = "FORM")]
+    emit: Option<Emit>,
+    /// `-O0` turns the optimizer off (`-O1`, the default, runs it).
+    #[arg(
+        short = 'O',
+        value_name = "LEVEL",
+        value_parser = ["0", "1"],
+        requires = "emit",
+        conflicts_with = "check"
+    )]
+    opt_level: Option<String>,
+    /// Write the output to FILE (atomically); `-` is standard output, the default.
+    #[arg(
+        short = 'o',
+        value_name = "FILE",
+        requires = "emit",
+        conflicts_with = "check"
+    )]
+    output: Option<String>,
     /// A vehicle profile (TOML) to use instead of the built-in one.
     #[arg(long, value_name = "FILE")]
     profile: Option<String>,
@@ -37,6 +59,14 @@ struct Cli {
     /// Print the built-in vehicle profile (a starting point for `--profile`).
     #[arg(long, conflicts_with = "file")]
     print_profile: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Emit {
+    /// The state machine as readable text.
+    Ir,
+    /// The state machine as a Graphviz graph.
+    Dot,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -119,8 +149,21 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         }
     };
     let limits = Limits::default();
+    if let Some(output) = &cli.output
+        && file != "-"
+        && output != "-"
+        && same_file(Path::new(file), Path::new(output))
+    {
+        return Err(format!(
+            "`{output}` is the mission file itself; refusing to overwrite it"
+        ));
+    }
     let (name, bytes) = read_input(file, &limits)?;
-    let checked: Checked = check::check_bytes(&bytes, &profile, &limits);
+    // Checking runs the graph checks, which read the unoptimized machine.
+    let options = Options {
+        optimize: cli.emit.is_some() && cli.opt_level.as_deref() != Some("0"),
+    };
+    let compiled = compile::compile_bytes(&bytes, &profile, &limits, options);
     let text = String::from_utf8_lossy(&bytes);
     emit(
         cli,
@@ -128,22 +171,94 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             name: &name,
             text: &text,
         },
-        &checked.diagnostics,
+        &compiled.diagnostics,
     )?;
-    let errors = checked.error_count();
-    let warnings = checked
+    let errors = compiled.error_count();
+    let warnings = compiled
         .diagnostics
         .iter()
         .filter(|d| d.severity == Severity::Warning)
         .count();
-    if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
-        let _ = writeln!(std::io::stderr(), "{}", summary(errors, warnings));
-    }
-    Ok(if errors > 0 || (deny_warnings && warnings > 0) {
-        ExitCode::from(1)
+    let verb = if cli.emit.is_some() {
+        "compile"
     } else {
-        ExitCode::SUCCESS
-    })
+        "check"
+    };
+    if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
+        let _ = writeln!(std::io::stderr(), "{}", summary(verb, errors, warnings));
+    }
+    if errors > 0 || (deny_warnings && warnings > 0) {
+        return Ok(ExitCode::from(1));
+    }
+    if let (Some(form), Some(module)) = (cli.emit, &compiled.module) {
+        let out = match form {
+            Emit::Ir => ir::text::print(module, &profile),
+            Emit::Dot => ir::dot::print(module, &profile),
+        };
+        match cli.output.as_deref() {
+            Some(path) if path != "-" => write_file(path, &out)?,
+            _ => write_stdout(&out)?,
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Whether two paths name one file (through symbolic or hard links); false when either is absent.
+fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(x), Ok(y)) = (std::fs::canonicalize(a), std::fs::canonicalize(b))
+        && x == y
+    {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    false
+}
+
+/// Writes `text` to `path` atomically: into a new file beside it, then renamed over it, so that
+/// a reader never sees half a file and a failure leaves the old one in place.
+fn write_file(path: &str, text: &str) -> Result<(), String> {
+    let target = Path::new(path);
+    let fail = |e: std::io::Error| format!("cannot write `{path}`: {e}");
+    let file_name = target
+        .file_name()
+        .ok_or_else(|| format!("cannot write `{path}`: not a file name"))?;
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let (temp, mut file) = (0..100)
+        .find_map(|n| {
+            let temp = dir.join(format!(
+                ".{}.{}-{n}.tmp",
+                file_name.to_string_lossy(),
+                std::process::id()
+            ));
+            match std::fs::File::create_new(&temp) {
+                Ok(f) => Some(Ok((temp, f))),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => None,
+                Err(e) => Some(Err(e)),
+            }
+        })
+        .unwrap_or_else(|| Err(std::io::ErrorKind::AlreadyExists.into()))
+        .map_err(fail)?;
+    let written = file
+        .write_all(text.as_bytes())
+        .and_then(|()| file.sync_all())
+        .and_then(|()| {
+            drop(file);
+            std::fs::rename(&temp, target)
+        });
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&temp);
+        return Err(fail(e));
+    }
+    Ok(())
 }
 
 /// Writes to standard output; a closed pipe is an I/O problem (exit 2), never a panic.
@@ -154,13 +269,16 @@ fn write_stdout(text: &str) -> Result<(), String> {
         .map_err(|e| format!("cannot write to standard output: {e}"))
 }
 
-fn summary(errors: usize, warnings: usize) -> String {
+fn summary(verb: &str, errors: usize, warnings: usize) -> String {
     let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
     match (errors, warnings) {
         (0, w) => format!("warning: {} emitted", plural(w, "warning")),
-        (e, 0) => format!("error: could not check the mission: {}", plural(e, "error")),
+        (e, 0) => format!(
+            "error: could not {verb} the mission: {}",
+            plural(e, "error")
+        ),
         (e, w) => format!(
-            "error: could not check the mission: {}, {}",
+            "error: could not {verb} the mission: {}, {}",
             plural(e, "error"),
             plural(w, "warning")
         ),

@@ -22,7 +22,7 @@ fn profile() -> &'static Profile {
 
 fuzz_target!(|data: &[u8]| {
     let checked = check::check_bytes(data, profile(), &Limits::default());
-    if let Some(violation) = invariants::violation(data, &checked) {
+    if let Some(violation) = invariants::violation(data, &checked, profile()) {
         panic!("{violation}");
     }
 });

@@ -36,6 +36,9 @@ pub struct ActionDef {
     #[serde(default)]
     pub doc: String,
     pub category: Category,
+    /// What the action needs of, or does to, the vehicle's flight; the category's default if absent.
+    #[serde(default)]
+    pub flight: Option<Flight>,
     #[serde(default)]
     pub argument: Vec<ArgumentDef>,
     /// Alternatives of which exactly one must be given, each a set of argument names.
@@ -61,6 +64,30 @@ pub enum Category {
     Manipulation,
     Hover,
     Memory,
+}
+
+/// An action's relation to flight, for the graph checks (take-off before moving, landing at the end).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flight {
+    /// Leaves the ground.
+    TakeOff,
+    /// Returns to the ground.
+    Land,
+    /// Needs the vehicle in the air.
+    Airborne,
+    /// Works on the ground and in the air.
+    Any,
+}
+
+impl Category {
+    /// The flight relation of an action of this category that does not state one.
+    pub fn default_flight(self) -> Flight {
+        match self {
+            Category::Memory | Category::TakeoffLanding => Flight::Any,
+            _ => Flight::Airborne,
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -154,6 +181,9 @@ pub struct ParameterDef {
     /// The skill whose activity feeds this parameter; none means always available.
     #[serde(default)]
     pub skill: Option<Spanned<String>>,
+    /// Who gives the parameter its value.
+    #[serde(default)]
+    pub source: Option<Spanned<Source>>,
     #[serde(default)]
     pub doc: String,
 }
@@ -165,6 +195,21 @@ pub struct LegacyParameterDef {
     /// Comparisons whose meaning changed with the rename, old to new.
     #[serde(default)]
     pub comparisons: BTreeMap<String, String>,
+}
+
+/// Who gives a parameter its value: the vehicle's sensors, or the mission runtime itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Source {
+    /// The vehicle (its sensors and skills).
+    #[default]
+    Vehicle,
+    /// The runtime: the task that is running (type `task`).
+    CurrentTask,
+    /// The runtime: at the step an action ends, `success` or `failure` (an enum with both).
+    ActionOutcome,
+    /// The runtime: at the step an action fails, the reason the vehicle gave (an enum of reasons).
+    ActionFailure,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]

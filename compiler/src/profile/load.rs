@@ -2,7 +2,7 @@
 //! or value of the wrong kind, or a contradiction (a name declared twice, a default that does
 //! not fit its type) each point at the exact place in the file.
 
-use super::file::{self, ArgType, ParamType, ProfileFile};
+use super::file::{self, ArgType, ParamType, ProfileFile, Source};
 use super::names::NameIndex;
 use super::{
     Action, Argument, LegacyAction, LegacyArgument, LegacyParameter, Parameter, Profile, Skill,
@@ -147,6 +147,7 @@ impl Builder {
                 );
             }
             self.check_range(span_of(&def.name), def.min, def.max);
+            let source = self.source(&def);
             let skill = def
                 .skill
                 .as_ref()
@@ -174,6 +175,7 @@ impl Builder {
                 min: def.min,
                 max: def.max,
                 skill,
+                source,
                 doc: def.doc,
             });
         }
@@ -268,10 +270,38 @@ impl Builder {
             legacy,
             doc: def.doc,
             category: def.category,
+            flight: def.flight.unwrap_or(def.category.default_flight()),
             arguments,
             one_of,
             argument_names,
         }
+    }
+
+    /// A parameter's source, checked against its type: the runtime can only give values it has.
+    fn source(&mut self, def: &file::ParameterDef) -> Source {
+        let Some(source) = &def.source else {
+            return Source::Vehicle;
+        };
+        let ty = *def.ty.get_ref();
+        let has = |v: &str| def.values.iter().any(|x| x == v);
+        let problem = match *source.get_ref() {
+            Source::Vehicle => None,
+            Source::CurrentTask if ty != ParamType::Task => Some("needs `type = \"task\"`"),
+            Source::ActionOutcome
+                if ty != ParamType::Enum || !has("success") || !has("failure") =>
+            {
+                Some("needs `type = \"enum\"` with the values `success` and `failure`")
+            }
+            Source::ActionFailure if ty != ParamType::Enum => Some("needs `type = \"enum\"`"),
+            _ => None,
+        };
+        if let Some(problem) = problem {
+            self.invalid(
+                span_of(source),
+                format!("parameter `{}`: this source {problem}", def.name.get_ref()),
+            );
+        }
+        *source.get_ref()
     }
 
     fn argument(&mut self, def: file::ArgumentDef) -> Argument {

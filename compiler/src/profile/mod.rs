@@ -8,7 +8,7 @@ mod file;
 mod load;
 mod names;
 
-pub use file::{ArgType, Category, LabelUse, ParamType};
+pub use file::{ArgType, Category, Flight, LabelUse, ParamType, Source};
 pub use load::load;
 pub use names::{Found, NameIndex, fold as names_fold};
 
@@ -41,6 +41,7 @@ pub struct Action {
     pub legacy: Vec<LegacyAction>,
     pub doc: String,
     pub category: Category,
+    pub flight: Flight,
     pub arguments: Vec<Argument>,
     /// Alternatives of which exactly one must be given; each is a set of argument indices.
     pub one_of: Vec<Vec<usize>>,
@@ -95,6 +96,7 @@ pub struct Parameter {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub skill: Option<SkillId>,
+    pub source: Source,
     pub doc: String,
 }
 
@@ -156,8 +158,17 @@ impl Action {
         self.argument_names.current_spellings()
     }
 
-    /// Whether this action moves the vehicle (and so is preempted by an event's actions).
-    pub fn moves(&self) -> bool {
+    /// Whether this action commands the vehicle (and so preempts, or is preempted by, another).
+    /// Actions that do not (MEMORIZE_POINT) complete at once in an event's actions.
+    pub fn commands_vehicle(&self) -> bool {
         !matches!(self.category, Category::Memory)
+    }
+
+    /// Whether this action changes the vehicle's position, altitude or heading.
+    pub fn displaces(&self) -> bool {
+        matches!(
+            self.category,
+            Category::Translation | Category::Rotation | Category::TakeoffLanding
+        )
     }
 }

@@ -1,10 +1,15 @@
 //! What every result of `check_bytes` must satisfy, whatever the input: shared by the property
-//! tests and the fuzz target, so both hold the front end to the same contract.
+//! tests and the fuzz target, so both hold the compiler to the same contract. A checked mission
+//! is also taken through the middle end: lowering, validation, the graph checks, the optimizer
+//! and the reference interpreter.
 
 use tml_compiler::check::Checked;
 use tml_compiler::codes;
+use tml_compiler::interp::{self, Script};
+use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::span::Span;
+use tml_compiler::{analysis, ir, opt};
 
 /// Every span a diagnostic carries: primary, labels, suggestion edits.
 pub fn spans(checked: &Checked) -> impl Iterator<Item = Span> + '_ {
@@ -21,8 +26,9 @@ pub fn spans(checked: &Checked) -> impl Iterator<Item = Span> + '_ {
 
 /// The first broken invariant, if any: spans within the input and on character boundaries;
 /// invalid UTF-8 as exactly one diagnostic; the edits of one suggestion apart; diagnostics
-/// sorted by position; a mission exactly when there is no error; both renderers accept it.
-pub fn violation(input: &[u8], checked: &Checked) -> Option<String> {
+/// sorted by position; a mission exactly when there is no error; both renderers accept it; and
+/// for a mission, [`middle_violation`].
+pub fn violation(input: &[u8], checked: &Checked, profile: &Profile) -> Option<String> {
     let text = std::str::from_utf8(input).ok();
     for span in spans(checked) {
         if span.start > span.end {
@@ -85,6 +91,47 @@ pub fn violation(input: &[u8], checked: &Checked) -> Option<String> {
         {
             return Some("one JSON line per diagnostic".to_string());
         }
+    }
+    checked
+        .mission
+        .as_ref()
+        .and_then(|mission| middle_violation(input.len(), mission, profile))
+}
+
+/// The middle end's contract on a checked mission: the lowered IR and the optimized IR validate,
+/// graph findings point inside the input, and the interpreter ends (within its step limit) with
+/// the same trace on both.
+pub fn middle_violation(
+    input_len: usize,
+    mission: &tml_compiler::mission::Mission,
+    profile: &Profile,
+) -> Option<String> {
+    let module = ir::lower(mission, profile);
+    if let Err(e) = ir::validate(&module, profile) {
+        return Some(format!("lowering: {e}"));
+    }
+    for d in analysis::analyse(&module, profile, &tml_compiler::limits::Limits::default()) {
+        if d.primary.span.end as usize > input_len {
+            return Some(format!("{} points past the input", d.code));
+        }
+    }
+    let mut optimized = module.clone();
+    opt::optimize(&mut optimized, profile);
+    if let Err(e) = ir::validate(&optimized, profile) {
+        return Some(format!("after optimizing: {e}"));
+    }
+    let script = Script::default();
+    let before = interp::run(&module, profile, &script, 10_000);
+    let after = interp::run(&optimized, profile, &script, 10_000);
+    if before.end().is_none() {
+        return Some("the interpreter stopped without an end".to_string());
+    }
+    if before != after {
+        return Some(format!(
+            "the optimizer changed the behaviour:\n{}\nbecame\n{}",
+            before.render(&module, profile),
+            after.render(&optimized, profile)
+        ));
     }
     None
 }

@@ -1,0 +1,37 @@
+//! The reference interpreter: the IR executed step by step against an environment, slowly and
+//! plainly, exactly as `docs/semantics.md` says (rules are cited as `S1`...). It is the oracle the
+//! optimizer and the bytecode VM are tested against, so it favours being obviously right over
+//! being fast; the one shortcut it takes (S3, skipping the remaining runs of a state whose whole
+//! run, begun at its first child, requested nothing within one step) is exact.
+//!
+//! [`script`] is the scripted environment (its format is in the document), [`trace`] what a run
+//! shows. `tests/semantics/` holds a case per rule, run by `tests/semantics.rs`.
+
+mod machine;
+pub mod script;
+pub mod trace;
+
+pub use script::{Environment, Observation, ParamValue, Script, ScriptError, Status};
+pub use trace::{By, End, Entry, Trace};
+
+use crate::ir::Module;
+use crate::profile::Profile;
+
+/// The step limit used when none is given.
+pub const DEFAULT_MAX_STEPS: u64 = 100_000;
+
+/// Runs the mission against a script, for at most `max_steps` steps after step 0.
+pub fn run(module: &Module, profile: &Profile, script: &Script, max_steps: u64) -> Trace {
+    let mut env = script.environment(profile);
+    run_in(module, profile, &mut env, max_steps)
+}
+
+/// Runs the mission against any environment.
+pub fn run_in(
+    module: &Module,
+    profile: &Profile,
+    env: &mut dyn Environment,
+    max_steps: u64,
+) -> Trace {
+    machine::Machine::new(module, profile).run(env, max_steps)
+}
