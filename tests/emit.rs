@@ -1,5 +1,6 @@
 //! What `--emit` shows, pinned by snapshots: the IR before the optimizer (`__ir_O0`), after it
-//! (`__ir`) and the Graphviz graph (`__dot`) of every mission in `missions/` and of every file in
+//! (`__ir`) and the Graphviz graph (`__dot`) of every mission in `missions/` (with the planted
+//! defects of `missions/defects/`, which the optimizer has most to do on) and of every file in
 //! `../shared/` that compiles. The files are found by walking the folders, so a new one is
 //! covered (and fails until its snapshots are accepted) without editing this test.
 
@@ -22,6 +23,8 @@ fn missions() -> Vec<(String, PathBuf)> {
             found.push((stem, path));
         }
     }
+    let ours = root().join("missions");
+    walk(&ours, &ours.join("defects"), &mut found);
     if let Some(dir) = shared("emit (../shared part)") {
         for sub in ["paper", "corpus"] {
             walk(&dir, &dir.join(sub), &mut found);

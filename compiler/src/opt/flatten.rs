@@ -112,20 +112,7 @@ struct Targets {
 
 /// Moves X into C: C keeps its place, X's slot leaves the tree.
 fn merge(module: &mut Module, c: Handle<State>, x: Handle<State>) {
-    let inner = std::mem::replace(
-        &mut module.states[x],
-        State {
-            name: String::new(),
-            tasks: Default::default(),
-            parent: None,
-            kind: StateKind::Compound(Vec::new()),
-            guard: Vec::new(),
-            repeat: 1,
-            entry: Vec::new(),
-            exit: Vec::new(),
-            next: None,
-        },
-    );
+    let inner = std::mem::replace(&mut module.states[x], super::remap::vacant_state());
     if let StateKind::Compound(children) = &inner.kind {
         for &child in children {
             module.states[child].parent = Some(c);

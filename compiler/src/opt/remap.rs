@@ -97,7 +97,7 @@ impl<T> Renumbering<T> {
     }
 }
 
-fn vacant_state() -> State {
+pub(super) fn vacant_state() -> State {
     State {
         name: String::new(),
         tasks: Default::default(),
