@@ -3,9 +3,10 @@
 //! The conditions are read in order, keeping per parameter the interval of numbers (starting
 //! from the profile's `min`..`max`), the one value required by `equal` and the values excluded
 //! by `not equal to`; per label whether it must be known; and the `currentTask` states, which
-//! must nest. The first condition that leaves nothing possible is reported with the earlier one
-//! it clashes with (none when it cannot hold by itself). Set parameters (`includes`) never
-//! clash. A `None` means satisfiable as far as these rules see.
+//! must nest; per set parameter the one set `equal` pins (exactly that element), the elements
+//! `includes` requires and the sets `not equal to` excludes. The first condition that leaves
+//! nothing possible is reported with the earlier one it clashes with (none when it cannot hold by
+//! itself). A `None` means satisfiable as far as these rules see.
 
 use crate::ir::{Condition, Handle, Module, State, Value};
 use crate::mission::{Comparison, LabelId};
@@ -65,23 +66,42 @@ struct Numeric {
     lo: Option<Bound>,
     hi: Option<Bound>,
     eq: Option<(f64, Handle<Condition>)>,
-    ne: Vec<(f64, Handle<Condition>)>,
+    /// By value (`key`): the first `not equal to` it.
+    ne: FxHashMap<u64, Handle<Condition>>,
+}
+
+/// A number as a map key: equal numbers give equal keys (`-0` is `0`).
+fn key(v: f64) -> u64 {
+    (v + 0.0).to_bits()
 }
 
 #[derive(Default)]
 struct Discrete {
     eq: Option<(usize, Handle<Condition>)>,
-    ne: Vec<(usize, Handle<Condition>)>,
+    /// By value: the condition that excluded it.
+    excluded: Vec<Option<Handle<Condition>>>,
+    excluded_count: usize,
+    first_excluded: Option<Handle<Condition>>,
+}
+
+/// A set parameter: `equal v` means the set is exactly {v}, `not equal to v` that it is not.
+#[derive(Default)]
+struct Elements {
+    eq: Option<(f64, Handle<Condition>)>,
+    ne: Vec<(f64, Handle<Condition>)>,
+    includes: Vec<(f64, Handle<Condition>)>,
 }
 
 #[derive(Default)]
 struct Seen {
     numbers: FxHashMap<ParameterId, Numeric>,
     words: FxHashMap<ParameterId, Discrete>,
+    sets: FxHashMap<ParameterId, Elements>,
     labels: FxHashMap<LabelId, (bool, Handle<Condition>)>,
     /// The innermost `currentTask` state required so far.
     inside: Option<(Handle<State>, Handle<Condition>)>,
-    outside: Vec<(Handle<State>, Handle<Condition>)>,
+    /// The states `CURRENT_TASK not equal to` excludes, with the first condition excluding each.
+    outside: FxHashMap<Handle<State>, Handle<Condition>>,
 }
 
 impl Seen {
@@ -110,11 +130,7 @@ impl Seen {
                 state,
                 negated: false,
             } => {
-                if let Some(&(_, first)) = self
-                    .outside
-                    .iter()
-                    .find(|(o, _)| module.is_within(state, *o))
-                {
+                if let Some(&first) = module.ancestry(state).find_map(|a| self.outside.get(&a)) {
                     return pair(first);
                 }
                 match self.inside {
@@ -136,7 +152,7 @@ impl Seen {
             } => match self.inside {
                 Some((s, first)) if module.is_within(s, state) => pair(first),
                 _ => {
-                    self.outside.push((state, c));
+                    self.outside.entry(state).or_insert(c);
                     None
                 }
             },
@@ -183,6 +199,12 @@ impl Seen {
                         .or_default()
                         .add(comparison, b as usize, 2, c)
                         .map(|first| Contradiction::Pair { first, second: c }),
+                    (ParamType::Set, Value::Number(v)) => self
+                        .sets
+                        .entry(parameter)
+                        .or_default()
+                        .add(comparison, v, c)
+                        .map(|first| Contradiction::Pair { first, second: c }),
                     _ => None,
                 }
             }
@@ -216,7 +238,7 @@ impl Numeric {
                 if let Some((_, first)) = self.eq.filter(|(e, _)| *e != v) {
                     return Some(Some(first));
                 }
-                if let Some(&(_, first)) = self.ne.iter().find(|(n, _)| *n == v) {
+                if let Some(&first) = self.ne.get(&key(v)) {
                     return Some(Some(first));
                 }
                 self.eq = Some((v, c));
@@ -233,7 +255,7 @@ impl Numeric {
                 {
                     return Some(hi.by.or(lo.by));
                 }
-                self.ne.push((v, c));
+                self.ne.entry(key(v)).or_insert(c);
             }
             Comparison::Less | Comparison::LessOrEqual => {
                 let strict = comparison == Comparison::Less;
@@ -292,8 +314,7 @@ impl Numeric {
         if lo.strict || hi.strict || lo.value != hi.value {
             return None;
         }
-        let (_, first) = self.ne.iter().find(|(n, _)| *n == lo.value)?;
-        Some(Some(*first))
+        self.ne.get(&key(lo.value)).map(|first| Some(*first))
     }
 }
 
@@ -305,12 +326,15 @@ impl Discrete {
         count: usize,
         c: Handle<Condition>,
     ) -> Option<Handle<Condition>> {
+        if self.excluded.len() < count {
+            self.excluded.resize(count, None);
+        }
         match comparison {
             Comparison::Equal => {
                 if let Some((_, first)) = self.eq.filter(|(e, _)| *e != k) {
                     return Some(first);
                 }
-                if let Some(&(_, first)) = self.ne.iter().find(|(n, _)| *n == k) {
+                if let Some(first) = self.excluded.get(k).copied().flatten() {
                     return Some(first);
                 }
                 self.eq = Some((k, c));
@@ -319,16 +343,57 @@ impl Discrete {
                 if let Some((_, first)) = self.eq.filter(|(e, _)| *e == k) {
                     return Some(first);
                 }
-                if !self.ne.iter().any(|(n, _)| *n == k) {
-                    self.ne.push((k, c));
+                if let Some(slot @ None) = self.excluded.get_mut(k) {
+                    *slot = Some(c);
+                    self.first_excluded.get_or_insert(c);
+                    self.excluded_count += 1;
                 }
-                if count > 0 && self.ne.len() >= count {
-                    return self.ne.first().map(|(_, first)| *first);
+                if count > 0 && self.excluded_count >= count {
+                    return self.first_excluded;
                 }
             }
             _ => {}
         }
         None
+    }
+}
+
+impl Elements {
+    /// Each condition is compared with the pinned set only, or (once, when it is pinned) with
+    /// what came before: linear in the conditions.
+    fn add(
+        &mut self,
+        comparison: Comparison,
+        v: f64,
+        c: Handle<Condition>,
+    ) -> Option<Handle<Condition>> {
+        let pinned = self.eq.map(|(e, first)| (e, first));
+        match (comparison, pinned) {
+            (Comparison::Equal, Some((e, first))) => (e != v).then_some(first),
+            (Comparison::Equal, None) => {
+                let clash = self
+                    .ne
+                    .iter()
+                    .find(|(n, _)| *n == v)
+                    .or_else(|| self.includes.iter().find(|(i, _)| *i != v))
+                    .map(|(_, first)| *first);
+                if clash.is_none() {
+                    self.eq = Some((v, c));
+                }
+                clash
+            }
+            (Comparison::NotEqual, Some((e, first))) => (e == v).then_some(first),
+            (Comparison::Includes, Some((e, first))) => (e != v).then_some(first),
+            (Comparison::NotEqual, None) => {
+                self.ne.push((v, c));
+                None
+            }
+            (Comparison::Includes, None) => {
+                self.includes.push((v, c));
+                None
+            }
+            _ => None,
+        }
     }
 }
 

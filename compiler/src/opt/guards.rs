@@ -20,11 +20,12 @@
 //!   and its ancestors (S2, S11's jump enters the ancestors first), so it is decided. In an
 //!   event's guard, evaluated only while the scope is active: true for the scope and its
 //!   ancestors, false for a state neither inside nor around the scope.
-//! - Contradictions in one conjunction: bounds on one number that leave no value, two different
-//!   values of one parameter, `known yes` with `known no`, two `InState` states that cannot be
-//!   active together.
+//! - Contradictions in one conjunction, as the graph checks find them
+//!   ([`crate::analysis::satisfiable`]): bounds on one number that leave no value, two different
+//!   values of one parameter, `known yes` with `known no`, `currentTask` states that do not nest.
 
-use crate::ir::{Arena, Condition, Handle, Module, State, StateKind, Value};
+use crate::analysis::satisfiable;
+use crate::ir::{Arena, Condition, EventTransition, Handle, Module, State, StateKind, Value};
 use crate::mission::{ArgValue, Comparison, LabelId};
 use crate::profile::{LabelUse, ParamType, ParameterId, Profile, Source};
 
@@ -32,32 +33,51 @@ use crate::profile::{LabelUse, ParamType, ParameterId, Profile, Source};
 pub fn run(module: &mut Module, profile: &Profile) -> bool {
     let tree = module.tree();
     let facts = Facts::of(module, profile, &tree);
-    let mut changed = false;
+    let mut folds = Vec::new();
     for s in tree {
-        let guard = std::mem::take(&mut module.states[s].guard);
         let folder = Folder {
-            states: &module.states,
+            module,
             profile,
             facts: &facts,
             context: Context::State(s),
         };
-        let (guard, folded) = folder.fold(&mut module.conditions, guard);
-        module.states[s].guard = guard;
-        changed |= folded;
+        if let Some(folded) = folder.fold(&module.states[s].guard, None) {
+            folds.push((Guarded::State(s), folded));
+        }
     }
-    for e in module.events.handles() {
-        let guard = std::mem::take(&mut module.events[e].guard);
+    for (e, event) in module.events.iter() {
         let folder = Folder {
-            states: &module.states,
+            module,
             profile,
             facts: &facts,
-            context: Context::Event(module.events[e].scope),
+            context: Context::Event(event.scope),
         };
-        let (guard, folded) = folder.fold(&mut module.conditions, guard);
-        module.events[e].guard = guard;
-        changed |= folded;
+        if let Some(folded) = folder.fold(&event.guard, event.scope_condition) {
+            folds.push((Guarded::Event(e), folded));
+        }
+    }
+    let changed = !folds.is_empty();
+    for (guarded, Folded { mut kept, never }) in folds {
+        if let Some(c) = never {
+            kept = vec![falsified(&mut module.conditions, c)];
+        }
+        match guarded {
+            Guarded::State(s) => module.states[s].guard = kept,
+            Guarded::Event(e) => module.events[e].guard = kept,
+        }
     }
     changed
+}
+
+enum Guarded {
+    State(Handle<State>),
+    Event(Handle<EventTransition>),
+}
+
+/// A guard's folded form: the conditions kept, or the one that makes it never hold.
+struct Folded {
+    kept: Vec<Handle<Condition>>,
+    never: Option<Handle<Condition>>,
 }
 
 /// What the whole module tells about every evaluation.
@@ -115,30 +135,24 @@ enum Context {
 }
 
 struct Folder<'a> {
-    states: &'a Arena<State>,
+    module: &'a Module,
     profile: &'a Profile,
     facts: &'a Facts,
     context: Context,
 }
 
-fn is_within(states: &Arena<State>, inner: Handle<State>, outer: Handle<State>) -> bool {
-    std::iter::successors(Some(inner), |s| states[*s].parent).any(|s| s == outer)
-}
-
-fn depth(states: &Arena<State>, s: Handle<State>) -> usize {
-    std::iter::successors(Some(s), |s| states[*s].parent).count()
-}
-
 impl Folder<'_> {
-    /// The folded guard, and whether it differs from `guard`.
+    /// The folded guard, when it differs from `guard`. An event's scope condition counts for
+    /// contradictions (a `currentTask` outside it never holds) but is not part of the guard.
     fn fold(
         &self,
-        conditions: &mut Arena<Condition>,
-        guard: Vec<Handle<Condition>>,
-    ) -> (Vec<Handle<Condition>>, bool) {
+        guard: &[Handle<Condition>],
+        scope: Option<Handle<Condition>>,
+    ) -> Option<Folded> {
+        let conditions = &self.module.conditions;
         let mut kept = Vec::with_capacity(guard.len());
         let mut never = None;
-        for &c in &guard {
+        for &c in guard {
             match self.decide(&conditions[c]) {
                 Some(true) => {}
                 Some(false) => {
@@ -148,11 +162,14 @@ impl Folder<'_> {
                 None => kept.push(c),
             }
         }
-        if let Some(c) = never.or_else(|| self.contradiction(conditions, &kept)) {
-            kept = vec![falsified(conditions, c)];
+        if never.is_none() && kept.len() > 1 {
+            let all = scope.into_iter().chain(kept.iter().copied());
+            never = satisfiable::contradiction(self.module, self.profile, all).map(|c| c.primary());
         }
-        let changed = kept != guard;
-        (kept, changed)
+        if never.is_some_and(|c| conditions[c] == Condition::Const(false)) && guard.len() == 1 {
+            return None;
+        }
+        (never.is_some() || kept.len() != guard.len()).then_some(Folded { kept, never })
     }
 
     /// The condition's value when it is the same at every evaluation.
@@ -164,9 +181,9 @@ impl Folder<'_> {
             }
             Condition::InState { state, negated } => {
                 let active = match self.context {
-                    Context::State(s) => is_within(self.states, s, state),
-                    Context::Event(scope) if is_within(self.states, scope, state) => true,
-                    Context::Event(scope) if !is_within(self.states, state, scope) => false,
+                    Context::State(s) => self.module.is_within(s, state),
+                    Context::Event(scope) if self.module.is_within(scope, state) => true,
+                    Context::Event(scope) if !self.module.is_within(state, scope) => false,
                     Context::Event(_) => return None,
                 };
                 Some(active != negated)
@@ -210,188 +227,6 @@ impl Folder<'_> {
             };
         never.then_some(false)
     }
-
-    /// A condition that, with earlier ones of `guard`, can never hold.
-    fn contradiction(
-        &self,
-        conditions: &Arena<Condition>,
-        guard: &[Handle<Condition>],
-    ) -> Option<Handle<Condition>> {
-        if guard.len() < 2 {
-            return None;
-        }
-        // Group by what each condition tests, keeping guard order within a group.
-        let mut keyed: Vec<((u8, u32), usize)> = guard
-            .iter()
-            .enumerate()
-            .filter_map(|(i, c)| {
-                let key = match conditions[*c] {
-                    Condition::Compare { parameter, .. } => (0, parameter.0),
-                    Condition::Known { label, .. } => (1, label.0),
-                    Condition::InState { .. } => (2, 0),
-                    Condition::Const(_) => return None,
-                };
-                Some((key, i))
-            })
-            .collect();
-        keyed.sort_unstable();
-        let mut found = None;
-        for group in keyed.chunk_by(|a, b| a.0 == b.0) {
-            let members: Vec<Handle<Condition>> = group.iter().map(|(_, i)| guard[*i]).collect();
-            let hit = match group[0].0.0 {
-                0 => self.compare_contradiction(conditions, &members),
-                1 => known_contradiction(conditions, &members),
-                _ => self.in_state_contradiction(conditions, &members),
-            };
-            if let Some(c) = hit {
-                found = Some(found.map_or(c, |f: Handle<Condition>| f.max(c)));
-            }
-        }
-        found
-    }
-
-    /// Comparisons of one parameter that no value satisfies together.
-    fn compare_contradiction(
-        &self,
-        conditions: &Arena<Condition>,
-        members: &[Handle<Condition>],
-    ) -> Option<Handle<Condition>> {
-        use Comparison::*;
-        let Condition::Compare { parameter, .. } = conditions[members[0]] else {
-            return None;
-        };
-        let def = self.profile.parameter(parameter);
-        let tests = members.iter().filter_map(|&c| match conditions[c] {
-            Condition::Compare {
-                comparison, value, ..
-            } => Some((c, comparison, value)),
-            _ => None,
-        });
-        match def.ty {
-            ParamType::Number => {
-                let mut range = Interval::new(def.min, def.max);
-                let mut excluded: Vec<f64> = Vec::new();
-                for (c, comparison, value) in tests {
-                    let Value::Number(v) = value else { continue };
-                    match comparison {
-                        Less => range.below(v, true),
-                        LessOrEqual => range.below(v, false),
-                        Greater => range.above(v, true),
-                        GreaterOrEqual => range.above(v, false),
-                        Equal | Includes => {
-                            range.below(v, false);
-                            range.above(v, false);
-                        }
-                        NotEqual => excluded.push(v),
-                    }
-                    if range.is_empty() {
-                        return Some(c);
-                    }
-                }
-                let only = range.only_value()?;
-                excluded.contains(&only).then(|| members[members.len() - 1])
-            }
-            ParamType::Enum | ParamType::Bool => {
-                let count = if def.ty == ParamType::Bool {
-                    2
-                } else {
-                    def.values.len()
-                };
-                let mut equal: Option<Value> = None;
-                let mut excluded: Vec<Value> = Vec::new();
-                for (c, comparison, value) in tests {
-                    match comparison {
-                        Equal | Includes => {
-                            if equal.is_some_and(|e| e != value) {
-                                return Some(c);
-                            }
-                            equal = Some(value);
-                        }
-                        NotEqual if !excluded.contains(&value) => excluded.push(value),
-                        _ => {}
-                    }
-                    let all_excluded = count > 0 && excluded.len() >= count;
-                    if equal.is_some_and(|e| excluded.contains(&e)) || all_excluded {
-                        return Some(c);
-                    }
-                }
-                None
-            }
-            ParamType::Set => {
-                // `equal v` is the set {v}; `includes w` needs w in it; `not equal to v` refuses it.
-                let mut equal: Option<f64> = None;
-                let (mut included, mut excluded) = (Vec::new(), Vec::new());
-                for (c, comparison, value) in tests {
-                    let Value::Number(v) = value else { continue };
-                    match comparison {
-                        Equal => {
-                            if equal.is_some_and(|e| e != v) {
-                                return Some(c);
-                            }
-                            equal = Some(v);
-                        }
-                        Includes => included.push(v),
-                        NotEqual => excluded.push(v),
-                        _ => {}
-                    }
-                }
-                let e = equal?;
-                (included.iter().any(|i| *i != e) || excluded.contains(&e))
-                    .then(|| members[members.len() - 1])
-            }
-            ParamType::Task => None,
-        }
-    }
-
-    /// `InState` conditions of an event that cannot hold together with its scope.
-    fn in_state_contradiction(
-        &self,
-        conditions: &Arena<Condition>,
-        members: &[Handle<Condition>],
-    ) -> Option<Handle<Condition>> {
-        let Context::Event(scope) = self.context else {
-            return None;
-        };
-        let states = self.states;
-        let mut positive: Vec<(usize, Handle<State>, Handle<Condition>)> = Vec::new();
-        let mut negative: Vec<(Handle<State>, Handle<Condition>)> = Vec::new();
-        for &c in members {
-            if let Condition::InState { state, negated } = conditions[c] {
-                if negated {
-                    negative.push((state, c));
-                } else {
-                    positive.push((depth(states, state), state, c));
-                }
-            }
-        }
-        // The active states form one path: the positive ones must nest.
-        positive.sort_unstable_by_key(|(d, s, _)| (*d, *s));
-        let mut deepest = scope;
-        for &(_, state, c) in &positive {
-            if !is_within(states, state, deepest) {
-                return Some(c);
-            }
-            deepest = state;
-        }
-        negative
-            .into_iter()
-            .find(|(state, _)| is_within(states, deepest, *state))
-            .map(|(_, c)| c)
-    }
-}
-
-fn known_contradiction(
-    conditions: &Arena<Condition>,
-    members: &[Handle<Condition>],
-) -> Option<Handle<Condition>> {
-    let first = match conditions[members[0]] {
-        Condition::Known { known, .. } => known,
-        _ => return None,
-    };
-    members
-        .iter()
-        .copied()
-        .find(|c| matches!(conditions[*c], Condition::Known { known, .. } if known != first))
 }
 
 /// Whether a comparison with `v` can hold for no value in `[min, max]`.
@@ -406,48 +241,6 @@ fn out_of_range(min: Option<f64>, max: Option<f64>, comparison: Comparison, v: f
         GreaterOrEqual => above_max(false),
         Equal | Includes => below_min(false) || above_max(false),
         NotEqual => false,
-    }
-}
-
-/// The values a number may still take: bounds, each inclusive or strict.
-struct Interval {
-    low: f64,
-    low_strict: bool,
-    high: f64,
-    high_strict: bool,
-}
-
-impl Interval {
-    fn new(min: Option<f64>, max: Option<f64>) -> Self {
-        Interval {
-            low: min.unwrap_or(f64::NEG_INFINITY),
-            low_strict: false,
-            high: max.unwrap_or(f64::INFINITY),
-            high_strict: false,
-        }
-    }
-
-    fn below(&mut self, v: f64, strict: bool) {
-        if v < self.high || (v == self.high && strict) {
-            self.high = v;
-            self.high_strict = strict;
-        }
-    }
-
-    fn above(&mut self, v: f64, strict: bool) {
-        if v > self.low || (v == self.low && strict) {
-            self.low = v;
-            self.low_strict = strict;
-        }
-    }
-
-    fn is_empty(&self) -> bool {
-        self.low > self.high || (self.low == self.high && (self.low_strict || self.high_strict))
-    }
-
-    /// The one value left, when the bounds meet.
-    fn only_value(&self) -> Option<f64> {
-        (!self.is_empty() && self.low == self.high).then_some(self.low)
     }
 }
 
