@@ -367,7 +367,7 @@ impl Elements {
         v: f64,
         c: Handle<Condition>,
     ) -> Option<Handle<Condition>> {
-        let pinned = self.eq.map(|(e, first)| (e, first));
+        let pinned = self.eq;
         match (comparison, pinned) {
             (Comparison::Equal, Some((e, first))) => (e != v).then_some(first),
             (Comparison::Equal, None) => {
