@@ -12,8 +12,8 @@
 use super::cfg::{Cfg, Edge, Node};
 use super::tree::Tree;
 use crate::ir::{ActionCall, Condition, Handle, Module, State, StateKind};
-use crate::mission::{ArgValue, LabelId};
-use crate::profile::{LabelUse, Profile};
+use crate::mission::LabelId;
+use crate::profile::Profile;
 use petgraph::visit::EdgeRef;
 
 /// A `known yes` guard that cannot hold: its state, the condition, and the writer that comes
@@ -94,16 +94,7 @@ fn written<'m>(
     profile: &'m Profile,
     a: Handle<ActionCall>,
 ) -> impl Iterator<Item = LabelId> + 'm {
-    let call = &module.actions[a];
-    let def = profile.actions.get(call.action.0 as usize);
-    call.arguments
-        .iter()
-        .filter_map(move |arg| match arg.value {
-            ArgValue::Label(label) if def?.arguments.get(arg.index)?.label == LabelUse::Write => {
-                Some(label)
-            }
-            _ => None,
-        })
+    module.actions[a].written_labels(profile)
 }
 
 /// For every tree node, the earliest tree node control can reach from it.

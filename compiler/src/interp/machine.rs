@@ -12,8 +12,8 @@ use crate::ir::{
     ActionCall, Condition, Effect, EventTransition, Handle, Module, Outcome, State, StateKind,
     Termination, Value,
 };
-use crate::mission::{ArgValue, Comparison};
-use crate::profile::{LabelUse, ParamType, Profile, SkillId, Source};
+use crate::mission::Comparison;
+use crate::profile::{ParamType, Profile, SkillId, Source};
 
 /// An active state.
 struct Frame {
@@ -431,14 +431,8 @@ impl<'a> Machine<'a> {
 
     /// S5: a finished action's effect on memory.
     fn complete(&mut self, action: Handle<ActionCall>) {
-        let call = &self.module.actions[action];
-        let def = self.profile.action(call.action);
-        for argument in &call.arguments {
-            if let ArgValue::Label(label) = argument.value
-                && def.arguments[argument.index].label == LabelUse::Write
-            {
-                self.memory[label.0 as usize] = true;
-            }
+        for label in self.module.actions[action].written_labels(self.profile) {
+            self.memory[label.0 as usize] = true;
         }
     }
 

@@ -20,7 +20,7 @@ pub use lower::lower;
 pub use validate::{ValidationError, validate};
 
 use crate::mission::{Argument, Comparison, LabelId, TaskId};
-use crate::profile::{ActionId, ParameterId, SkillId};
+use crate::profile::{ActionId, ParameterId, Profile, SkillId};
 use smallvec::SmallVec;
 
 /// A lowered mission.
@@ -129,6 +129,24 @@ pub struct ActionCall {
 }
 
 impl ActionCall {
+    /// The labels the action stores into when it is done (MEMORIZE_POINT's `label`).
+    pub fn written_labels<'a>(
+        &'a self,
+        profile: &'a Profile,
+    ) -> impl Iterator<Item = LabelId> + 'a {
+        let def = profile.actions.get(self.action.0 as usize);
+        self.arguments
+            .iter()
+            .filter_map(move |arg| match arg.value {
+                crate::mission::ArgValue::Label(label)
+                    if def?.arguments.get(arg.index)?.label == crate::profile::LabelUse::Write =>
+                {
+                    Some(label)
+                }
+                _ => None,
+            })
+    }
+
     /// The same action with the same arguments, wherever it was written.
     pub fn same_as(&self, other: &ActionCall) -> bool {
         self.action == other.action

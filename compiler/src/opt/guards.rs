@@ -26,8 +26,8 @@
 
 use crate::analysis::satisfiable;
 use crate::ir::{Arena, Condition, EventTransition, Handle, Module, State, StateKind, Value};
-use crate::mission::{ArgValue, Comparison, LabelId};
-use crate::profile::{LabelUse, ParamType, ParameterId, Profile, Source};
+use crate::mission::Comparison;
+use crate::profile::{ParamType, ParameterId, Profile, Source};
 
 /// Folds every guard in the task tree and every event guard; true when one changed.
 pub fn run(module: &mut Module, profile: &Profile) -> bool {
@@ -93,14 +93,8 @@ impl Facts {
         let mut written = vec![false; module.labels.len()];
         let mut switched_on = vec![false; profile.skills.len()];
         let mut note_writes = |a: Handle<crate::ir::ActionCall>| {
-            let call = &module.actions[a];
-            let def = profile.action(call.action);
-            for argument in &call.arguments {
-                if let ArgValue::Label(LabelId(l)) = argument.value
-                    && def.arguments[argument.index].label == LabelUse::Write
-                {
-                    written[l as usize] = true;
-                }
+            for label in module.actions[a].written_labels(profile) {
+                written[label.0 as usize] = true;
             }
         };
         for &s in tree {
