@@ -1,4 +1,5 @@
-//! `tmlc` as a user runs it: exit codes, standard input, both renderings, `--explain`.
+//! `tmlc` as a user runs it: exit codes, standard input, both renderings, `--explain`, the
+//! binary (`-o`, the default name, `--strip`, `--emit=asm`).
 
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
@@ -13,7 +14,8 @@ fn tmlc(args: &[&str], stdin: Option<&[u8]>) -> Output {
         .spawn()
         .expect("tmlc runs");
     if let Some(input) = stdin {
-        child.stdin.take().unwrap().write_all(input).unwrap();
+        // A usage error may end tmlc before it reads its input.
+        let _ = child.stdin.take().unwrap().write_all(input);
     }
     drop(child.stdin.take());
     child.wait_with_output().unwrap()
@@ -388,7 +390,10 @@ fn errors_and_denied_warnings_emit_nothing() {
 #[test]
 fn emit_options_are_checked() {
     for args in [
-        &["missions/search_5_1.xml", "-o", "x.ir"][..],
+        &["missions/search_5_1.xml", "--check", "-o", "x.bin"][..],
+        &["missions/search_5_1.xml", "--check", "--strip"],
+        &["missions/search_5_1.xml", "--emit=ir", "--strip"],
+        &["missions/search_5_1.xml", "--emit=dot", "--strip"],
         &["missions/search_5_1.xml", "--check", "--emit=ir"],
         &["missions/search_5_1.xml", "--emit=ir", "-O2"],
         &["missions/search_5_1.xml", "--emit=bytecode"],
@@ -409,7 +414,7 @@ fn junk_never_crashes_when_emitting() {
         b"<mission name=\"m\"><task name=\"t\"><repeat times=\"4294967295\"/><action name=\"LAND\"/></task></mission>",
     ];
     for input in inputs {
-        for form in ["--emit=ir", "--emit=dot"] {
+        for form in ["--emit=ir", "--emit=dot", "--emit=asm", "-o-"] {
             let o = tmlc(&["-", form], Some(input));
             let code = o.status.code();
             assert!(
@@ -419,4 +424,218 @@ fn junk_never_crashes_when_emitting() {
             );
         }
     }
+}
+
+/// The missions in `missions/`, as paths relative to the project.
+fn own_missions() -> Vec<String> {
+    let mut found: Vec<String> =
+        std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/missions"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+            .map(|p| format!("missions/{}", p.file_name().unwrap().to_string_lossy()))
+            .collect();
+    found.sort();
+    found
+}
+
+fn load(bytes: &[u8]) -> tml_runtime::Verified {
+    tml_runtime::load(bytes).unwrap_or_else(|e| panic!("the runtime loads it: {e}"))
+}
+
+#[test]
+fn o_writes_a_binary_the_runtime_loads() {
+    let dir = temp_dir("binary");
+    let out = dir.join("search.bin");
+    let o = tmlc(
+        &["missions/search_5_1.xml", "-o", out.to_str().unwrap()],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty() && o.stderr.is_empty(), "{}", stderr(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(bytes == library_binary("missions/search_5_1.xml", true));
+    let verified = load(&bytes);
+    let debug = verified.program().debug.as_ref().expect("debug by default");
+    assert_eq!(debug.file, "missions/search_5_1.xml");
+    assert_eq!(debug.mission, "Search for a subject (section 5.1)");
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["search.bin"], "no temporary file is left behind");
+    let dash = tmlc(&["missions/search_5_1.xml", "-o", "-"], None);
+    assert_eq!(dash.status.code(), Some(0), "{}", stderr(&dash));
+    assert!(dash.stdout == bytes, "`-o -` is standard output");
+    for (extra, optimize) in [(None, true), (Some("-O0"), false)] {
+        let mut args = vec!["missions/imav2016.xml", "-o", "-"];
+        args.extend(extra);
+        let o = tmlc(&args, None);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(
+            o.stdout == library_binary("missions/imav2016.xml", optimize),
+            "{args:?}: what the library emits"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The binary the library emits for a mission, debug section included.
+fn library_binary(path: &str, optimize: bool) -> Vec<u8> {
+    use tml_compiler::compile::{Options, compile_bytes};
+    use tml_compiler::profile::Profile;
+    let profile = Profile::builtin();
+    let bytes = std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    let module = compile_bytes(
+        &bytes,
+        &profile,
+        &tml_compiler::limits::Limits::default(),
+        Options { optimize },
+    )
+    .module
+    .expect("compiles");
+    let input = tml_compiler::back::DebugInput {
+        file: path,
+        source: std::str::from_utf8(&bytes).unwrap(),
+    };
+    let program = tml_compiler::back::emit(&module, &profile, Some(&input));
+    tml_runtime::binary::write(&program)
+}
+
+#[test]
+fn the_default_output_is_the_stem_beside_the_mission() {
+    let dir = temp_dir("default");
+    let original = std::fs::read("missions/imav2016.xml").unwrap();
+    let mission = dir.join("imav.xml");
+    std::fs::write(&mission, &original).unwrap();
+    let o = tmlc(&[mission.to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    load(&std::fs::read(dir.join("imav.bin")).unwrap());
+    assert_eq!(std::fs::read(&mission).unwrap(), original);
+    // A mission already named `.bin` is never overwritten by its own binary.
+    let named_bin = dir.join("odd.bin");
+    std::fs::write(&named_bin, &original).unwrap();
+    let o = tmlc(&[named_bin.to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&named_bin).unwrap(), original);
+    // Standard input has no stem: the binary needs `-o`.
+    let o = tmlc(&["-"], Some(&original));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("-o FILE"), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let o = tmlc(&["-", "-o", "-"], Some(&original));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let stdin_binary = load(&o.stdout);
+    assert_eq!(
+        stdin_binary.program().debug.as_ref().unwrap().file,
+        "<stdin>"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn strip_drops_the_debug_section() {
+    for path in own_missions() {
+        let full = tmlc(&[&path, "-o", "-"], None);
+        let stripped = tmlc(&[&path, "--strip", "-o", "-"], None);
+        assert_eq!(stripped.status.code(), Some(0), "{}", stderr(&stripped));
+        assert!(stripped.stdout.len() < full.stdout.len(), "{path}");
+        let (full, stripped) = (load(&full.stdout), load(&stripped.stdout));
+        assert!(stripped.program().debug.is_none(), "{path}");
+        assert_eq!(
+            &tml_runtime::binary::strip(full.program()),
+            stripped.program(),
+            "{path}: the same program without its names"
+        );
+    }
+}
+
+#[test]
+fn compiling_twice_gives_identical_bytes() {
+    let dir = temp_dir("twice");
+    for path in own_missions() {
+        for extra in [&[][..], &["--strip"], &["-O0"]] {
+            let outputs: Vec<Vec<u8>> = ["a.bin", "b.bin"]
+                .iter()
+                .map(|name| {
+                    let out = dir.join(name);
+                    let mut args = vec![path.as_str(), "-o", out.to_str().unwrap()];
+                    args.extend_from_slice(extra);
+                    let o = tmlc(&args, None);
+                    assert_eq!(o.status.code(), Some(0), "{path}: {}", stderr(&o));
+                    std::fs::read(&out).unwrap()
+                })
+                .collect();
+            assert!(
+                outputs[0] == outputs[1],
+                "{path} {extra:?}: identical bytes"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn emit_asm_prints_the_disassembly() {
+    let o = tmlc(&["missions/search_5_1.xml", "--emit=asm"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+    let binary = tmlc(&["missions/search_5_1.xml", "-o", "-"], None);
+    let expected = tml_runtime::disasm::print(&load(&binary.stdout));
+    assert_eq!(stdout(&o), expected);
+    for part in ["GO_TO_POINT", "AVOID_OBSTACLES", "missions/search_5_1.xml:"] {
+        assert!(expected.contains(part), "{part:?} in\n{expected}");
+    }
+    let stripped = tmlc(&["missions/search_5_1.xml", "--emit=asm", "--strip"], None);
+    assert_eq!(stripped.status.code(), Some(0), "{}", stderr(&stripped));
+    let text = stdout(&stripped);
+    assert!(text.contains("GO_TO_POINT"), "{text}");
+    assert!(
+        !text.contains("search_5_1.xml:"),
+        "no locations once stripped:\n{text}"
+    );
+    let dir = temp_dir("asm");
+    let out = dir.join("s.asm");
+    let o = tmlc(
+        &[
+            "missions/search_5_1.xml",
+            "--emit=asm",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), expected);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn errors_write_no_binary() {
+    let dir = temp_dir("nobinary");
+    let out = dir.join("out.bin");
+    let o = tmlc(&["-", "-o", out.to_str().unwrap()], Some(BROKEN.as_bytes()));
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("could not compile the mission: 2 errors"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let o = tmlc(
+        &["-", "-D", "warnings", "-o", out.to_str().unwrap()],
+        Some(WARNS.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!out.exists());
+    let o = tmlc(&["-", "-o", out.to_str().unwrap()], Some(WARNS.as_bytes()));
+    assert_eq!(o.status.code(), Some(0), "warnings still compile");
+    load(&std::fs::read(&out).unwrap());
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,13 +1,15 @@
-//! The TML compiler's front and middle ends.
+//! The TML compiler: its front, middle and back ends.
 //!
 //! Text flows one way: [`syntax`] reads XML into an element tree with spans, [`check`] resolves
 //! names against the vehicle [`profile`], types every argument and reports every problem it finds
 //! as a [`Diagnostic`], giving a [`mission::Mission`]; [`ir::lower`] turns it into a hierarchical
-//! state machine ([`ir::Module`]), [`analysis`] checks it as a graph, [`opt`] optimizes it, and
-//! [`interp`] executes it (the reference semantics). [`compile`] runs them in order. Nothing here
+//! state machine ([`ir::Module`]), [`analysis`] checks it as a graph, [`opt`] optimizes it,
+//! [`interp`] executes it (the reference semantics) and [`back`] emits it as a
+//! `tml_runtime::Program`. [`compile`] runs them in order, up to the optimizer. Nothing here
 //! prints; [`render`] turns diagnostics into text or JSON lines.
 
 pub mod analysis;
+pub mod back;
 pub mod check;
 pub mod codes;
 pub mod compile;

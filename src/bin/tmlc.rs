@@ -1,10 +1,14 @@
 //! `tmlc`: the TML compiler's command line.
+//!
+//! By default it compiles the mission into the runtime's binary (`docs/bytecode.md`), written
+//! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
 
 use clap::{Parser, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 use std::io::{IsTerminal, Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use tml_compiler::back::{self, DebugInput};
 use tml_compiler::codes;
 use tml_compiler::compile::{self, Options};
 use tml_compiler::diagnostic::{Diagnostic, Severity};
@@ -21,7 +25,8 @@ struct Cli {
     /// Check the mission, graph checks included, and report every problem; write nothing.
     #[arg(long, conflicts_with = "emit")]
     check: bool,
-    /// Write the compiled state machine: `ir` as text, `dot` as a Graphviz graph.
+    /// Write a readable form instead of the binary: `ir` (the state machine as text), `dot` (as
+    /// a Graphviz graph) or `asm` (the binary's disassembly).
     #[arg(long, value_enum, value_name = "FORM")]
     emit: Option<Emit>,
     /// `-O0` turns the optimizer off (`-O1`, the default, runs it).
@@ -29,18 +34,16 @@ struct Cli {
         short = 'O',
         value_name = "LEVEL",
         value_parser = ["0", "1"],
-        requires = "emit",
         conflicts_with = "check"
     )]
     opt_level: Option<String>,
-    /// Write the output to FILE (atomically); `-` is standard output, the default.
-    #[arg(
-        short = 'o',
-        value_name = "FILE",
-        requires = "emit",
-        conflicts_with = "check"
-    )]
+    /// Write the output to FILE (atomically); `-` is standard output. By default the binary goes
+    /// beside the mission as STEM.bin, and `--emit` forms to standard output.
+    #[arg(short = 'o', value_name = "FILE", conflicts_with = "check")]
     output: Option<String>,
+    /// Leave the debug section (names and source locations) out of the binary.
+    #[arg(long, conflicts_with = "check")]
+    strip: bool,
     /// A vehicle profile (TOML) to use instead of the built-in one.
     #[arg(long, value_name = "FILE")]
     profile: Option<String>,
@@ -67,6 +70,14 @@ enum Emit {
     Ir,
     /// The state machine as a Graphviz graph.
     Dot,
+    /// The binary's disassembly.
+    Asm,
+}
+
+/// Where the output goes.
+enum Destination {
+    Stdout,
+    File(PathBuf),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -107,11 +118,11 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     if let Some(code) = &cli.explain {
         let info = codes::lookup(code)
             .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
-        write_stdout(info.explanation)?;
+        write_stdout(info.explanation.as_bytes())?;
         return Ok(ExitCode::SUCCESS);
     }
     if cli.print_profile {
-        write_stdout(profile::BUILTIN_SOURCE)?;
+        write_stdout(profile::BUILTIN_SOURCE.as_bytes())?;
         return Ok(ExitCode::SUCCESS);
     }
     for lint in &cli.deny {
@@ -149,19 +160,23 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         }
     };
     let limits = Limits::default();
-    if let Some(output) = &cli.output
+    if cli.strip && matches!(cli.emit, Some(Emit::Ir | Emit::Dot)) {
+        return Err("`--strip` applies to the binary and `--emit=asm` only".to_string());
+    }
+    let destination = destination(cli, file)?;
+    if let Some(Destination::File(output)) = &destination
         && file != "-"
-        && output != "-"
-        && same_file(Path::new(file), Path::new(output))
+        && same_file(Path::new(file), output)
     {
         return Err(format!(
-            "`{output}` is the mission file itself; refusing to overwrite it"
+            "`{}` is the mission file itself; refusing to overwrite it",
+            output.display()
         ));
     }
     let (name, bytes) = read_input(file, &limits)?;
     // Checking runs the graph checks, which read the unoptimized machine.
     let options = Options {
-        optimize: cli.emit.is_some() && cli.opt_level.as_deref() != Some("0"),
+        optimize: !cli.check && cli.opt_level.as_deref() != Some("0"),
     };
     let compiled = compile::compile_bytes(&bytes, &profile, &limits, options);
     let text = String::from_utf8_lossy(&bytes);
@@ -179,28 +194,69 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         .iter()
         .filter(|d| d.severity == Severity::Warning)
         .count();
-    let verb = if cli.emit.is_some() {
-        "compile"
-    } else {
-        "check"
-    };
+    let verb = if cli.check { "check" } else { "compile" };
     if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
         let _ = writeln!(std::io::stderr(), "{}", summary(verb, errors, warnings));
     }
     if errors > 0 || (deny_warnings && warnings > 0) {
         return Ok(ExitCode::from(1));
     }
-    if let (Some(form), Some(module)) = (cli.emit, &compiled.module) {
-        let out = match form {
-            Emit::Ir => ir::text::print(module, &profile),
-            Emit::Dot => ir::dot::print(module, &profile),
-        };
-        match cli.output.as_deref() {
-            Some(path) if path != "-" => write_file(path, &out)?,
-            _ => write_stdout(&out)?,
+    let (Some(destination), Some(module)) = (destination, &compiled.module) else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let out = match cli.emit {
+        Some(Emit::Ir) => ir::text::print(module, &profile).into_bytes(),
+        Some(Emit::Dot) => ir::dot::print(module, &profile).into_bytes(),
+        Some(Emit::Asm) | None => {
+            let debug = DebugInput {
+                file: &name,
+                source: &text,
+            };
+            let program = back::emit(module, &profile, (!cli.strip).then_some(&debug));
+            let binary = tml_runtime::binary::write(&program);
+            // The runtime must accept whatever is written; a refusal is a compiler bug.
+            let verified = tml_runtime::load(&binary).map_err(|e| {
+                format!("internal compiler error: the runtime refuses the emitted program: {e}")
+            })?;
+            match cli.emit {
+                Some(_) => tml_runtime::disasm::print(&verified).into_bytes(),
+                None => binary,
+            }
         }
+    };
+    match destination {
+        Destination::File(path) => write_file(&path, &out)?,
+        Destination::Stdout => write_stdout(&out)?,
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Where the output goes, or None for `--check`: `-o`, else standard output for the readable
+/// forms and `STEM.bin` beside the mission for the binary, never a terminal for the binary.
+fn destination(cli: &Cli, file: &str) -> Result<Option<Destination>, String> {
+    if cli.check {
+        return Ok(None);
+    }
+    let binary = cli.emit.is_none();
+    let destination = match cli.output.as_deref() {
+        Some("-") => Destination::Stdout,
+        Some(path) => Destination::File(PathBuf::from(path)),
+        None if !binary => Destination::Stdout,
+        None if file == "-" => {
+            return Err(
+                "the mission comes from standard input: name the binary with `-o FILE` \
+                 (`-o -` for standard output)"
+                    .to_string(),
+            );
+        }
+        None => Destination::File(Path::new(file).with_extension("bin")),
+    };
+    if binary && matches!(destination, Destination::Stdout) && std::io::stdout().is_terminal() {
+        return Err(
+            "refusing to write the binary to a terminal; name a file with `-o FILE`".to_string(),
+        );
+    }
+    Ok(Some(destination))
 }
 
 /// Whether two paths name one file (through symbolic or hard links); false when either is absent.
@@ -220,10 +276,10 @@ fn same_file(a: &Path, b: &Path) -> bool {
     false
 }
 
-/// Writes `text` to `path` atomically: into a new file beside it, then renamed over it, so that
-/// a reader never sees half a file and a failure leaves the old one in place.
-fn write_file(path: &str, text: &str) -> Result<(), String> {
-    let target = Path::new(path);
+/// Writes `bytes` to `target` atomically: into a new file beside it, then renamed over it, so
+/// that a reader never sees half a file and a failure leaves the old one in place.
+fn write_file(target: &Path, bytes: &[u8]) -> Result<(), String> {
+    let path = target.display();
     let fail = |e: std::io::Error| format!("cannot write `{path}`: {e}");
     let file_name = target
         .file_name()
@@ -248,7 +304,7 @@ fn write_file(path: &str, text: &str) -> Result<(), String> {
         .unwrap_or_else(|| Err(std::io::ErrorKind::AlreadyExists.into()))
         .map_err(fail)?;
     let written = file
-        .write_all(text.as_bytes())
+        .write_all(bytes)
         .and_then(|()| file.sync_all())
         .and_then(|()| {
             drop(file);
@@ -262,9 +318,9 @@ fn write_file(path: &str, text: &str) -> Result<(), String> {
 }
 
 /// Writes to standard output; a closed pipe is an I/O problem (exit 2), never a panic.
-fn write_stdout(text: &str) -> Result<(), String> {
+fn write_stdout(bytes: &[u8]) -> Result<(), String> {
     let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())
+    out.write_all(bytes)
         .and_then(|()| out.flush())
         .map_err(|e| format!("cannot write to standard output: {e}"))
 }

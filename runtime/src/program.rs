@@ -1,0 +1,272 @@
+//! The program: a mission's state machine as flat tables of fixed-width records, indexed by
+//! `u32`. It is what the compiler's back end builds, what the binary format (`docs/bytecode.md`)
+//! stores and what the VM runs. Nothing here refers to the compiler: the vocabulary (actions,
+//! skills, parameters) is carried by name, for the vehicle to bind at load time.
+//!
+//! A `Program` may be built by anyone and so may be wrong; only a [`crate::Verified`] one (every
+//! index in range, every range inside its table, the tree a tree) can be run.
+
+/// "No such index": the root's parent, a last child's sequence transition.
+pub const NONE: u32 = u32::MAX;
+
+/// A slice of one of the program's flat tables: `start..start + len`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Range {
+    pub start: u32,
+    pub len: u32,
+}
+
+impl Range {
+    pub const EMPTY: Range = Range { start: 0, len: 0 };
+
+    pub fn new(start: usize, len: usize) -> Range {
+        Range {
+            start: start as u32,
+            len: len as u32,
+        }
+    }
+
+    pub fn indices(self) -> std::ops::Range<usize> {
+        self.start as usize..self.start as usize + self.len as usize
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Program {
+    pub vocabulary: Vocabulary,
+    /// Number and point constants, by index.
+    pub numbers: Vec<f64>,
+    pub points: Vec<[f64; 3]>,
+    pub texts: Vec<String>,
+    /// State 0 is the root (the mission); the others follow in depth-first order.
+    pub states: Vec<State>,
+    /// Child lists of compound states, as ranges into this table (state indices).
+    pub children: Vec<u32>,
+    pub conditions: Vec<Condition>,
+    /// Guards (of states and events) as ranges into this table (condition indices).
+    pub guards: Vec<u32>,
+    /// Entry and exit effects, as ranges into this table.
+    pub effects: Vec<Effect>,
+    pub calls: Vec<Call>,
+    /// Arguments of calls, as ranges into this table.
+    pub arguments: Vec<Argument>,
+    /// Handler bodies, as ranges into this table (call indices).
+    pub body_calls: Vec<u32>,
+    /// In priority order.
+    pub events: Vec<Event>,
+    /// How many memory labels the mission has.
+    pub labels: u32,
+    /// Names and source locations; absent in a stripped program.
+    pub debug: Option<Debug>,
+}
+
+/// The names the program uses, in the order its indices count them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Vocabulary {
+    pub actions: Vec<Action>,
+    pub skills: Vec<String>,
+    pub parameters: Vec<Parameter>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Action {
+    pub name: String,
+    /// Whether it commands the vehicle: false for MEMORIZE_POINT, which an event performs at once
+    /// without preempting the running action (`docs/semantics.md` S9a).
+    pub commands_vehicle: bool,
+    pub arguments: Vec<ArgumentDef>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArgumentDef {
+    pub name: String,
+    /// A label given to this argument is written when the action is done (MEMORIZE_POINT).
+    pub writes_label: bool,
+    /// For enumeration arguments, the words by index.
+    pub values: Vec<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum ParamType {
+    Number = 0,
+    Set = 1,
+    Enum = 2,
+    Bool = 3,
+    Task = 4,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Source {
+    Vehicle = 0,
+    CurrentTask = 1,
+    ActionOutcome = 2,
+    ActionFailure = 3,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub ty: ParamType,
+    pub source: Source,
+    /// The skill (index into `Vocabulary::skills`) whose activity feeds it, or [`NONE`].
+    pub skill: u32,
+    /// For enumerations, the words by index (for `action_outcome`: `success` and `failure`).
+    pub values: Vec<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StateKind {
+    /// Children (state indices) in `Program::children`.
+    Compound(Range),
+    /// The call in `Program::calls`.
+    Leaf(u32),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct State {
+    /// [`NONE`] for the root.
+    pub parent: u32,
+    pub kind: StateKind,
+    /// The sequence transition: the next sibling, or [`NONE`] for a last child.
+    pub next: u32,
+    /// At least 1.
+    pub repeat: u32,
+    pub guard: Range,
+    pub entry: Range,
+    pub exit: Range,
+    /// The innermost source task it stands for ([`NONE`] for the root): traces name it, the
+    /// debug section gives its path.
+    pub task: u32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Comparison {
+    Equal = 0,
+    NotEqual = 1,
+    Less = 2,
+    LessOrEqual = 3,
+    Greater = 4,
+    GreaterOrEqual = 5,
+    Includes = 6,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// Index into `Program::numbers`.
+    Number(u32),
+    /// Index into the parameter's `values`.
+    Enum(u32),
+    Bool(bool),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Condition {
+    Compare {
+        parameter: u32,
+        comparison: Comparison,
+        value: Value,
+    },
+    Known {
+        label: u32,
+        known: bool,
+    },
+    /// The state is on the active path (negated: is not).
+    InState {
+        state: u32,
+        negated: bool,
+    },
+    Const(bool),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Effect {
+    /// Skill indices.
+    SkillOn(u32),
+    SkillOff(u32),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Call {
+    /// Index into `Vocabulary::actions`.
+    pub action: u32,
+    pub arguments: Range,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Argument {
+    /// Index into the action's `arguments`.
+    pub index: u32,
+    pub value: ArgValue,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ArgValue {
+    /// Index into `Program::numbers`.
+    Number(u32),
+    /// Index into `Program::points`.
+    Point(u32),
+    /// Index into the argument's `values`.
+    Enum(u32),
+    Bool(bool),
+    /// Index into `Program::texts`.
+    Text(u32),
+    /// A memory label.
+    Label(u32),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Outcome {
+    Completed = 0,
+    Aborted = 1,
+    Failed = 2,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Termination {
+    Next,
+    Continue,
+    /// A state, or [`NONE`] for the interrupted leaf.
+    Repeat(u32),
+    Abort(u32),
+    Jump(u32),
+    End(Outcome),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Event {
+    /// The state while which the event is live.
+    pub scope: u32,
+    pub guard: Range,
+    /// Calls in `Program::body_calls`.
+    pub body: Range,
+    pub termination: Termination,
+}
+
+/// What a stripped program loses: names and where each thing was written.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Debug {
+    /// The mission file's name as given to the compiler.
+    pub file: String,
+    pub mission: String,
+    /// By source task index: the task's path (`a/b/c`).
+    pub task_paths: Vec<String>,
+    /// By event index.
+    pub event_names: Vec<String>,
+    pub labels: Vec<String>,
+    /// By state, call, condition and event index: where it was written.
+    pub state_locations: Vec<Location>,
+    pub call_locations: Vec<Location>,
+    pub condition_locations: Vec<Location>,
+    pub event_locations: Vec<Location>,
+}
+
+/// A line and column in the mission file, both from 1 (columns in characters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Location {
+    pub line: u32,
+    pub column: u32,
+}

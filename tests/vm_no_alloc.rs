@@ -1,0 +1,177 @@
+//! The shipped missions allocate nothing per step on the VM: each is compiled, written, loaded
+//! and run against generated scripts whose observations are computed before the run, with a
+//! counting global allocator armed on this thread only while `Machine::step` runs.
+
+#[path = "../compiler/tests/support/random_mission.rs"]
+mod random_mission;
+mod support;
+
+use proptest::strategy::{Strategy, ValueTree};
+use proptest::test_runner::TestRunner;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use tml_compiler::back;
+use tml_compiler::compile::{Options, compile_source};
+use tml_compiler::interp::{Environment, ParamValue, Status};
+use tml_compiler::limits::Limits;
+use tml_compiler::profile::Profile;
+use tml_runtime::program::{NONE, Source};
+use tml_runtime::vm::{self, CallRef, Machine, ParamRef, StepResult, Vehicle, VmEvent};
+
+struct Counting;
+
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<u64> = const { Cell::new(0) };
+}
+
+fn note() {
+    if ARMED.with(Cell::get) {
+        COUNT.with(|c| c.set(c.get() + 1));
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// One step's observation in the program's indices.
+struct Observed {
+    status: vm::Status,
+    values: Vec<Option<Owned>>,
+}
+
+enum Owned {
+    Number(f64),
+    Set(Vec<f64>),
+    Enum(u32),
+    Bool(bool),
+}
+
+struct Replay {
+    steps: Vec<Observed>,
+    at: usize,
+}
+
+impl Vehicle for Replay {
+    fn request(&mut self, _: CallRef<'_>) {}
+    fn cancel(&mut self) {}
+    fn status(&mut self) -> vm::Status {
+        self.steps[self.at].status
+    }
+    fn set_skill(&mut self, _: u32, _: bool) {}
+    fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
+        Some(
+            match self.steps[self.at].values[parameter as usize].as_ref()? {
+                Owned::Number(x) => ParamRef::Number(*x),
+                Owned::Set(items) => ParamRef::Set(items),
+                Owned::Enum(v) => ParamRef::Enum(*v),
+                Owned::Bool(b) => ParamRef::Bool(*b),
+            },
+        )
+    }
+    fn position(&mut self) -> [f64; 3] {
+        [1.0, 2.0, 3.0]
+    }
+}
+
+const STEPS: usize = 400;
+
+#[test]
+fn shipped_missions_allocate_nothing_per_step() {
+    ARMED.with(|a| a.set(true));
+    drop(std::hint::black_box(vec![1u8]));
+    ARMED.with(|a| a.set(false));
+    assert_eq!(COUNT.with(|c| c.replace(0)), 1, "the counter counts");
+    let profile = Profile::builtin();
+    let mut runner = TestRunner::deterministic();
+    let strategy = random_mission::script();
+    let mut steps = 0u64;
+    for name in ["imav2016.xml", "search_5_1.xml"] {
+        let xml = std::fs::read_to_string(support::root().join("missions").join(name))
+            .expect("a shipped mission");
+        let module = compile_source(&xml, &profile, &Limits::default(), Options::default())
+            .module
+            .expect("it compiles");
+        let bytes = tml_runtime::binary::write(&back::emit(&module, &profile, None));
+        let verified = tml_runtime::load(&bytes).expect("it loads");
+        let program = verified.program();
+        let parameters = &program.vocabulary.parameters;
+        let ids: Vec<Option<u32>> = parameters
+            .iter()
+            .map(|p| profile.find_parameter(&p.name).map(|f| f.id()))
+            .collect();
+        let reasons = parameters
+            .iter()
+            .find(|p| p.source == Source::ActionFailure)
+            .map_or_else(Vec::new, |p| p.values.clone());
+        for _ in 0..16 {
+            let script = strategy.new_tree(&mut runner).expect("a script").current();
+            let mut env = script.environment(&profile);
+            let observed = (0..=STEPS as u64)
+                .map(|step| {
+                    let o = env.observe(step);
+                    let status = match o.status {
+                        Status::Running => vm::Status::Running,
+                        Status::Done => vm::Status::Done,
+                        Status::Failed(word) => vm::Status::Failed(
+                            reasons
+                                .iter()
+                                .position(|r| r == word)
+                                .map_or(NONE, |i| i as u32),
+                        ),
+                    };
+                    let values = ids
+                        .iter()
+                        .zip(parameters)
+                        .map(|(id, def)| {
+                            Some(match o.values[(*id)? as usize].as_ref()? {
+                                ParamValue::Number(x) => Owned::Number(*x),
+                                ParamValue::Set(items) => Owned::Set(items.clone()),
+                                ParamValue::Bool(b) => Owned::Bool(*b),
+                                ParamValue::Enum(i) => {
+                                    let word = &profile.parameters[(*id)? as usize].values[*i];
+                                    Owned::Enum(def.values.iter().position(|v| v == word)? as u32)
+                                }
+                            })
+                        })
+                        .collect();
+                    Observed { status, values }
+                })
+                .collect();
+            let mut vehicle = Replay {
+                steps: observed,
+                at: 0,
+            };
+            let mut machine = Machine::new(&verified);
+            let mut events = 0u64;
+            let mut sink = |_: u64, _: VmEvent<'_>| events += 1;
+            for at in 0..=STEPS {
+                vehicle.at = at;
+                steps += 1;
+                ARMED.with(|a| a.set(true));
+                let result = machine.step(&mut vehicle, &mut sink);
+                ARMED.with(|a| a.set(false));
+                if result != StepResult::Running {
+                    break;
+                }
+            }
+            assert!(events > 0);
+        }
+    }
+    assert_eq!(COUNT.with(Cell::get), 0, "allocations in {steps} steps");
+    assert!(steps > 100, "{steps} steps");
+}
