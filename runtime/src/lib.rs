@@ -8,6 +8,7 @@
 pub mod binary;
 pub mod disasm;
 pub mod program;
+pub mod script;
 mod verify;
 pub mod vm;
 

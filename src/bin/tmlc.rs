@@ -3,6 +3,11 @@
 //! By default it compiles the mission into the runtime's binary (`docs/bytecode.md`), written
 //! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
 
+#[path = "../output.rs"]
+mod output;
+
+use output::{same_file, write_file, write_stdout};
+
 use clap::{Parser, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 use std::io::{IsTerminal, Read, Write};
@@ -257,72 +262,6 @@ fn destination(cli: &Cli, file: &str) -> Result<Option<Destination>, String> {
         );
     }
     Ok(Some(destination))
-}
-
-/// Whether two paths name one file (through symbolic or hard links); false when either is absent.
-fn same_file(a: &Path, b: &Path) -> bool {
-    if let (Ok(x), Ok(y)) = (std::fs::canonicalize(a), std::fs::canonicalize(b))
-        && x == y
-    {
-        return true;
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
-            return x.dev() == y.dev() && x.ino() == y.ino();
-        }
-    }
-    false
-}
-
-/// Writes `bytes` to `target` atomically: into a new file beside it, then renamed over it, so
-/// that a reader never sees half a file and a failure leaves the old one in place.
-fn write_file(target: &Path, bytes: &[u8]) -> Result<(), String> {
-    let path = target.display();
-    let fail = |e: std::io::Error| format!("cannot write `{path}`: {e}");
-    let file_name = target
-        .file_name()
-        .ok_or_else(|| format!("cannot write `{path}`: not a file name"))?;
-    let dir = match target.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let (temp, mut file) = (0..100)
-        .find_map(|n| {
-            let temp = dir.join(format!(
-                ".{}.{}-{n}.tmp",
-                file_name.to_string_lossy(),
-                std::process::id()
-            ));
-            match std::fs::File::create_new(&temp) {
-                Ok(f) => Some(Ok((temp, f))),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => None,
-                Err(e) => Some(Err(e)),
-            }
-        })
-        .unwrap_or_else(|| Err(std::io::ErrorKind::AlreadyExists.into()))
-        .map_err(fail)?;
-    let written = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            std::fs::rename(&temp, target)
-        });
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&temp);
-        return Err(fail(e));
-    }
-    Ok(())
-}
-
-/// Writes to standard output; a closed pipe is an I/O problem (exit 2), never a panic.
-fn write_stdout(bytes: &[u8]) -> Result<(), String> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(bytes)
-        .and_then(|()| out.flush())
-        .map_err(|e| format!("cannot write to standard output: {e}"))
 }
 
 fn summary(verb: &str, errors: usize, warnings: usize) -> String {

@@ -1,5 +1,7 @@
-//! A comparison of a parameter's value with a constant (S6): exactly the reference interpreter's
-//! `compare`, kept apart so that it can be tested on its own.
+//! A comparison of a parameter's value with a constant (S6): the same rule as the reference
+//! interpreter's `compare`, written again on purpose. The interpreter is the oracle the VM is
+//! tested against (`tests/vm_equivalence.rs`); an oracle that shared the VM's code would not test
+//! it.
 
 use super::vehicle::ParamRef;
 use crate::program::Comparison;

@@ -1,0 +1,313 @@
+//! `tmlrt`: the TML runtime's command line. It loads a compiled mission (`tmlc -o`), refusing
+//! any file the verifier does not accept, and runs it on the VM against a scripted vehicle
+//! (`--script`, `docs/script.md`), printing a summary and, with `--trace`, one JSON line per
+//! event; `--disasm` prints a verified file's disassembly.
+//!
+//! Exit codes: 0 completed, 3 aborted by the mission, 4 failed, faulted or stopped at the step
+//! limit, 1 the file refused, 2 usage or I/O (a bad script included).
+
+#[path = "../../output.rs"]
+mod output;
+
+use output::{same_file, write_file, write_stdout};
+mod trace;
+
+use clap::Parser;
+use std::cell::RefCell;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use tml_runtime::program::Outcome;
+use tml_runtime::script::{Script, ScriptedVehicle};
+use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
+use trace::{Finish, Here, Tracer, round};
+
+/// The largest mission binary or script read.
+const MAX_FILE_BYTES: u64 = 64 << 20;
+
+#[derive(Parser)]
+#[command(name = "tmlrt", version, about = "The TML mission runtime", long_about = None)]
+struct Cli {
+    /// The compiled mission (`tmlc mission.xml -o mission.bin`).
+    file: String,
+    /// Run against the scripted vehicle of FILE (TOML, docs/script.md).
+    #[arg(long, value_name = "FILE", required_unless_present_any = ["disasm", "sim"])]
+    script: Option<String>,
+    /// Write the run's events as JSON lines to FILE (atomically); `-` is standard output (the
+    /// summary then goes to standard error).
+    #[arg(long, value_name = "FILE", requires = "script")]
+    trace: Option<String>,
+    /// Stop after N steps if the mission has not ended (exit 4).
+    #[arg(long, value_name = "N", default_value_t = 100_000, requires = "script")]
+    max_steps: u64,
+    /// Print the disassembly of the verified file instead of running it.
+    #[arg(long, conflicts_with_all = ["script", "sim"])]
+    disasm: bool,
+    /// Run against the drone simulator (not built yet).
+    #[arg(long, conflicts_with = "script")]
+    sim: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    match run(&cli) {
+        Ok(code) => code,
+        Err(Failure::Usage(message)) => {
+            let _ = writeln!(std::io::stderr(), "error: {message}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Refused(message)) => {
+            let _ = writeln!(std::io::stderr(), "error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+enum Failure {
+    /// Usage or I/O: exit 2.
+    Usage(String),
+    /// The bytecode refused: exit 1.
+    Refused(String),
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure::Usage(message)
+    }
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, Failure> {
+    if cli.sim {
+        return Err(Failure::Usage(
+            "the simulator is not built yet: `--sim` is to come; run against a script with \
+             `--script FILE`"
+                .to_string(),
+        ));
+    }
+    let bytes = read(&cli.file, "mission binary")?;
+    let verified = tml_runtime::load(&bytes).map_err(|e| {
+        Failure::Refused(format!(
+            "`{}` refused at byte offset {}: {}",
+            cli.file, e.offset, e.reason
+        ))
+    })?;
+    if cli.disasm {
+        write_stdout(tml_runtime::disasm::print(&verified).as_bytes())?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let Some(script_path) = cli.script.as_deref() else {
+        return Err("nothing to run against: give `--script FILE`"
+            .to_string()
+            .into());
+    };
+    let text = read(script_path, "script")?;
+    let text = String::from_utf8(text)
+        .map_err(|e| format!("cannot read script `{script_path}`: not UTF-8: {e}"))?;
+    let program = verified.program();
+    let script = Script::parse(&text, program).map_err(|e| format!("{script_path}:{e}"))?;
+    let trace_to = match cli.trace.as_deref() {
+        None => None,
+        Some("-") => Some(None),
+        Some(path) => {
+            let path = PathBuf::from(path);
+            for input in [&cli.file, script_path] {
+                if same_file(Path::new(input), &path) {
+                    return Err(format!(
+                        "`{}` is an input of the run; refusing to write the trace over it",
+                        path.display()
+                    )
+                    .into());
+                }
+            }
+            Some(Some(path))
+        }
+    };
+
+    let tracer = RefCell::new(Tracer::new(program, trace_to.is_some()));
+    let mut inner = script.vehicle();
+    let mut stdout = std::io::stdout().lock();
+    let streaming = matches!(trace_to, Some(None));
+    let mut machine = Machine::new(&verified);
+    let mut last = 0;
+    for step in 0..=cli.max_steps {
+        inner.advance(step);
+        last = step;
+        tracer.borrow_mut().here = Here {
+            step,
+            t: inner.time(),
+            pos: inner.here(),
+            battery: inner.battery(),
+        };
+        if step == 0 {
+            tracer.borrow_mut().mission_start();
+        }
+        let mut vehicle = Observed {
+            inner: &mut inner,
+            tracer: &tracer,
+        };
+        let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
+        let result = machine.step(&mut vehicle, &mut sink);
+        if streaming {
+            tracer
+                .borrow_mut()
+                .flush(&mut stdout)
+                .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+        }
+        if result != StepResult::Running {
+            break;
+        }
+    }
+    let mut tracer = tracer.into_inner();
+    if tracer.finish.is_none() {
+        tracer.end(Finish::StepLimit);
+    }
+    match &trace_to {
+        Some(None) => tracer
+            .flush(&mut stdout)
+            .and_then(|()| stdout.flush())
+            .map_err(|e| format!("cannot write the trace to standard output: {e}"))?,
+        Some(Some(path)) => {
+            write_file(path, tracer.out.as_deref().unwrap_or_default())?;
+        }
+        None => {}
+    }
+    let summary = summary(&tracer, &script, &inner, last);
+    if streaming {
+        let _ = std::io::stderr().write_all(summary.as_bytes());
+    } else {
+        write_stdout(summary.as_bytes())?;
+    }
+    Ok(ExitCode::from(match tracer.finish {
+        Some(Finish::Outcome(Outcome::Completed)) => 0,
+        Some(Finish::Outcome(Outcome::Aborted)) => 3,
+        _ => 4,
+    }))
+}
+
+/// The scripted vehicle, with its cancellations and failure reasons reported to the trace.
+struct Observed<'a, 's> {
+    inner: &'a mut ScriptedVehicle<'s>,
+    tracer: &'a RefCell<Tracer<'s>>,
+}
+
+impl Vehicle for Observed<'_, '_> {
+    fn request(&mut self, call: CallRef<'_>) {
+        self.tracer.borrow_mut().requested(call.call());
+        self.inner.request(call);
+    }
+
+    fn cancel(&mut self) {
+        self.tracer.borrow_mut().cancelled();
+        self.inner.cancel();
+    }
+
+    fn status(&mut self) -> Status {
+        let status = self.inner.status();
+        if let Status::Failed(_) = status {
+            self.tracer.borrow_mut().reason = self.inner.failure_reason().to_string();
+        }
+        status
+    }
+
+    fn set_skill(&mut self, skill: u32, on: bool) {
+        self.inner.set_skill(skill, on);
+    }
+
+    fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
+        self.inner.parameter(parameter)
+    }
+
+    fn position(&mut self) -> [f64; 3] {
+        self.inner.position()
+    }
+}
+
+/// A number as people read it: at most three decimals, no trailing zeros.
+fn num(x: f64) -> String {
+    let s = format!("{:.3}", round(x, 1e3));
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+fn summary(
+    tracer: &Tracer<'_>,
+    script: &Script,
+    vehicle: &ScriptedVehicle<'_>,
+    step: u64,
+) -> String {
+    let program = tracer.program();
+    let mut s = String::new();
+    let mission = program
+        .debug
+        .as_ref()
+        .map_or("(stripped)", |d| d.mission.as_str());
+    s += &format!("mission: {mission}\n");
+    let outcome = match tracer.finish {
+        Some(Finish::Outcome(Outcome::Completed)) => "completed".to_string(),
+        Some(Finish::Outcome(Outcome::Aborted)) => "aborted".to_string(),
+        Some(Finish::Outcome(Outcome::Failed)) => "failed".to_string(),
+        Some(Finish::Budget) => format!("faulted: the instruction budget ran out at step {step}"),
+        Some(Finish::StepLimit) | None => {
+            format!("stopped: the step limit ({step} steps) was reached before the mission ended")
+        }
+    };
+    s += &format!("outcome: {outcome}\n");
+    s += &format!(
+        "simulated time: {} s ({step} steps of {} s)\n",
+        num(script.time(step)),
+        num(script.step_seconds())
+    );
+    s += &format!(
+        "actions requested: {} ({} failed, {} cancelled)\n",
+        tracer.requests, tracer.failed, tracer.cancelled
+    );
+    let fired: Vec<String> = tracer
+        .fired
+        .iter()
+        .map(|&(e, t)| format!("{} at {} s", tracer.event_name(e), num(t)))
+        .collect();
+    if fired.is_empty() {
+        s += "events fired: 0\n";
+    } else {
+        s += &format!("events fired: {} ({})\n", fired.len(), fired.join(", "));
+    }
+    let p = vehicle.here();
+    s += &format!(
+        "final position: ({}, {}, {})\n",
+        num(p[0]),
+        num(p[1]),
+        num(p[2])
+    );
+    match vehicle.battery() {
+        Some(b) => s += &format!("battery: {} %\n", num(b)),
+        None => s += "battery: unknown\n",
+    }
+    s
+}
+
+/// Reads a file, refusing more than [`MAX_FILE_BYTES`] without reading it all.
+fn read(path: &str, what: &str) -> Result<Vec<u8>, String> {
+    let f = std::fs::File::open(path).map_err(|e| format!("cannot read {what} `{path}`: {e}"))?;
+    let mut bytes = Vec::new();
+    f.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read {what} `{path}`: {e}"))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!("{what} `{path}` is larger than 64 MiB"));
+    }
+    Ok(bytes)
+}
