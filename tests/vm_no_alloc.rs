@@ -2,14 +2,14 @@
 //! and run against generated scripts whose observations are computed before the run, with a
 //! counting global allocator armed on this thread only while `Machine::step` runs.
 
+#[path = "../runtime/tests/support/counting.rs"]
+mod counting;
 #[path = "../compiler/tests/support/random_mission.rs"]
 mod random_mission;
 mod support;
 
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use tml_compiler::back;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{Environment, ParamValue, Status};
@@ -18,35 +18,8 @@ use tml_compiler::profile::Profile;
 use tml_runtime::program::{NONE, Source};
 use tml_runtime::vm::{self, CallRef, Machine, ParamRef, StepResult, Vehicle, VmEvent};
 
-struct Counting;
-
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<u64> = const { Cell::new(0) };
-}
-
-fn note() {
-    if ARMED.with(Cell::get) {
-        COUNT.with(|c| c.set(c.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: counting::Counting = counting::Counting;
 
 /// One step's observation in the program's indices.
 struct Observed {
@@ -92,10 +65,10 @@ const STEPS: usize = 400;
 
 #[test]
 fn shipped_missions_allocate_nothing_per_step() {
-    ARMED.with(|a| a.set(true));
+    counting::arm();
     drop(std::hint::black_box(vec![1u8]));
-    ARMED.with(|a| a.set(false));
-    assert_eq!(COUNT.with(|c| c.replace(0)), 1, "the counter counts");
+    counting::disarm();
+    assert_eq!(counting::take(), 1, "the counter counts");
     let profile = Profile::builtin();
     let mut runner = TestRunner::deterministic();
     let strategy = random_mission::script();
@@ -162,9 +135,9 @@ fn shipped_missions_allocate_nothing_per_step() {
             for at in 0..=STEPS {
                 vehicle.at = at;
                 steps += 1;
-                ARMED.with(|a| a.set(true));
+                counting::arm();
                 let result = machine.step(&mut vehicle, &mut sink);
-                ARMED.with(|a| a.set(false));
+                counting::disarm();
                 if result != StepResult::Running {
                     break;
                 }
@@ -172,6 +145,6 @@ fn shipped_missions_allocate_nothing_per_step() {
             assert!(events > 0);
         }
     }
-    assert_eq!(COUNT.with(Cell::get), 0, "allocations in {steps} steps");
+    assert_eq!(counting::count(), 0, "allocations in {steps} steps");
     assert!(steps > 100, "{steps} steps");
 }

@@ -3,43 +3,16 @@
 //! move (repeats and S3's shortcut, guards, skills, handlers that preempt and memorize, pending
 //! edges, each termination, failures, the end).
 
+#[path = "support/counting.rs"]
+mod counting;
 mod vm_support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use tml_runtime::program::{Comparison, Outcome};
 use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
 use vm_support::*;
 
-struct Counting;
-
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<u64> = const { Cell::new(0) };
-}
-
-fn note() {
-    if ARMED.with(Cell::get) {
-        COUNT.with(|c| c.set(c.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: counting::Counting = counting::Counting;
 
 /// A vehicle that allocates nothing: a fixed cycle of statuses and battery values.
 struct Quiet {
@@ -115,11 +88,11 @@ fn mission(then: Then) -> Mission {
 #[test]
 fn steps_allocate_nothing() {
     // The counter works.
-    ARMED.with(|a| a.set(true));
+    counting::arm();
     let boxed = std::hint::black_box(Box::new(1u8));
-    ARMED.with(|a| a.set(false));
+    counting::disarm();
     drop(boxed);
-    assert_eq!(COUNT.with(|c| c.replace(0)), 1);
+    assert_eq!(counting::take(), 1);
 
     let terminations = [
         Then::Next,
@@ -164,7 +137,7 @@ fn steps_allocate_nothing() {
             requests: 0,
         };
         let mut sink = |_: u64, _: VmEvent<'_>| events += 1;
-        ARMED.with(|a| a.set(true));
+        counting::arm();
         for step in 0..3_000 {
             vehicle.step = step;
             steps += 1;
@@ -172,9 +145,9 @@ fn steps_allocate_nothing() {
                 break;
             }
         }
-        ARMED.with(|a| a.set(false));
+        counting::disarm();
     }
-    assert_eq!(COUNT.with(Cell::get), 0, "allocations in {steps} steps");
+    assert_eq!(counting::count(), 0, "allocations in {steps} steps");
     eprintln!("{steps} steps, {events} events, no allocation");
     assert!(
         steps > 10_000 && events > 10_000,
