@@ -3,10 +3,10 @@
 //! By default it compiles the mission into the runtime's binary (`docs/bytecode.md`), written
 //! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
 
-#[path = "../output.rs"]
-mod output;
+#[path = "../common.rs"]
+mod common;
 
-use output::{same_file, write_file, write_stdout};
+use common::{same_file, write_file, write_stdout};
 
 use clap::{Parser, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
@@ -99,16 +99,9 @@ enum Color {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli: Cli = match common::parse_args() {
         Ok(cli) => cli,
-        Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            };
-        }
+        Err(code) => return code,
     };
     match run(&cli) {
         Ok(code) => code,

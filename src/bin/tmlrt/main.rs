@@ -6,10 +6,10 @@
 //! Exit codes: 0 completed, 3 aborted by the mission, 4 failed, faulted or stopped at the step
 //! limit, 1 the file refused, 2 usage or I/O (a bad script included).
 
-#[path = "../../output.rs"]
-mod output;
+#[path = "../../common.rs"]
+mod common;
 
-use output::{same_file, write_file, write_stdout};
+use common::{same_file, write_file, write_stdout};
 mod trace;
 
 use clap::Parser;
@@ -49,16 +49,9 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli: Cli = match common::parse_args() {
         Ok(cli) => cli,
-        Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            };
-        }
+        Err(code) => return code,
     };
     match run(&cli) {
         Ok(code) => code,

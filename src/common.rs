@@ -1,8 +1,23 @@
-//! Writing the binaries' outputs safely, shared by `tmlc` and `tmlrt` (each includes this file):
-//! files are written atomically and never over an input, standard output never panics.
+//! What `tmlc` and `tmlrt` share (each includes this file): reading the command line with the
+//! exit codes both promise (2 for a usage error, never clap's own), and writing outputs safely
+//! (files atomically and never over an input, standard output without panicking).
 
 use std::io::Write;
 use std::path::Path;
+use std::process::ExitCode;
+
+/// The parsed command line, or the exit code after clap has printed help, a version or a usage
+/// error (2).
+pub fn parse_args<C: clap::Parser>() -> Result<C, ExitCode> {
+    C::try_parse().map_err(|e| {
+        let _ = e.print();
+        if e.use_stderr() {
+            ExitCode::from(2)
+        } else {
+            ExitCode::SUCCESS
+        }
+    })
+}
 
 /// Whether two paths name one file (through symbolic or hard links); false when either is absent.
 pub fn same_file(a: &Path, b: &Path) -> bool {
