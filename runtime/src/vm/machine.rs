@@ -123,7 +123,7 @@ impl<'p> Machine<'p> {
     /// A machine at the start of the mission, with everything a run needs allocated.
     pub fn new(verified: &'p Verified) -> Self {
         let program = verified.program();
-        let depth = tree_depth(program);
+        let depth = verified.max_depth();
         let parameters = &program.vocabulary.parameters;
         let about_outcome = (0..program.events.len() as u32)
             .filter(|&e| {
@@ -713,24 +713,6 @@ impl<'p> Machine<'p> {
             },
         }
     }
-}
-
-/// The number of states on the longest chain from the root (the root counts 1).
-fn tree_depth(program: &Program) -> usize {
-    if program.states.is_empty() {
-        return 0;
-    }
-    let mut deepest = 0;
-    let mut stack = vec![(0u32, 1usize)];
-    while let Some((state, depth)) = stack.pop() {
-        deepest = deepest.max(depth);
-        if let StateKind::Compound(children) = program.states[state as usize].kind {
-            for &child in &program.children[children.indices()] {
-                stack.push((child, depth + 1));
-            }
-        }
-    }
-    deepest
 }
 
 /// Several times the worst step of a correct run: the walk may cross each state's subtree once
