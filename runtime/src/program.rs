@@ -270,3 +270,45 @@ pub struct Location {
     pub line: u32,
     pub column: u32,
 }
+
+/// Binding by name: how a vehicle finds, once at load time, the indices of the names it knows.
+/// These are the only way a vehicle should look names up: in a stripped program the names are
+/// not stored, only what identifies them (`docs/bytecode.md`).
+impl Vocabulary {
+    pub fn action(&self, name: &str) -> Option<u32> {
+        position(self.actions.iter().map(|a| a.name.as_str()), name)
+    }
+
+    pub fn skill(&self, name: &str) -> Option<u32> {
+        position(self.skills.iter().map(String::as_str), name)
+    }
+
+    pub fn parameter(&self, name: &str) -> Option<u32> {
+        position(self.parameters.iter().map(|p| p.name.as_str()), name)
+    }
+}
+
+impl Action {
+    /// The index of the argument called `name` in [`Action::arguments`].
+    pub fn argument(&self, name: &str) -> Option<u32> {
+        position(self.arguments.iter().map(|a| a.name.as_str()), name)
+    }
+}
+
+impl ArgumentDef {
+    /// The index of the enumeration word `word` in [`ArgumentDef::values`].
+    pub fn value(&self, word: &str) -> Option<u32> {
+        position(self.values.iter().map(String::as_str), word)
+    }
+}
+
+impl Parameter {
+    /// The index of the enumeration word `word` in [`Parameter::values`].
+    pub fn value(&self, word: &str) -> Option<u32> {
+        position(self.values.iter().map(String::as_str), word)
+    }
+}
+
+fn position<'a>(mut names: impl Iterator<Item = &'a str>, name: &str) -> Option<u32> {
+    names.position(|n| n == name).map(|i| i as u32)
+}
