@@ -1,3 +1,4 @@
-//! The drone simulator the runtime flies missions against.
-//!
-//! Empty until the simulator lands (see `ARCHITECTURE.md`).
+//! The drone simulator the runtime flies missions against: a deterministic, fixed-step world
+//! (`world`) and a vehicle in it that implements the runtime's `Vehicle` trait.
+
+pub mod world;

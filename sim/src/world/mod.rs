@@ -1,0 +1,5 @@
+//! World files: what the simulated vehicle flies in.
+
+mod model;
+
+pub use model::*;
