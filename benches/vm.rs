@@ -175,7 +175,7 @@ fn steps(c: &mut Criterion) {
         .vocabulary
         .actions
         .iter()
-        .position(|a| a.name == HELD_ACTION)
+        .position(|a| a.name.is(HELD_ACTION))
         .expect("the mission explores") as u32;
     let held_id = profile
         .find_action(HELD_ACTION)

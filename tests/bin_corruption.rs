@@ -19,7 +19,7 @@ use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_runtime::binary::{self, HEADER_LEN};
-use tml_runtime::program::{ParamType, Program};
+use tml_runtime::program::{ParamType, Program, Termination};
 use tml_runtime::vm::{ArgRef, CallRef, Machine, ParamRef, Status, StepResult, Vehicle};
 
 /// The most steps a corrupted program is run for (after step 0).
@@ -29,12 +29,32 @@ const STEP_LIMIT: u64 = 10_000;
 struct Sample {
     name: String,
     bytes: Vec<u8>,
-    /// The largest `repeat` of its states as emitted.
-    repeat: u32,
+    /// How much it can loop as emitted.
+    loops: Loops,
 }
 
-fn largest_repeat(program: &Program) -> u32 {
-    program.states.iter().map(|s| s.repeat).max().unwrap_or(0)
+/// What lets a program loop: its largest `repeat`, and how many of its events repeat or jump.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Loops {
+    repeat: u32,
+    backwards: usize,
+}
+
+fn loops(program: &Program) -> Loops {
+    Loops {
+        repeat: program.states.iter().map(|s| s.repeat).max().unwrap_or(0),
+        backwards: program
+            .events
+            .iter()
+            .filter(|e| matches!(e.termination, Termination::Repeat(_) | Termination::Jump(_)))
+            .count(),
+    }
+}
+
+/// Whether a corrupted program can loop more than its original: a raised repeat count, or an
+/// event turned into a repeat or a jump.
+fn loops_more(corrupted: Loops, original: Loops) -> bool {
+    corrupted.repeat > original.repeat || corrupted.backwards > original.backwards
 }
 
 fn mission_files(dir: &str) -> Vec<PathBuf> {
@@ -68,7 +88,7 @@ fn samples(dir: &str) -> Vec<Sample> {
             out.push(Sample {
                 name: format!("{dir}/{file} ({variant})"),
                 bytes,
-                repeat: largest_repeat(program),
+                loops: loops(program),
             });
         }
     }
@@ -80,9 +100,9 @@ fn samples(dir: &str) -> Vec<Sample> {
 fn fix_header(bytes: &mut [u8]) {
     if bytes.len() >= HEADER_LEN {
         let len = bytes.len() as u32;
-        bytes[12..16].copy_from_slice(&len.to_le_bytes());
+        bytes[8..12].copy_from_slice(&len.to_le_bytes());
         let crc = crc32fast::hash(&bytes[HEADER_LEN..]);
-        bytes[16..20].copy_from_slice(&crc.to_le_bytes());
+        bytes[12..16].copy_from_slice(&crc.to_le_bytes());
     }
 }
 
@@ -245,11 +265,11 @@ impl Counts {
         );
         assert_eq!(self.refused + self.verified, self.cases);
         assert_eq!(self.ended + self.faulted + self.at_limit, self.runs);
-        // The shipped missions do not loop: only a flip that raised a repeat count may make one
-        // run past the limit.
+        // The shipped missions do not loop: only a flip that raised a repeat count or turned an
+        // event into a repeat or a jump may make one run past the limit.
         assert_eq!(
             self.repeat_raised, self.at_limit,
-            "runs at the step limit with no repeat count raised"
+            "runs at the step limit with no new way to loop"
         );
     }
 }
@@ -327,7 +347,7 @@ fn exercise(bytes: &[u8], sample: &Sample, label: &dyn Fn() -> String, counts: &
                     Run::AtLimit => {
                         counts.at_limit += 1;
                         counts.repeat_raised +=
-                            u64::from(largest_repeat(verified.program()) > sample.repeat);
+                            u64::from(loops_more(loops(verified.program()), sample.loops));
                         // A run still going is a mission looping, and must still be acting.
                         if step != Some(STEP_LIMIT) || u64::from(requests) * 4 < STEP_LIMIT {
                             counts.failures.push(format!(
@@ -397,7 +417,7 @@ fn every_flip_and_truncation_as_stored_is_refused_or_runs_to_an_end() {
     }
     counts.report("as stored", started);
     counts.assert_clean();
-    assert!(counts.cases > 100_000, "{} cases", counts.cases);
+    assert!(counts.cases > 50_000, "{} cases", counts.cases);
 }
 
 #[test]

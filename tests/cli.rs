@@ -595,7 +595,12 @@ fn emit_asm_prints_the_disassembly() {
     let stripped = tmlc(&["missions/search_5_1.xml", "--emit=asm", "--strip"], None);
     assert_eq!(stripped.status.code(), Some(0), "{}", stderr(&stripped));
     let text = stdout(&stripped);
-    assert!(text.contains("GO_TO_POINT"), "{text}");
+    let go_to_point = format!("#{:08x}", crc32fast::hash(b"GO_TO_POINT"));
+    assert!(
+        text.contains(&go_to_point),
+        "stripped names are hashes: {text}"
+    );
+    assert!(!text.contains("GO_TO_POINT"), "{text}");
     assert!(
         !text.contains("search_5_1.xml:"),
         "no locations once stripped:\n{text}"

@@ -276,11 +276,11 @@ fn a_small_mission_gives_exactly_its_events() {
         "{summary}"
     );
 
-    // Stripped, tasks are named by index.
+    // Stripped, tasks are unknown: the states are named by index.
     let bin = compile(&dir, "stripped", mission, &["--strip"]);
     let (code, _, lines) = fly(&bin, script.to_str().unwrap(), &dir);
     assert_eq!(code, 0);
-    assert_eq!(lines[2]["task"], "#0");
+    assert_eq!(lines[2]["task"], "state 1");
 
     // An action that never ends meets the step limit.
     std::fs::write(&script, "[action.LAND]\nduration = inf\n").unwrap();

@@ -54,16 +54,20 @@ impl Names {
             ActionId(found.id())
         };
         Names {
-            actions: v.actions.iter().map(|a| action(&a.name)).collect(),
+            actions: v
+                .actions
+                .iter()
+                .map(|a| action(&a.name.to_string()))
+                .collect(),
             arguments: v
                 .actions
                 .iter()
                 .map(|a| {
-                    let def = profile.action(action(&a.name));
+                    let def = profile.action(action(&a.name.to_string()));
                     a.arguments
                         .iter()
                         .map(|arg| {
-                            def.find_argument(&arg.name)
+                            def.find_argument(&arg.name.to_string())
                                 .unwrap_or_else(|| panic!("argument `{}`", arg.name))
                                 .id() as usize
                         })
@@ -73,18 +77,31 @@ impl Names {
             skills: v
                 .skills
                 .iter()
-                .map(|s| SkillId(profile.find_skill(s).expect("a profile skill").id()))
+                .map(|s| {
+                    SkillId(
+                        profile
+                            .find_skill(&s.to_string())
+                            .expect("a profile skill")
+                            .id(),
+                    )
+                })
                 .collect(),
             parameters: v
                 .parameters
                 .iter()
-                .map(|p| profile.find_parameter(&p.name).map(|f| ParameterId(f.id())))
+                .map(|p| {
+                    profile
+                        .find_parameter(&p.name.to_string())
+                        .map(|f| ParameterId(f.id()))
+                })
                 .collect(),
             reasons: v
                 .parameters
                 .iter()
                 .find(|p| p.source == Source::ActionFailure)
-                .map_or_else(Vec::new, |p| p.values.clone()),
+                .map_or_else(Vec::new, |p| {
+                    p.values.iter().map(ToString::to_string).collect()
+                }),
         }
     }
 }
@@ -152,7 +169,7 @@ impl vm::Vehicle for ScriptVehicle<'_> {
             ParamValue::Enum(i) => {
                 let word = &self.profile.parameter(id).values[*i];
                 let values = &self.program.vocabulary.parameters[parameter as usize].values;
-                vm::ParamRef::Enum(values.iter().position(|v| v == word)? as u32)
+                vm::ParamRef::Enum(values.iter().position(|v| v.is(word))? as u32)
             }
         })
     }
@@ -187,7 +204,7 @@ fn entry(
                         rt::ArgValue::Enum(v) => {
                             let word = &def.arguments[a.index as usize].values[v as usize];
                             let values = &profile.action(action).arguments[index].values;
-                            ArgValue::Enum(values.iter().position(|w| w == word).expect("a word"))
+                            ArgValue::Enum(values.iter().position(|w| word.is(w)).expect("a word"))
                         }
                         rt::ArgValue::Bool(b) => ArgValue::Bool(b),
                         rt::ArgValue::Text(i) => ArgValue::Text(program.texts[i as usize].clone()),
@@ -201,7 +218,8 @@ fn entry(
             skills.sort();
             let by = match by {
                 vm::By::Task(state) => {
-                    interp::By::Task(TaskId(program.states[state as usize].task))
+                    let debug = program.debug.as_ref().expect("a debug section");
+                    interp::By::Task(TaskId(debug.state_tasks[state as usize]))
                 }
                 vm::By::Event(e) => interp::By::Event(event_name(e)),
             };

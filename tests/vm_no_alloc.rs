@@ -85,7 +85,13 @@ fn shipped_missions_allocate_nothing_per_step() {
         let parameters = &program.vocabulary.parameters;
         let ids: Vec<Option<u32>> = parameters
             .iter()
-            .map(|p| profile.find_parameter(&p.name).map(|f| f.id()))
+            .map(|p| {
+                profile
+                    .parameters
+                    .iter()
+                    .position(|f| p.name.is(&f.name))
+                    .map(|i| i as u32)
+            })
             .collect();
         let reasons = parameters
             .iter()
@@ -103,7 +109,7 @@ fn shipped_missions_allocate_nothing_per_step() {
                         Status::Failed(word) => vm::Status::Failed(
                             reasons
                                 .iter()
-                                .position(|r| r == word)
+                                .position(|r| r.is(word))
                                 .map_or(NONE, |i| i as u32),
                         ),
                     };
@@ -117,7 +123,7 @@ fn shipped_missions_allocate_nothing_per_step() {
                                 ParamValue::Bool(b) => Owned::Bool(*b),
                                 ParamValue::Enum(i) => {
                                     let word = &profile.parameters[(*id)? as usize].values[*i];
-                                    Owned::Enum(def.values.iter().position(|v| v == word)? as u32)
+                                    Owned::Enum(def.values.iter().position(|v| v.is(word))? as u32)
                                 }
                             })
                         })

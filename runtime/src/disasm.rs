@@ -5,8 +5,8 @@
 //! Deterministic, and it only reads what the verifier has checked.
 
 use crate::program::{
-    ArgValue, Comparison, Condition, Effect, Location, NONE, Outcome, ParamType, Program, Range,
-    Source, StateKind, Termination, Value,
+    self, ArgValue, Comparison, Condition, Effect, Location, NONE, Outcome, ParamType, Program,
+    Range, Source, StateKind, Termination, Value,
 };
 use crate::verify::Verified;
 use std::fmt::Write;
@@ -65,7 +65,7 @@ impl Listing<'_> {
             for (j, arg) in action.arguments.iter().enumerate() {
                 _ = write!(out, "    argument {j} {}", arg.name);
                 if !arg.values.is_empty() {
-                    _ = write!(out, " {{{}}}", arg.values.join(", "));
+                    _ = write!(out, " {{{}}}", program::join(&arg.values, ", "));
                 }
                 if arg.writes_label {
                     out.push_str(" (writes a label)");
@@ -92,7 +92,7 @@ impl Listing<'_> {
             };
             _ = write!(out, "  parameter {i} {}: {ty} from {source}", param.name);
             if !param.values.is_empty() {
-                _ = write!(out, " {{{}}}", param.values.join(", "));
+                _ = write!(out, " {{{}}}", program::join(&param.values, ", "));
             }
             if param.skill != NONE {
                 _ = write!(
@@ -232,13 +232,7 @@ impl Listing<'_> {
         if s == 0 {
             return "s0 (mission)".to_string();
         }
-        let task = self.p.states[s as usize].task;
-        match self
-            .p
-            .debug
-            .as_ref()
-            .and_then(|d| d.task_paths.get(task as usize))
-        {
+        match self.p.debug.as_ref().and_then(|d| d.task_of(s)) {
             Some(path) => format!("s{s} {path:?}"),
             None => format!("s{s}"),
         }
@@ -269,7 +263,7 @@ impl Listing<'_> {
                 let value = match a.value {
                     ArgValue::Number(n) => p.numbers[n as usize].to_string(),
                     ArgValue::Point(n) => point_text(&p.points[n as usize]),
-                    ArgValue::Enum(v) => def.values[v as usize].clone(),
+                    ArgValue::Enum(v) => def.values[v as usize].to_string(),
                     ArgValue::Bool(b) => yes_no(b).to_string(),
                     ArgValue::Text(n) => format!("{:?}", p.texts[n as usize]),
                     ArgValue::Label(l) => self.label(l),
@@ -313,7 +307,7 @@ impl Listing<'_> {
                 };
                 let value = match value {
                     Value::Number(n) => p.numbers[n as usize].to_string(),
-                    Value::Enum(v) => def.values[v as usize].clone(),
+                    Value::Enum(v) => def.values[v as usize].to_string(),
                     Value::Bool(b) => yes_no(b).to_string(),
                 };
                 format!("{} {op} {value}", def.name)

@@ -1,7 +1,7 @@
-//! The program: a mission's state machine as flat tables of fixed-width records, indexed by
-//! `u32`. It is what the compiler's back end builds, what the binary format (`docs/bytecode.md`)
-//! stores and what the VM runs. Nothing here refers to the compiler: the vocabulary (actions,
-//! skills, parameters) is carried by name, for the vehicle to bind at load time.
+//! The program: a mission's state machine as flat tables indexed by `u32`. It is what the
+//! compiler's back end builds, what the binary format (`docs/bytecode.md`) stores compactly and
+//! what the VM runs. Nothing here refers to the compiler: the vocabulary (actions, skills,
+//! parameters) is carried as [`Name`]s, for the vehicle to bind at load time.
 //!
 //! A `Program` may be built by anyone and so may be wrong; only a [`crate::Verified`] one (every
 //! index in range, every range inside its table, the tree a tree) can be run.
@@ -60,17 +60,74 @@ pub struct Program {
     pub debug: Option<Debug>,
 }
 
+/// A name the vehicle binds: its CRC-32, which is all a stripped program keeps, and its text
+/// when the program has its debug section.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Name {
+    pub hash: u32,
+    pub text: Option<String>,
+}
+
+impl Name {
+    pub fn new(text: &str) -> Name {
+        Name {
+            hash: Name::hash_of(text),
+            text: Some(text.to_string()),
+        }
+    }
+
+    /// The CRC-32 (IEEE) of the name's UTF-8 bytes.
+    pub fn hash_of(text: &str) -> u32 {
+        crc32fast::hash(text.as_bytes())
+    }
+
+    pub fn is(&self, text: &str) -> bool {
+        self.hash == Name::hash_of(text)
+    }
+
+    /// [`Name::is`], or equal but for ASCII case when the text is known (a script's words).
+    pub fn matches(&self, word: &str) -> bool {
+        self.is(word)
+            || self
+                .text
+                .as_ref()
+                .is_some_and(|t| t.eq_ignore_ascii_case(word))
+    }
+}
+
+impl From<&str> for Name {
+    fn from(text: &str) -> Name {
+        Name::new(text)
+    }
+}
+
+/// The names' texts (or hashes) with `separator` between them.
+pub fn join(names: &[Name], separator: &str) -> String {
+    let texts: Vec<String> = names.iter().map(Name::to_string).collect();
+    texts.join(separator)
+}
+
+impl std::fmt::Display for Name {
+    /// The text, or `#` and the hash in hex when the name was stripped.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.text {
+            Some(text) => f.write_str(text),
+            None => write!(f, "#{:08x}", self.hash),
+        }
+    }
+}
+
 /// The names the program uses, in the order its indices count them.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Vocabulary {
     pub actions: Vec<Action>,
-    pub skills: Vec<String>,
+    pub skills: Vec<Name>,
     pub parameters: Vec<Parameter>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Action {
-    pub name: String,
+    pub name: Name,
     /// Whether it commands the vehicle: false for MEMORIZE_POINT, which an event performs at once
     /// without preempting the running action (`docs/semantics.md` S9a).
     pub commands_vehicle: bool,
@@ -79,11 +136,11 @@ pub struct Action {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArgumentDef {
-    pub name: String,
+    pub name: Name,
     /// A label given to this argument is written when the action is done (MEMORIZE_POINT).
     pub writes_label: bool,
     /// For enumeration arguments, the words by index.
-    pub values: Vec<String>,
+    pub values: Vec<Name>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,13 +164,13 @@ pub enum Source {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Parameter {
-    pub name: String,
+    pub name: Name,
     pub ty: ParamType,
     pub source: Source,
     /// The skill (index into `Vocabulary::skills`) whose activity feeds it, or [`NONE`].
     pub skill: u32,
     /// For enumerations, the words by index (for `action_outcome`: `success` and `failure`).
-    pub values: Vec<String>,
+    pub values: Vec<Name>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -136,9 +193,6 @@ pub struct State {
     pub guard: Range,
     pub entry: Range,
     pub exit: Range,
-    /// The innermost source task it stands for ([`NONE`] for the root): traces name it, the
-    /// debug section gives its path.
-    pub task: u32,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,6 +308,8 @@ pub struct Debug {
     pub mission: String,
     /// By source task index: the task's path (`a/b/c`).
     pub task_paths: Vec<String>,
+    /// By state: the innermost source task it stands for ([`NONE`] for the root).
+    pub state_tasks: Vec<u32>,
     /// By event index.
     pub event_names: Vec<String>,
     pub labels: Vec<String>,
@@ -264,6 +320,14 @@ pub struct Debug {
     pub event_locations: Vec<Location>,
 }
 
+impl Debug {
+    /// The path of the innermost task state `s` stands for, if it stands for one.
+    pub fn task_of(&self, s: u32) -> Option<&str> {
+        let task = *self.state_tasks.get(s as usize)?;
+        self.task_paths.get(task as usize).map(String::as_str)
+    }
+}
+
 /// A line and column in the mission file, both from 1 (columns in characters).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Location {
@@ -272,43 +336,77 @@ pub struct Location {
 }
 
 /// Binding by name: how a vehicle finds, once at load time, the indices of the names it knows.
-/// These are the only way a vehicle should look names up: in a stripped program the names are
-/// not stored, only what identifies them (`docs/bytecode.md`).
+/// They compare hashes, so they work on a stripped program too (the verifier makes the hashes
+/// of each list distinct).
 impl Vocabulary {
+    /// Every name, in the order the binary format stores them: each action, then its arguments
+    /// each followed by its words; the skills; each parameter followed by its words.
+    pub fn names(&self) -> impl Iterator<Item = &Name> {
+        let actions = self.actions.iter().flat_map(|a| {
+            std::iter::once(&a.name).chain(
+                a.arguments
+                    .iter()
+                    .flat_map(|arg| std::iter::once(&arg.name).chain(&arg.values)),
+            )
+        });
+        let parameters = self
+            .parameters
+            .iter()
+            .flat_map(|p| std::iter::once(&p.name).chain(&p.values));
+        actions.chain(&self.skills).chain(parameters)
+    }
+
+    /// [`Vocabulary::names`], to change them.
+    pub fn names_mut(&mut self) -> impl Iterator<Item = &mut Name> {
+        let actions = self.actions.iter_mut().flat_map(|a| {
+            std::iter::once(&mut a.name).chain(
+                a.arguments
+                    .iter_mut()
+                    .flat_map(|arg| std::iter::once(&mut arg.name).chain(&mut arg.values)),
+            )
+        });
+        let parameters = self
+            .parameters
+            .iter_mut()
+            .flat_map(|p| std::iter::once(&mut p.name).chain(&mut p.values));
+        actions.chain(&mut self.skills).chain(parameters)
+    }
+
     pub fn action(&self, name: &str) -> Option<u32> {
-        position(self.actions.iter().map(|a| a.name.as_str()), name)
+        position(self.actions.iter().map(|a| &a.name), name)
     }
 
     pub fn skill(&self, name: &str) -> Option<u32> {
-        position(self.skills.iter().map(String::as_str), name)
+        position(self.skills.iter(), name)
     }
 
     pub fn parameter(&self, name: &str) -> Option<u32> {
-        position(self.parameters.iter().map(|p| p.name.as_str()), name)
+        position(self.parameters.iter().map(|p| &p.name), name)
     }
 }
 
 impl Action {
     /// The index of the argument called `name` in [`Action::arguments`].
     pub fn argument(&self, name: &str) -> Option<u32> {
-        position(self.arguments.iter().map(|a| a.name.as_str()), name)
+        position(self.arguments.iter().map(|a| &a.name), name)
     }
 }
 
 impl ArgumentDef {
     /// The index of the enumeration word `word` in [`ArgumentDef::values`].
     pub fn value(&self, word: &str) -> Option<u32> {
-        position(self.values.iter().map(String::as_str), word)
+        position(self.values.iter(), word)
     }
 }
 
 impl Parameter {
     /// The index of the enumeration word `word` in [`Parameter::values`].
     pub fn value(&self, word: &str) -> Option<u32> {
-        position(self.values.iter().map(String::as_str), word)
+        position(self.values.iter(), word)
     }
 }
 
-fn position<'a>(mut names: impl Iterator<Item = &'a str>, name: &str) -> Option<u32> {
-    names.position(|n| n == name).map(|i| i as u32)
+fn position<'a>(mut names: impl Iterator<Item = &'a Name>, name: &str) -> Option<u32> {
+    let hash = Name::hash_of(name);
+    names.position(|n| n.hash == hash).map(|i| i as u32)
 }

@@ -5,7 +5,8 @@
 //! loading slow.
 
 use crate::program::{
-    ArgValue, Condition, Effect, NONE, ParamType, Program, Range, StateKind, Termination, Value,
+    ArgValue, Condition, Effect, NONE, Name, ParamType, Program, Range, StateKind, Termination,
+    Value,
 };
 
 /// The deepest active path, the root included: the VM preallocates its path stack from it.
@@ -37,7 +38,7 @@ impl Verified {
 }
 
 /// A table of the program, to say where a refused record is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Table {
     Vocabulary,
     Numbers,
@@ -102,6 +103,7 @@ pub fn verify(program: Program) -> Result<Verified, VerifyError> {
     calls(&program)?;
     events(&program)?;
     debug(&program)?;
+    names(&program)?;
     Ok(Verified { program, max_depth })
 }
 
@@ -151,13 +153,25 @@ fn sizes(p: &Program) -> Result<(), VerifyError> {
 
 fn vocabulary(p: &Program) -> Result<(), VerifyError> {
     let v = &p.vocabulary;
-    unique("action", v.actions.iter().map(|a| a.name.as_str()))?;
-    unique("skill", v.skills.iter().map(String::as_str))?;
-    unique("parameter", v.parameters.iter().map(|a| a.name.as_str()))?;
+    unique("action", v.actions.iter().map(|a| &a.name))?;
+    unique("skill", v.skills.iter())?;
+    unique("parameter", v.parameters.iter().map(|a| &a.name))?;
     for action in &v.actions {
         unique(
             &format!("argument of action `{}`", action.name),
-            action.arguments.iter().map(|a| a.name.as_str()),
+            action.arguments.iter().map(|a| &a.name),
+        )?;
+        for argument in &action.arguments {
+            unique(
+                &format!("word of argument `{}` of `{}`", argument.name, action.name),
+                argument.values.iter(),
+            )?;
+        }
+    }
+    for parameter in &v.parameters {
+        unique(
+            &format!("word of parameter `{}`", parameter.name),
+            parameter.values.iter(),
         )?;
     }
     for parameter in &v.parameters {
@@ -174,14 +188,23 @@ fn vocabulary(p: &Program) -> Result<(), VerifyError> {
     Ok(())
 }
 
-fn unique<'a>(what: &str, names: impl Iterator<Item = &'a str>) -> Result<(), VerifyError> {
-    let mut sorted: Vec<&str> = names.collect();
-    sorted.sort_unstable();
-    match sorted.windows(2).find(|w| w[0] == w[1]) {
-        Some(w) => fail(
+/// Names bind by hash, so the hashes of one list must differ.
+fn unique<'a>(what: &str, names: impl Iterator<Item = &'a Name>) -> Result<(), VerifyError> {
+    let mut sorted: Vec<&Name> = names.collect();
+    sorted.sort_unstable_by_key(|n| n.hash);
+    match sorted.windows(2).find(|w| w[0].hash == w[1].hash) {
+        Some(w) if w[0] == w[1] => fail(
             Table::Vocabulary,
             None,
             format!("{what} name `{}` appears twice", w[0]),
+        ),
+        Some(w) => fail(
+            Table::Vocabulary,
+            None,
+            format!(
+                "{what} names `{}` and `{}` have the same hash, so a vehicle cannot tell them apart",
+                w[0], w[1]
+            ),
         ),
         None => Ok(()),
     }
@@ -231,13 +254,6 @@ fn tree(p: &Program) -> Result<usize, VerifyError> {
         Some(0),
         "the root (state 0) has a sequence transition to {}",
         root.next
-    );
-    ensure!(
-        root.task == NONE,
-        States,
-        Some(0),
-        "the root (state 0) stands for task {}",
-        root.task
     );
     compound(p, 0)?;
     let StateKind::Compound(root_children) = root.kind else {
@@ -350,7 +366,6 @@ fn compound(p: &Program, s: usize) -> Result<(), VerifyError> {
 }
 
 fn states(p: &Program) -> Result<(), VerifyError> {
-    let tasks = p.debug.as_ref().map(|d| d.task_paths.len());
     let mut effect_budget = MAX_REFERENCES;
     for (s, state) in p.states.iter().enumerate() {
         ensure!(
@@ -380,21 +395,6 @@ fn states(p: &Program) -> Result<(), VerifyError> {
                 Some(s),
                 "leaf state {s} requests call {call}, but there are {} calls",
                 p.calls.len()
-            );
-            ensure!(
-                state.task != NONE,
-                States,
-                Some(s),
-                "leaf state {s} stands for no task"
-            );
-        }
-        if let Some(tasks) = tasks {
-            ensure!(
-                state.task == NONE || (state.task as usize) < tasks,
-                States,
-                Some(s),
-                "state {s} stands for task {}, but the debug section names {tasks} tasks",
-                state.task
             );
         }
         ensure!(
@@ -707,6 +707,7 @@ fn debug(p: &Program) -> Result<(), VerifyError> {
     let lengths = [
         ("event names", d.event_names.len(), "events", p.events.len()),
         ("label names", d.labels.len(), "labels", p.labels as usize),
+        ("state tasks", d.state_tasks.len(), "states", p.states.len()),
         (
             "state locations",
             d.state_locations.len(),
@@ -739,6 +740,56 @@ fn debug(p: &Program) -> Result<(), VerifyError> {
             None,
             "the debug section has {len} {what} for {want} {table}"
         );
+    }
+    for (s, (&task, state)) in d.state_tasks.iter().zip(&p.states).enumerate() {
+        ensure!(
+            s != 0 || task == NONE,
+            Debug,
+            None,
+            "the root (state 0) stands for task {task}"
+        );
+        ensure!(
+            task != NONE || !matches!(state.kind, StateKind::Leaf(_)),
+            Debug,
+            None,
+            "leaf state {s} stands for no task"
+        );
+        ensure!(
+            task == NONE || (task as usize) < d.task_paths.len(),
+            Debug,
+            None,
+            "state {s} stands for task {task}, but the debug section names {} tasks",
+            d.task_paths.len()
+        );
+    }
+    Ok(())
+}
+
+/// The names' texts are there when the debug section is (which stores them), and hash to what
+/// is bound.
+fn names(p: &Program) -> Result<(), VerifyError> {
+    let debug = p.debug.is_some();
+    for name in p.vocabulary.names() {
+        match &name.text {
+            Some(text) if Name::hash_of(text) != name.hash => {
+                return fail(
+                    Table::Vocabulary,
+                    None,
+                    format!(
+                        "the name `{text}` does not have its hash {:#010x}",
+                        name.hash
+                    ),
+                );
+            }
+            None if debug => {
+                return fail(
+                    Table::Vocabulary,
+                    None,
+                    format!("the name {name} has no text although the debug section is there"),
+                );
+            }
+            _ => {}
+        }
     }
     Ok(())
 }

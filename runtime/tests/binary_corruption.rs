@@ -48,8 +48,8 @@ fn every_bit_flip_is_refused_by_the_checksum_or_the_header() {
         for bit in 0..bytes.len() * 8 {
             bytes[bit / 8] ^= 1 << (bit % 8);
             let e = load(&bytes).expect_err("a flipped bit is refused");
-            if bit / 8 >= 24 {
-                assert_eq!(e.offset, 16, "{e}");
+            if bit / 8 >= programs::HEADER {
+                assert_eq!(e.offset, 12, "{e}");
                 assert!(e.reason.contains("checksum mismatch"), "{e}");
             }
             bytes[bit / 8] ^= 1 << (bit % 8);
@@ -102,9 +102,9 @@ fn every_truncation_is_refused() {
 #[test]
 fn every_truncation_behind_a_fixed_header_is_refused() {
     for original in samples() {
-        for len in 24..original.len() {
+        for len in programs::HEADER..original.len() {
             let mut bytes = original[..len].to_vec();
-            bytes[12..16].copy_from_slice(&(len as u32).to_le_bytes());
+            bytes[8..12].copy_from_slice(&(len as u32).to_le_bytes());
             programs::fix_checksum(&mut bytes);
             assert!(
                 !exercise(&bytes, false),
@@ -118,19 +118,13 @@ fn every_truncation_behind_a_fixed_header_is_refused() {
 fn every_byte_set_to_every_value_in_the_state_and_event_records_is_handled() {
     let original = binary::write(&programs::imav());
     let program = programs::imav();
-    let count = u16::from_le_bytes([original[8], original[9]]) as usize;
-    let mut ranges = Vec::new();
-    for i in 0..count {
-        let at = 24 + 12 * i;
-        let kind = u16::from_le_bytes([original[at], original[at + 1]]);
-        let offset = u32::from_le_bytes(original[at + 4..at + 8].try_into().unwrap()) as usize;
-        let len = u32::from_le_bytes(original[at + 8..at + 12].try_into().unwrap()) as usize;
-        if kind == 5 || kind == 13 {
-            ranges.push(offset..offset + len);
-        }
-    }
+    let ranges: Vec<_> = programs::sections(&original)
+        .into_iter()
+        .filter(|s| s.kind == 7 || s.kind == 8)
+        .map(|s| s.offset..s.offset + s.len)
+        .collect();
     assert_eq!(ranges.len(), 2);
-    assert_eq!(ranges[0].len(), program.states.len() * 52);
+    assert!(ranges[0].len() >= program.states.len() * 2);
     let mut bytes = original.clone();
     for range in ranges {
         for at in range {

@@ -41,14 +41,7 @@ fn refused(bytes: &[u8]) -> (LoadError, usize) {
     (e, ALLOCATED.with(Cell::get) - before)
 }
 
-fn section_at(bytes: &[u8], kind: u16) -> usize {
-    let count = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    (0..count)
-        .map(|i| 24 + 12 * i)
-        .find(|&at| u16::from_le_bytes([bytes[at], bytes[at + 1]]) == kind)
-        .map(|at| u32::from_le_bytes(bytes[at + 4..at + 8].try_into().unwrap()) as usize)
-        .expect("the section is present")
-}
+use programs::{HEADER, section_at, sections};
 
 fn patch(bytes: &[u8], at: usize, with: &[u8]) -> Vec<u8> {
     let mut out = bytes.to_vec();
@@ -66,16 +59,16 @@ fn assert_refused(bytes: &[u8], offset: usize, reason: &str) {
 #[test]
 fn the_header_fields() {
     let good = binary::write(&programs::imav());
-    assert_refused(&good[..10], 10, "shorter than the 24-byte header");
+    assert_refused(&good[..10], 10, "shorter than the 16-byte header");
     assert_refused(
         &patch(&good, 0, b"TMLX"),
         0,
         "the magic bytes are not `TMLB`",
     );
     assert_refused(
-        &patch(&good, 4, &2u16.to_le_bytes()),
+        &patch(&good, 4, &1u16.to_le_bytes()),
         4,
-        "format version 2 is not supported (this reader reads version 1)",
+        "format version 1 is not supported (this reader reads version 2)",
     );
     assert_refused(
         &patch(&good, 6, &3u16.to_le_bytes()),
@@ -84,23 +77,18 @@ fn the_header_fields() {
     );
     assert_refused(
         &patch(&good, 6, &0u16.to_le_bytes()),
-        8,
+        6,
         "a debug section is present but header flag 0 says there is none",
     );
     let stripped = binary::write(&binary::strip(&programs::imav()));
     assert_refused(
         &patch(&stripped, 6, &1u16.to_le_bytes()),
-        8,
+        6,
         "header flag 0 announces a debug section",
     );
     assert_refused(
-        &patch(&good, 10, &[0, 1]),
-        10,
-        "reserved header bytes 10..12",
-    );
-    assert_refused(
-        &patch(&good, 12, &(good.len() as u32 + 1).to_le_bytes()),
-        12,
+        &patch(&good, 8, &(good.len() as u32 + 1).to_le_bytes()),
+        8,
         &format!(
             "the header says the file is {} bytes, but it is {}",
             good.len() + 1,
@@ -108,203 +96,201 @@ fn the_header_fields() {
         ),
     );
     let mut bad_crc = good.clone();
-    bad_crc[16] ^= 1;
-    assert_refused(&bad_crc, 16, "checksum mismatch");
-    assert_refused(
-        &patch(&good, 20, &[0, 0, 0, 9]),
-        20,
-        "reserved header bytes 20..24",
-    );
+    bad_crc[12] ^= 1;
+    assert_refused(&bad_crc, 12, "checksum mismatch");
 }
 
 #[test]
 fn the_section_table() {
     let good = binary::write(&programs::imav());
-    let entry = |i: usize| 24 + 12 * i;
+    let table = sections(&good);
+    let last = *table.last().unwrap();
     assert_refused(
-        &patch(&good, entry(14), &16u16.to_le_bytes()),
-        entry(14),
-        "unknown section kind 16",
+        &patch(&good, last.entry, &[11]),
+        last.entry,
+        "unknown section kind 11",
     );
     assert_refused(
-        &patch(&good, entry(1), &1u16.to_le_bytes()),
-        entry(1),
+        &patch(&good, table[1].entry, &[1]),
+        table[1].entry,
         "section vocabulary after section vocabulary",
     );
     assert_refused(
-        &patch(&good, entry(0) + 2, &[1]),
-        entry(0) + 2,
-        "reserved section table bytes",
+        &patch(&good, table[0].len_at, &[0]),
+        table[0].len_at,
+        "section vocabulary is empty",
     );
-    assert_refused(
-        &patch(&good, entry(0) + 4, &0u32.to_le_bytes()),
-        entry(0) + 4,
-        "section vocabulary starts at byte 0, not at 204",
+    // The last length one byte short leaves a byte after the last section.
+    let mut shorter = good.clone();
+    shorter[last.len_at] -= 1;
+    programs::fix_checksum(&mut shorter);
+    assert!(
+        !last.len.is_multiple_of(128),
+        "the length's low byte can be decremented"
     );
-    assert_refused(
-        &patch(&good, entry(14) + 8, &u32::MAX.to_le_bytes()),
-        entry(14) + 8,
-        "runs past the end of the file",
-    );
-    // A shorter last section leaves bytes after it.
-    let debug_len = u32::from_le_bytes(good[entry(14) + 8..entry(14) + 12].try_into().unwrap());
-    assert_refused(
-        &patch(&good, entry(14) + 8, &(debug_len - 1).to_le_bytes()),
-        good.len() - 1,
-        "1 bytes follow the last section",
-    );
-    // A section missing: the table claims 13 sections with labels' entry dropped.
-    let stripped = binary::write(&binary::strip(&programs::imav()));
-    let mut fewer = stripped.clone();
-    fewer[8..10].copy_from_slice(&13u16.to_le_bytes());
-    let (e, _) = refused(&{
-        programs::fix_checksum(&mut fewer);
-        fewer
-    });
-    assert!(e.reason.contains("starts at byte"), "{e}");
+    assert_refused(&shorter, good.len() - 1, "1 bytes follow the last section");
+    let mut longer = good.clone();
+    longer[last.len_at] += 1;
+    programs::fix_checksum(&mut longer);
+    let (e, _) = refused(&longer);
+    assert!(e.reason.contains("runs past the end of the file"), "{e}");
+    // A count claiming more sections than there are bytes for.
+    let (e, _) = refused(&patch(&good, HEADER, &[0x7f]));
+    assert!(e.reason.contains("in the section table"), "{e}");
 }
 
 #[test]
-fn records_reserved_bytes_and_tags() {
+fn records_flags_and_varints() {
     let good = binary::write(&programs::imav());
-    let states = section_at(&good, 5);
+    let states = section_at(&good, 7);
     assert_refused(
-        &patch(&good, states + 4, &[2]),
-        states + 4,
-        "in section states: unknown state kind 2",
+        &patch(&good, states, &[0x10]),
+        states,
+        "in section states: unknown state flags 0x10",
+    );
+    let conditions = section_at(&good, 5);
+    // The first comparison (head byte 0b0vvccc00); comparison 7 does not exist.
+    let mut at = conditions;
+    while good[at] & 3 != 0 {
+        at = match good[at] & 3 {
+            3 => at + 1,
+            _ => programs::varint(&good, at + 1).1,
+        };
+    }
+    let head = good[at];
+    assert_refused(
+        &patch(&good, at, &[head | 7 << 2]),
+        at,
+        "unknown comparison 7",
     );
     assert_refused(
-        &patch(&good, states + 6, &[1]),
-        states + 6,
-        "in section states: a reserved byte is not zero",
+        &patch(&good, at, &[head | 3 << 5]),
+        at,
+        "unknown value kind 3",
     );
-    let leaf = states + 52; // state 1 is a leaf
     assert_refused(
-        &patch(&good, leaf + 12, &[1]),
-        leaf + 12,
-        "a leaf's reserved payload word is not zero",
-    );
-    let conditions = section_at(&good, 7);
-    assert_refused(
-        &patch(&good, conditions, &[9]),
+        &patch(&good, conditions, &[0x80 | 1]),
         conditions,
-        "unknown condition kind 9",
+        "unknown condition bits",
     );
+    let calls = section_at(&good, 6);
+    // call 0: action, argument count; the first call with an argument is found by scanning.
+    let program = programs::imav();
+    let first = program
+        .calls
+        .iter()
+        .position(|c| c.arguments.len > 0)
+        .unwrap();
+    let layout_ok = binary::read(&good).unwrap();
+    assert_eq!(layout_ok.calls.len(), program.calls.len());
+    let mut at = calls;
+    for _ in 0..first {
+        let (_, next) = programs::varint(&good, at);
+        let (n, mut next) = programs::varint(&good, next);
+        for _ in 0..n {
+            next = programs::varint(&good, next).1;
+            next = programs::varint(&good, next).1;
+        }
+        at = next;
+    }
+    let argument = programs::varint(&good, programs::varint(&good, at).1).1;
     assert_refused(
-        &patch(&good, conditions + 3, &[2]),
-        conditions + 3,
-        "flag byte 2 is neither 0 nor 1",
-    );
-    let c1 = conditions + 12; // a comparison
-    assert_refused(&patch(&good, c1 + 1, &[7]), c1 + 1, "unknown comparison 7");
-    assert_refused(&patch(&good, c1 + 2, &[3]), c1 + 2, "unknown value kind 3");
-    let effects = section_at(&good, 9);
-    assert_refused(
-        &patch(&good, effects, &[2]),
-        effects,
-        "unknown effect kind 2",
-    );
-    let arguments = section_at(&good, 11);
-    assert_refused(
-        &patch(&good, arguments + 4, &[6]),
-        arguments + 4,
+        &patch(&good, argument, &[good[argument] & !7 | 6]),
+        argument,
         "unknown argument kind 6",
     );
-    let events = section_at(&good, 13);
+    let events = section_at(&good, 8);
+    let termination = programs::varint(&good, events).1;
     assert_refused(
-        &patch(&good, events + 20, &[6]),
-        events + 20,
+        &patch(&good, termination, &[6]),
+        termination,
         "unknown termination kind 6",
     );
     assert_refused(
-        &patch(&good, events + 21, &[3]),
-        events + 21,
+        &patch(&good, termination, &[5 | 3 << 3]),
+        termination,
         "unknown outcome 3",
     );
     assert_refused(
-        &patch(&good, events + 28 + 21, &[1]),
-        events + 28 + 21,
-        "the outcome byte of a non-ending termination is not zero",
+        &patch(&good, termination, &[1 | 1 << 3]),
+        termination,
+        "unknown termination bits",
     );
+    // A varint that is not in its shortest form: 0x80 0x00 for 0.
+    let labels = section_at(&good, 9);
+    let mut overlong = good.clone();
+    overlong[labels] |= 0x80;
+    overlong.insert(labels + 1, 0);
+    let (e, _) = refused(&overlong);
+    assert!(e.offset > 0, "{e}");
+}
+
+#[test]
+fn numbers_have_one_encoding() {
+    let good = binary::write(&programs::imav());
     let numbers = section_at(&good, 2);
-    let entry = 24 + 12;
-    let len = u32::from_le_bytes(good[entry + 8..entry + 12].try_into().unwrap());
-    let mut odd = patch(&good, entry + 8, &(len - 1).to_le_bytes());
-    // the points section now starts one byte early
-    odd = patch(
-        &odd,
-        entry + 12 + 4,
-        &((numbers + len as usize - 1) as u32).to_le_bytes(),
-    );
-    let points_len = u32::from_le_bytes(good[entry + 20..entry + 24].try_into().unwrap());
-    odd = patch(&odd, entry + 20, &(points_len + 1).to_le_bytes());
-    let (e, _) = refused(&odd);
-    assert!(
-        e.reason.contains("is not a multiple of its 8-byte record"),
-        "{e}"
-    );
-    let vocabulary = section_at(&good, 1);
+    // 25 is stored as the decimal 25e0: the varint (50 << 4) | 0 = 800 = 0xa0 0x06.
+    assert_eq!(&good[numbers..numbers + 2], &[0xa0, 0x06]);
+    // 250e-1 is the same number in a longer form: refused.
     assert_refused(
-        &patch(&good, vocabulary + 8, &[0xff]),
-        vocabulary + 8,
-        "a string is not valid UTF-8",
+        &patch(&good, numbers, &[0xc1, 0x3e]),
+        numbers,
+        "not in its shortest encoding",
     );
 }
 
 #[test]
 fn hostile_counts_are_refused_before_allocating() {
-    // 40 bytes whose header claims 65535 sections.
-    let mut tiny = vec![0u8; 40];
+    // A header and a section table claiming 2^32 - 1 sections in 5 bytes.
+    let mut tiny = vec![0u8; 21];
     tiny[..4].copy_from_slice(b"TMLB");
-    tiny[4..6].copy_from_slice(&1u16.to_le_bytes());
-    tiny[8..10].copy_from_slice(&u16::MAX.to_le_bytes());
-    tiny[12..16].copy_from_slice(&40u32.to_le_bytes());
-    tiny[24..28].copy_from_slice(&u32::MAX.to_le_bytes());
+    tiny[4..6].copy_from_slice(&2u16.to_le_bytes());
+    tiny[8..12].copy_from_slice(&21u32.to_le_bytes());
+    tiny[16..21].copy_from_slice(&[0xff, 0xff, 0xff, 0xff, 0x0f]);
     programs::fix_checksum(&mut tiny);
     let (e, allocated) = refused(&tiny);
-    assert_eq!(e.offset, 8, "{e}");
+    assert_eq!(e.offset, HEADER, "{e}");
     assert!(allocated < 4096, "{allocated} bytes allocated");
 
     let good = binary::write(&programs::imav());
-    let max = u32::MAX.to_le_bytes();
+    let max = [0xff, 0xff, 0xff, 0xff, 0x0f];
     let texts = section_at(&good, 4);
     let vocabulary = section_at(&good, 1);
-    let debug = section_at(&good, 15);
-    for (what, at) in [
-        ("texts count", texts),
-        ("actions count", vocabulary),
-        ("first action name length", vocabulary + 4),
-        ("debug file name length", debug),
-    ] {
-        let bytes = patch(&good, at, &max);
+    for (what, at) in [("text length", texts), ("actions count", vocabulary)] {
+        let mut bytes = good.clone();
+        bytes.splice(at..at + 1, max);
+        let len = bytes.len() as u32;
+        bytes[8..12].copy_from_slice(&len.to_le_bytes());
+        programs::fix_checksum(&mut bytes);
         let (e, allocated) = refused(&bytes);
-        assert_eq!(e.offset, at, "{what}: {e}");
-        assert!(
-            e.reason.contains("a count of 4294967295 records"),
-            "{what}: {e}"
-        );
         assert!(
             allocated < 16 * good.len(),
-            "{what}: {allocated} bytes allocated for a {}-byte file",
+            "{what}: {allocated} bytes allocated for a {}-byte file: {e}",
             good.len()
         );
     }
-    let entry = 24 + 12 * 14;
-    let (e, allocated) = refused(&patch(&good, entry + 8, &max));
-    assert!(e.reason.contains("runs past the end"), "{e}");
-    assert!(allocated < 4096, "{allocated}");
 }
 
 #[test]
 fn loading_allocates_in_proportion_to_the_file() {
-    let bytes = binary::write(&programs::large(40));
-    let before = ALLOCATED.with(Cell::get);
-    let v = load(&bytes).unwrap();
-    let allocated = ALLOCATED.with(Cell::get) - before;
-    assert!(
-        allocated < 8 * bytes.len(),
-        "{allocated} bytes allocated for {}",
-        bytes.len()
-    );
-    drop(v);
+    // Without the debug section: a small multiple of the file. With it, the check that its
+    // deflate stream is the writer's adds the compressor's fixed tables (under 512 KiB).
+    for (debug, fixed) in [(false, 0), (true, 512 * 1024)] {
+        let program = programs::large(40);
+        let program = if debug {
+            program
+        } else {
+            binary::strip(&program)
+        };
+        let bytes = binary::write(&program);
+        let before = ALLOCATED.with(Cell::get);
+        let v = load(&bytes).unwrap();
+        let allocated = ALLOCATED.with(Cell::get) - before;
+        assert!(
+            allocated < 64 * bytes.len() + fixed,
+            "{allocated} bytes allocated for {} (debug: {debug})",
+            bytes.len()
+        );
+        drop(v);
+    }
 }

@@ -29,17 +29,17 @@ proptest! {
     #[test]
     fn arbitrary_bytes_behind_a_valid_header_never_panic(
         tail in proptest::collection::vec(any::<u8>(), 0..600),
-        count in 0u16..20,
+        count in 0u8..12,
         flags in 0u16..2,
     ) {
         let mut bytes = b"TMLB".to_vec();
-        bytes.extend_from_slice(&1u16.to_le_bytes());
+        bytes.extend_from_slice(&2u16.to_le_bytes());
         bytes.extend_from_slice(&flags.to_le_bytes());
-        bytes.extend_from_slice(&count.to_le_bytes());
-        bytes.extend_from_slice(&[0; 14]);
+        bytes.extend_from_slice(&[0; 8]);
+        bytes.push(count);
         bytes.extend_from_slice(&tail);
         let len = bytes.len() as u32;
-        bytes[12..16].copy_from_slice(&len.to_le_bytes());
+        bytes[8..12].copy_from_slice(&len.to_le_bytes());
         programs::fix_checksum(&mut bytes);
         check(&bytes);
     }
@@ -56,7 +56,7 @@ proptest! {
         };
         let mut bytes = binary::write(&program);
         for (at, value) in edits {
-            let at = 24 + at.index(bytes.len() - 24);
+            let at = programs::HEADER + at.index(bytes.len() - programs::HEADER);
             bytes[at] = value;
         }
         programs::fix_checksum(&mut bytes);

@@ -45,23 +45,26 @@ fn stripping_drops_the_debug_section_and_its_flag() {
     assert!(stripped.len() < full.len());
     assert_eq!(u16::from_le_bytes([full[6], full[7]]), 1);
     assert_eq!(u16::from_le_bytes([stripped[6], stripped[7]]), 0);
-    assert_eq!(u16::from_le_bytes([full[8], full[9]]), 15);
-    assert_eq!(u16::from_le_bytes([stripped[8], stripped[9]]), 14);
+    let kinds =
+        |bytes: &[u8]| -> Vec<u8> { programs::sections(bytes).iter().map(|s| s.kind).collect() };
+    assert_eq!(kinds(&full).last(), Some(&10));
+    assert_eq!(kinds(&stripped), kinds(&full)[..kinds(&full).len() - 1]);
     assert_eq!(binary::read(&stripped).unwrap().debug, None);
-    let mut p = program.clone();
-    p.debug = None;
-    assert_eq!(binary::strip(&program), p);
+    let stripped = binary::strip(&program);
+    assert_eq!(stripped.debug, None);
+    assert!(stripped.vocabulary.names().all(|n| n.text.is_none()));
+    assert_eq!(stripped.states, program.states);
 }
 
 #[test]
 fn the_checksum_is_crc32_ieee_over_everything_after_the_header() {
     let bytes = binary::write(&programs::simple());
-    let stored = u32::from_le_bytes(bytes[16..20].try_into().unwrap());
-    assert_eq!(stored, programs::crc32(&bytes[24..]));
+    let stored = u32::from_le_bytes(bytes[12..16].try_into().unwrap());
+    assert_eq!(stored, programs::crc32(&bytes[16..]));
     assert_eq!(programs::crc32(b"123456789"), 0xCBF4_3926);
     assert_eq!(&bytes[..4], b"TMLB");
     assert_eq!(
-        u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize,
+        u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize,
         bytes.len()
     );
 }
@@ -69,18 +72,28 @@ fn the_checksum_is_crc32_ieee_over_everything_after_the_header() {
 #[test]
 fn the_layout_is_contiguous_and_in_kind_order() {
     let bytes = binary::write(&programs::imav());
-    let count = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    let mut expected = 24 + 12 * count;
-    for i in 0..count {
-        let at = 24 + 12 * i;
-        let kind = u16::from_le_bytes([bytes[at], bytes[at + 1]]);
-        assert_eq!(kind as usize, i + 1);
-        let offset = u32::from_le_bytes(bytes[at + 4..at + 8].try_into().unwrap()) as usize;
-        let len = u32::from_le_bytes(bytes[at + 8..at + 12].try_into().unwrap()) as usize;
-        assert_eq!(offset, expected);
-        expected += len;
-    }
-    assert_eq!(expected, bytes.len());
+    let table = programs::sections(&bytes);
+    assert!(table.windows(2).all(|w| w[0].kind < w[1].kind));
+    assert!(
+        table
+            .windows(2)
+            .all(|w| w[0].offset + w[0].len == w[1].offset)
+    );
+    let last = table.last().unwrap();
+    assert_eq!(last.offset + last.len, bytes.len());
+}
+
+#[test]
+fn stripped_names_bind_by_hash() {
+    let p = binary::strip(&programs::imav());
+    let v = &p.vocabulary;
+    let land = v.action("LAND").expect("bound by hash");
+    assert!(v.actions[land as usize].name.text.is_none());
+    assert_eq!(
+        v.actions[land as usize].name.to_string(),
+        format!("#{:08x}", crc32fast::hash(b"LAND"))
+    );
+    assert_eq!(v.action("LANDING"), None);
 }
 
 #[test]
@@ -123,6 +136,12 @@ fn the_disassembly_lists_every_table_with_locations() {
     assert!(!stripped.contains("@ "), "{stripped}");
     assert!(stripped.contains("mission (stripped: no debug section)"));
     assert!(stripped.contains("    s3 compound of 4"));
-    assert!(stripped.contains("GO_TO_POINT(coordinates = label 0)"));
+    let hash = |name: &str| crc32fast::hash(name.as_bytes());
+    let go_home = format!(
+        "#{:08x}(#{:08x} = label 0)",
+        hash("GO_TO_POINT"),
+        hash("coordinates")
+    );
+    assert!(stripped.contains(&go_home), "{stripped}");
     assert_eq!(text, disasm::print(&verify(programs::imav()).unwrap()));
 }

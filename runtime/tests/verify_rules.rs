@@ -61,10 +61,10 @@ fn the_tree_rules() {
         ),
         (
             "root task",
-            |p| p.states[0].task = 0,
+            |p| p.debug.as_mut().unwrap().state_tasks[0] = 0,
             "the root (state 0) stands for task 0",
-            Table::States,
-            Some(0),
+            Table::Debug,
+            None,
         ),
         (
             "empty compound",
@@ -192,17 +192,17 @@ fn the_tree_rules() {
         ),
         (
             "leaf without task",
-            |p| p.states[1].task = NONE,
-            "leaf state 1 stands for no task",
-            Table::States,
-            Some(1),
+            |p| p.debug.as_mut().unwrap().state_tasks[2] = NONE,
+            "leaf state 2 stands for no task",
+            Table::Debug,
+            None,
         ),
         (
             "task past debug",
-            |p| p.states[3].task = 11,
+            |p| p.debug.as_mut().unwrap().state_tasks[3] = 11,
             "state 3 stands for task 11, but the debug section names 11 tasks",
-            Table::States,
-            Some(3),
+            Table::Debug,
+            None,
         ),
         (
             "exit does not undo",
@@ -699,10 +699,6 @@ fn the_debug_rules() {
     for (name, breaking, reason, table, index) in cases {
         check(name, *breaking, reason, *table, *index);
     }
-    // Without the debug section, task indices are not checked against names.
-    let mut p = binary::strip(&programs::imav());
-    p.states[3].task = 500;
-    verify(p).unwrap();
 }
 
 #[test]
@@ -710,22 +706,25 @@ fn a_refusal_names_the_offset_of_the_record() {
     let mut p = programs::imav();
     p.states[3].repeat = 0;
     let bytes = binary::write(&p);
-    let entry = 24 + 12 * 4; // the states section's table entry (kind 5)
-    let states_at = u32::from_le_bytes(bytes[entry + 4..entry + 8].try_into().unwrap()) as usize;
+    // State 3 is a compound of 4 repeated 3 times: its head byte and child count come right
+    // before the repeat count, the first byte that changes.
+    let original = binary::write(&programs::imav());
+    let states = programs::section_at(&bytes, 7);
+    let changed = (states..bytes.len())
+        .find(|&i| bytes[i] != original[i])
+        .unwrap();
+    let state_at = changed - 2;
     let e = load(&bytes).unwrap_err();
-    assert_eq!(e.offset, states_at + 3 * 52, "{e}");
+    assert_eq!(e.offset, state_at, "{e}");
     assert_eq!(e.reason, "state 3 repeats 0 times (at least 1)");
     assert_eq!(
         e.to_string(),
-        format!(
-            "at byte {}: state 3 repeats 0 times (at least 1)",
-            states_at + 3 * 52
-        )
+        format!("at byte {}: state 3 repeats 0 times (at least 1)", state_at)
     );
 
     let mut p = programs::imav();
     p.vocabulary.skills[1] = "AVOID_OBSTACLES".into();
     let bytes = binary::write(&p);
-    let vocabulary_at = u32::from_le_bytes(bytes[24 + 4..24 + 8].try_into().unwrap()) as usize;
+    let vocabulary_at = programs::section_at(&bytes, 1);
     assert_eq!(load(&bytes).unwrap_err().offset, vocabulary_at);
 }

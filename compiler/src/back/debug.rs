@@ -24,7 +24,12 @@ pub(super) struct Spans {
     pub events: Vec<Span>,
 }
 
-pub(super) fn section(module: &Module, input: &DebugInput<'_>, spans: &Spans) -> Debug {
+pub(super) fn section(
+    module: &Module,
+    input: &DebugInput<'_>,
+    spans: &Spans,
+    state_tasks: Vec<u32>,
+) -> Debug {
     let index = LineIndex::new(input.source);
     let locate = |spans: &[Span]| -> Vec<Location> {
         spans.iter().map(|&span| location(&index, span)).collect()
@@ -33,6 +38,7 @@ pub(super) fn section(module: &Module, input: &DebugInput<'_>, spans: &Spans) ->
         file: input.file.to_string(),
         mission: module.name.clone(),
         task_paths: module.task_paths.clone(),
+        state_tasks,
         event_names: module.events.iter().map(|(_, e)| e.name.clone()).collect(),
         labels: module.labels.clone(),
         state_locations: locate(&spans.states),

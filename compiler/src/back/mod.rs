@@ -1,12 +1,13 @@
 //! The back end: a state machine ([`ir::Module`]) into a `tml_runtime::Program`, the flat tables
-//! of fixed-width records that the runtime encodes (`docs/bytecode.md`), verifies and runs.
+//! that the runtime encodes (`docs/bytecode.md`), verifies and runs.
 //!
 //! As in naga, a back end only reads the IR. The optimizer may leave holes in the arenas and
 //! states out of order, so program indices are assigned by walking the task tree: the root is
 //! state 0 and the others follow in depth-first order, the order `docs/semantics.md` runs them
 //! in. Every other table is filled in the order that walk (then the events, in priority order)
-//! first meets its entries, so the same module always gives the same program. Conditions, calls
-//! and handler bodies are emitted once per IR node: a body the optimizer shared stays shared.
+//! first meets its entries, so the same module always gives the same program, in the layout the
+//! binary reader rebuilds (`read(write(p)) == p`). Conditions and calls are emitted once per IR
+//! node: the calls of a body the optimizer shared stay shared.
 
 mod debug;
 #[cfg(test)]
@@ -30,8 +31,8 @@ pub fn emit(module: &Module, profile: &Profile, debug: Option<&DebugInput<'_>>) 
         states: vec![NONE; module.states.len()],
         conditions: vec![NONE; module.conditions.len()],
         calls: vec![NONE; module.actions.len()],
-        bodies: vec![None; module.bodies.len()],
         spans: debug::Spans::default(),
+        state_tasks: Vec::with_capacity(module.states.len()),
     };
     let tree = module.tree();
     for (i, s) in tree.iter().enumerate() {
@@ -45,7 +46,13 @@ pub fn emit(module: &Module, profile: &Profile, debug: Option<&DebugInput<'_>>) 
     }
     let mut program = emitter.program;
     program.labels = module.labels.len() as u32;
-    program.debug = debug.map(|input| debug::section(module, input, &emitter.spans));
+    match debug {
+        Some(input) => {
+            let tasks = emitter.state_tasks;
+            program.debug = Some(debug::section(module, input, &emitter.spans, tasks));
+        }
+        None => program = tml_runtime::binary::strip(&program),
+    }
     program
 }
 
@@ -58,8 +65,9 @@ struct Emitter<'m, 'p> {
     states: Vec<u32>,
     conditions: Vec<u32>,
     calls: Vec<u32>,
-    bodies: Vec<Option<Range>>,
     spans: debug::Spans,
+    /// By program state: the innermost source task, for the debug section.
+    state_tasks: Vec<u32>,
 }
 
 impl Emitter<'_, '_> {
@@ -90,8 +98,9 @@ impl Emitter<'_, '_> {
             guard,
             entry,
             exit,
-            task: state.tasks.last().map_or(NONE, |t| t.0),
         });
+        self.state_tasks
+            .push(state.tasks.last().map_or(NONE, |t| t.0));
         self.spans.states.push(module.states.span(s));
     }
 
@@ -183,10 +192,9 @@ impl Emitter<'_, '_> {
         index
     }
 
+    /// A body's call list, written out for each event (the binary format keeps a body with its
+    /// event); the calls themselves are emitted once, so a shared body shares them.
     fn body(&mut self, b: Handle<ir::HandlerBody>) -> Range {
-        if let Some(range) = self.bodies[b.index()] {
-            return range;
-        }
         let calls: Vec<u32> = self.module.bodies[b]
             .actions
             .iter()
@@ -194,7 +202,6 @@ impl Emitter<'_, '_> {
             .collect();
         let range = Range::new(self.program.body_calls.len(), calls.len());
         self.program.body_calls.extend_from_slice(&calls);
-        self.bodies[b.index()] = Some(range);
         range
     }
 

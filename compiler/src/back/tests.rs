@@ -50,8 +50,13 @@ fn with_debug(source: &str, module: &Module, profile: &Profile) -> Program {
     emit(module, profile, Some(&input))
 }
 
-fn names(items: impl IntoIterator<Item = impl AsRef<str>>) -> Vec<String> {
-    items.into_iter().map(|s| s.as_ref().to_string()).collect()
+/// Names as a program without its debug section keeps them: by hash.
+fn names<'a>(items: impl IntoIterator<Item = &'a rt::Name>) -> Vec<u32> {
+    items.into_iter().map(|n| n.hash).collect()
+}
+
+fn hashes<const N: usize>(words: [&str; N]) -> Vec<u32> {
+    words.iter().map(|w| rt::Name::hash_of(w)).collect()
 }
 
 #[test]
@@ -61,22 +66,22 @@ fn the_vocabulary_names_only_what_is_used_in_first_use_order() {
     let v = &program.vocabulary;
     assert_eq!(
         names(v.actions.iter().map(|a| &a.name)),
-        [
+        hashes([
             "TAKE_OFF",
             "STABILIZE",
             "MEMORIZE_POINT",
             "GO_TO_POINT",
             "LAND",
             "FLIP"
-        ]
+        ])
     );
     assert_eq!(
         names(&v.skills),
-        ["AVOID_OBSTACLES", "RECOGNIZE_ARUCO_MARKERS"]
+        hashes(["AVOID_OBSTACLES", "RECOGNIZE_ARUCO_MARKERS"])
     );
     assert_eq!(
         names(v.parameters.iter().map(|p| &p.name)),
-        ["RECOGNIZED_ARUCO_MARKERS", "BATTERY_CHARGE_PERCENTAGE"]
+        hashes(["RECOGNIZED_ARUCO_MARKERS", "BATTERY_CHARGE_PERCENTAGE"])
     );
     let memorize = &v.actions[2];
     assert!(!memorize.commands_vehicle);
@@ -84,7 +89,7 @@ fn the_vocabulary_names_only_what_is_used_in_first_use_order() {
     assert!(v.actions[3].commands_vehicle);
     assert!(!v.actions[3].arguments.iter().any(|a| a.writes_label));
     let flip = &v.actions[5];
-    assert!(flip.arguments[0].values.contains(&"front".to_string()));
+    assert_eq!(flip.arguments[0].value("front"), Some(0));
     let markers = &v.parameters[0];
     assert_eq!(
         (markers.ty, markers.source),
@@ -113,7 +118,7 @@ fn constants_are_pooled_by_value() {
         .iter()
         .find(|p| p.source == rt::Source::ActionFailure)
         .expect("ACTION_FAILURE is used");
-    assert_eq!(failure.values, ["timeout", "general"]);
+    assert_eq!(names(&failure.values), hashes(["timeout", "general"]));
     let ends: Vec<rt::Termination> = program.events.iter().map(|e| e.termination).collect();
     assert_eq!(
         ends,
@@ -141,7 +146,6 @@ fn states_follow_the_tree_and_agree_with_the_module() {
                 assert_eq!(state.parent, ir.parent.map_or(NONE, index), "state {i}");
                 assert_eq!(state.next, ir.next.map_or(NONE, index), "state {i}");
                 assert_eq!(state.repeat, ir.repeat);
-                assert_eq!(state.task, ir.tasks.last().map_or(NONE, |t| t.0));
                 assert_eq!(state.guard.len as usize, ir.guard.len());
                 assert_eq!(state.entry.len as usize, ir.entry.len());
                 match (&ir.kind, state.kind) {
@@ -153,7 +157,7 @@ fn states_follow_the_tree_and_agree_with_the_module() {
                     (StateKind::Leaf(a), rt::StateKind::Leaf(call)) => {
                         let call = program.calls[call as usize];
                         let name = &program.vocabulary.actions[call.action as usize].name;
-                        assert_eq!(name, &profile.action(module.actions[*a].action).name);
+                        assert!(name.is(&profile.action(module.actions[*a].action).name));
                         assert_eq!(
                             call.arguments.len as usize,
                             module.actions[*a].arguments.len()
@@ -170,19 +174,21 @@ fn states_follow_the_tree_and_agree_with_the_module() {
 }
 
 #[test]
-fn shared_bodies_stay_shared() {
+fn shared_bodies_share_their_calls() {
     let profile = Profile::builtin();
     let mut module = module(CONSTANTS, false, &profile);
     let first = module.events.handles().next().unwrap();
     let second = module.events.handles().nth(1).unwrap();
     module.events[second].body = module.events[first].body;
     let program = emit(&module, &profile, None);
-    assert_eq!(program.events[0].body, program.events[1].body);
-    assert_eq!(program.body_calls.len(), 1);
+    let body = |p: &Program, e: usize| p.body_calls[p.events[e].body.indices()].to_vec();
+    assert_eq!(body(&program, 0), body(&program, 1));
+    assert_eq!(program.body_calls.len(), 2, "a body list per event");
     let optimized = emit(&self::module(CONSTANTS, true, &profile), &profile, None);
     assert_eq!(
-        optimized.events[0].body, optimized.events[1].body,
-        "the optimizer shares equal bodies and the program keeps them shared"
+        body(&optimized, 0),
+        body(&optimized, 1),
+        "the optimizer shares equal bodies and the program keeps their calls shared"
     );
 }
 
@@ -213,7 +219,8 @@ fn the_debug_section_locates_every_record() {
     let take_off = program
         .states
         .iter()
-        .position(|s| s.task != NONE && debug.task_paths[s.task as usize] == "Preparation/Take off")
+        .enumerate()
+        .position(|(i, _)| debug.task_of(i as u32) == Some("Preparation/Take off"))
         .unwrap();
     assert_eq!(debug.state_locations[take_off], at("name=\"Take off\""));
     assert_eq!(debug.state_locations[0], at("<mission name=\"Search"));
@@ -224,13 +231,7 @@ fn the_debug_section_locates_every_record() {
         debug.condition_locations
     );
     let stripped = emit(&module, &profile, None);
-    assert_eq!(
-        Program {
-            debug: None,
-            ..program
-        },
-        stripped
-    );
+    assert_eq!(tml_runtime::binary::strip(&program), stripped);
 }
 
 #[test]

@@ -41,15 +41,15 @@ impl<'p> Pools<'p> {
             let def = self.profile.action(id);
             *slot = program.vocabulary.actions.len() as u32;
             program.vocabulary.actions.push(rt::Action {
-                name: def.name.clone(),
+                name: rt::Name::new(&def.name),
                 commands_vehicle: def.commands_vehicle(),
                 arguments: def
                     .arguments
                     .iter()
                     .map(|a| rt::ArgumentDef {
-                        name: a.name.clone(),
+                        name: rt::Name::new(&a.name),
                         writes_label: a.label == LabelUse::Write,
-                        values: a.values.clone(),
+                        values: names(&a.values),
                     })
                     .collect(),
             });
@@ -64,7 +64,7 @@ impl<'p> Pools<'p> {
             program
                 .vocabulary
                 .skills
-                .push(self.profile.skill(id).name.clone());
+                .push(rt::Name::new(&self.profile.skill(id).name));
         }
         *slot
     }
@@ -77,11 +77,11 @@ impl<'p> Pools<'p> {
             let skill = def.skill.map_or(NONE, |s| self.skill(program, s));
             self.parameters[id.0 as usize] = program.vocabulary.parameters.len() as u32;
             program.vocabulary.parameters.push(rt::Parameter {
-                name: def.name.clone(),
+                name: rt::Name::new(&def.name),
                 ty: param_type(def.ty),
                 source: source(def.source),
                 skill,
-                values: def.values.clone(),
+                values: names(&def.values),
             });
         }
         self.parameters[id.0 as usize]
@@ -122,6 +122,10 @@ impl<'p> Pools<'p> {
             ArgValue::Label(l) => rt::ArgValue::Label(l.0),
         }
     }
+}
+
+fn names(words: &[String]) -> Vec<rt::Name> {
+    words.iter().map(|w| rt::Name::new(w)).collect()
 }
 
 fn param_type(ty: profile::ParamType) -> rt::ParamType {

@@ -1,10 +1,13 @@
-//! The binary encoding of a [`Program`] (`docs/bytecode.md`): a 24-byte header, a section table
-//! and one section per table, little-endian and fixed-width, checksummed with CRC-32.
+//! The binary encoding of a [`Program`] (`docs/bytecode.md`): a 16-byte header, a section table
+//! and the sections, checksummed with CRC-32. Counts and indices are shortest-form varints and
+//! whatever the reader can derive is left out, so that a mission's program is a small fraction
+//! of its XML.
 //!
-//! [`write`] is deterministic; [`read`] never panics, bounds every count by the bytes that hold
-//! it before allocating, and names the offset of the first problem. Reading only decodes: the
-//! indices are checked by [`crate::verify`], which [`crate::load`] runs right after.
+//! [`write`] is deterministic; [`read`] never panics, never allocates more than the bytes in hand
+//! justify, and names the offset of the first problem. Reading only decodes: the indices are
+//! checked by [`crate::verify`], which [`crate::load`] runs right after.
 
+mod leb;
 mod read;
 mod write;
 
@@ -12,58 +15,48 @@ pub use read::read;
 pub(crate) use read::read_with_layout;
 pub use write::write;
 
-use crate::program::Program;
+use crate::program::{NONE, Program};
 use crate::verify::Table;
+use std::collections::HashMap;
 
 pub const MAGIC: [u8; 4] = *b"TMLB";
 /// The one format version this reader reads.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 /// Header flag: the debug section is present.
 pub const FLAG_DEBUG: u16 = 1;
-pub const HEADER_LEN: usize = 24;
-pub const SECTION_ENTRY_LEN: usize = 12;
+pub const HEADER_LEN: usize = 16;
 
 /// Section kinds, in the order they are stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-#[repr(u16)]
+#[repr(u8)]
 pub enum Section {
     Vocabulary = 1,
     Numbers = 2,
     Points = 3,
     Texts = 4,
-    States = 5,
-    Children = 6,
-    Conditions = 7,
-    Guards = 8,
-    Effects = 9,
-    Calls = 10,
-    Arguments = 11,
-    BodyCalls = 12,
-    Events = 13,
-    Labels = 14,
-    Debug = 15,
+    Conditions = 5,
+    Calls = 6,
+    States = 7,
+    Events = 8,
+    Labels = 9,
+    Debug = 10,
 }
 
 impl Section {
-    pub const ALL: [Section; 15] = [
+    pub const ALL: [Section; 10] = [
         Section::Vocabulary,
         Section::Numbers,
         Section::Points,
         Section::Texts,
-        Section::States,
-        Section::Children,
         Section::Conditions,
-        Section::Guards,
-        Section::Effects,
         Section::Calls,
-        Section::Arguments,
-        Section::BodyCalls,
+        Section::States,
         Section::Events,
         Section::Labels,
         Section::Debug,
     ];
 
-    pub fn from_kind(kind: u16) -> Option<Section> {
+    pub fn from_kind(kind: u8) -> Option<Section> {
         Section::ALL.get(usize::from(kind).wrapping_sub(1)).copied()
     }
 
@@ -73,54 +66,12 @@ impl Section {
             Section::Numbers => "numbers",
             Section::Points => "points",
             Section::Texts => "texts",
-            Section::States => "states",
-            Section::Children => "children",
             Section::Conditions => "conditions",
-            Section::Guards => "guards",
-            Section::Effects => "effects",
             Section::Calls => "calls",
-            Section::Arguments => "arguments",
-            Section::BodyCalls => "body calls",
+            Section::States => "states",
             Section::Events => "events",
             Section::Labels => "labels",
             Section::Debug => "debug",
-        }
-    }
-
-    /// The width of one record, for the sections that are arrays of fixed-width records.
-    pub fn record_len(self) -> Option<usize> {
-        Some(match self {
-            Section::Numbers => 8,
-            Section::Points => 24,
-            Section::States => 52,
-            Section::Children | Section::Guards | Section::BodyCalls => 4,
-            Section::Conditions => 12,
-            Section::Effects => 8,
-            Section::Calls => 12,
-            Section::Arguments => 12,
-            Section::Events => 28,
-            Section::Labels => 4,
-            Section::Vocabulary | Section::Texts | Section::Debug => return None,
-        })
-    }
-
-    fn of_table(table: Table) -> Section {
-        match table {
-            Table::Vocabulary => Section::Vocabulary,
-            Table::Numbers => Section::Numbers,
-            Table::Points => Section::Points,
-            Table::Texts => Section::Texts,
-            Table::States => Section::States,
-            Table::Children => Section::Children,
-            Table::Conditions => Section::Conditions,
-            Table::Guards => Section::Guards,
-            Table::Effects => Section::Effects,
-            Table::Calls => Section::Calls,
-            Table::Arguments => Section::Arguments,
-            Table::BodyCalls => Section::BodyCalls,
-            Table::Events => Section::Events,
-            Table::Labels => Section::Labels,
-            Table::Debug => Section::Debug,
         }
     }
 }
@@ -141,32 +92,64 @@ impl std::fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
-/// Where each section of a file lies, to name the offset of a record the verifier refuses.
+/// Where each record of each table was read, to name the offset of a record the verifier
+/// refuses. A record the reader derived (a child entry, an exit effect) is placed where the
+/// bytes it was derived from are.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Layout {
-    offsets: [Option<usize>; Section::ALL.len()],
+    records: HashMap<Table, Vec<usize>>,
+    sections: HashMap<Table, usize>,
 }
 
 impl Layout {
-    pub(crate) fn set(&mut self, section: Section, offset: usize) {
-        self.offsets[section as usize - 1] = Some(offset);
+    pub(crate) fn section(&mut self, table: Table, offset: usize) {
+        self.sections.insert(table, offset);
     }
 
-    /// The offset of a table's record, or of its section when its records are not fixed-width.
+    pub(crate) fn record(&mut self, table: Table, offset: usize) {
+        self.records.entry(table).or_default().push(offset);
+    }
+
+    /// The offset of a table's record, or of its section when the record is not known.
     pub(crate) fn offset(&self, table: Table, index: Option<usize>) -> usize {
-        let section = Section::of_table(table);
-        let start = self.offsets[section as usize - 1].unwrap_or(0);
-        match (section.record_len(), index) {
-            (Some(len), Some(i)) => start.saturating_add(i.saturating_mul(len)),
-            _ => start,
-        }
+        index
+            .and_then(|i| self.records.get(&table)?.get(i).copied())
+            .or_else(|| self.sections.get(&table).copied())
+            .unwrap_or(0)
     }
 }
 
-/// The program without its debug section.
+/// The program without its debug section and the names only it holds.
 pub fn strip(program: &Program) -> Program {
-    Program {
+    let mut stripped = Program {
         debug: None,
         ..program.clone()
+    };
+    for name in stripped.vocabulary.names_mut() {
+        name.text = None;
+    }
+    stripped
+}
+
+/// Task paths are stored as an earlier path and the rest: the longest earlier path (the first of
+/// equal ones) that this one extends by `/` and more.
+#[derive(Default)]
+struct TaskPrefixes {
+    first: HashMap<String, u32>,
+}
+
+impl TaskPrefixes {
+    /// The earlier task (or [`NONE`]) and the rest of the path after it and its `/`.
+    fn split<'p>(&self, path: &'p str) -> (u32, &'p str) {
+        for (k, _) in path.rmatch_indices('/') {
+            if let Some(&task) = self.first.get(&path[..k]) {
+                return (task, &path[k + 1..]);
+            }
+        }
+        (NONE, path)
+    }
+
+    fn add(&mut self, path: &str, task: u32) {
+        self.first.entry(path.to_string()).or_insert(task);
     }
 }

@@ -1,15 +1,18 @@
 //! The decoder: bytes to a program, refusing anything `docs/bytecode.md` does not allow. It never
-//! panics and never allocates more than the bytes in hand justify: a count is checked against
-//! the bytes that must hold its records before anything is reserved for them.
+//! panics and never allocates more than the bytes in hand justify: every record and every list
+//! entry takes at least one byte, and a count is checked against the bytes left before anything
+//! is reserved for it. It rebuilds what the writer leaves out (parents, sequence transitions,
+//! range starts, exit effects) in the canonical layout.
 
-use super::{
-    FLAG_DEBUG, HEADER_LEN, Layout, LoadError, MAGIC, SECTION_ENTRY_LEN, Section, VERSION,
-};
+use super::leb;
+use super::write::{DEBUG_LEVEL, EFFECTS, GUARDED, LEAF, REPEATED};
+use super::{FLAG_DEBUG, HEADER_LEN, Layout, LoadError, MAGIC, Section, TaskPrefixes, VERSION};
 use crate::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Comparison, Condition, Debug, Effect, Event,
-    Location, Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind, Termination,
-    Value, Vocabulary,
+    Location, NONE, Name, Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind,
+    Termination, Value, Vocabulary,
 };
+use crate::verify::Table;
 
 /// Decodes a file. The result is not verified: see [`crate::load`].
 pub fn read(bytes: &[u8]) -> Result<Program, LoadError> {
@@ -17,63 +20,126 @@ pub fn read(bytes: &[u8]) -> Result<Program, LoadError> {
 }
 
 pub(crate) fn read_with_layout(bytes: &[u8]) -> Result<(Program, Layout), LoadError> {
-    let sections = header_and_table(bytes)?;
-    let mut layout = Layout::default();
-    let mut program = Program::default();
+    let (flags, sections) = header_and_table(bytes)?;
+    let mut reader = Reader {
+        program: Program::default(),
+        layout: Layout::default(),
+    };
+    let mut debug_present = false;
     for &(section, offset, len) in &sections {
-        layout.set(section, offset);
         let mut c = Cursor {
             bytes: &bytes[offset..offset + len],
             base: offset,
             pos: 0,
             section,
         };
-        if let Some(record) = section.record_len()
-            && len % record != 0
-        {
-            return Err(c.error(format!(
-                "the section's length {len} is not a multiple of its {record}-byte record"
-            )));
-        }
-        let n = section.record_len().map_or(0, |record| len / record);
         match section {
-            Section::Vocabulary => program.vocabulary = vocabulary(&mut c)?,
-            Section::Numbers => program.numbers = c.records(n, Cursor::f64)?,
-            Section::Points => {
-                program.points = c.records(n, |c| Ok([c.f64()?, c.f64()?, c.f64()?]))?
+            Section::Vocabulary => {
+                reader.layout.section(Table::Vocabulary, offset);
+                reader.program.vocabulary = vocabulary(&mut c)?;
             }
-            Section::Texts => program.texts = c.strings()?,
-            Section::States => program.states = c.records(n, state)?,
-            Section::Children => program.children = c.records(n, Cursor::u32)?,
-            Section::Conditions => program.conditions = c.records(n, condition)?,
-            Section::Guards => program.guards = c.records(n, Cursor::u32)?,
-            Section::Effects => program.effects = c.records(n, effect)?,
-            Section::Calls => {
-                program.calls = c.records(n, |c| {
-                    Ok(Call {
-                        action: c.u32()?,
-                        arguments: c.range()?,
-                    })
-                })?
-            }
-            Section::Arguments => program.arguments = c.records(n, argument)?,
-            Section::BodyCalls => program.body_calls = c.records(n, Cursor::u32)?,
-            Section::Events => program.events = c.records(n, event)?,
+            Section::Numbers => reader.numbers(&mut c)?,
+            Section::Points => reader.points(&mut c)?,
+            Section::Texts => reader.texts(&mut c)?,
+            Section::Conditions => reader.conditions(&mut c)?,
+            Section::Calls => reader.calls(&mut c)?,
+            Section::States => reader.states(&mut c)?,
+            Section::Events => reader.events(&mut c)?,
             Section::Labels => {
-                if len != 4 {
-                    return Err(c.error(format!("the section is {len} bytes, not 4")));
+                reader.layout.section(Table::Labels, offset);
+                reader.program.labels = c.varint()?;
+                if reader.program.labels == 0 {
+                    return Err(
+                        c.error_at(offset, "a labels section says 0 (it is left out)".into())
+                    );
                 }
-                program.labels = c.u32()?;
             }
-            Section::Debug => program.debug = Some(debug(&mut c)?),
+            Section::Debug => {
+                reader.layout.section(Table::Debug, offset);
+                let content = inflate(&mut c)?;
+                let mut d = Cursor {
+                    bytes: &content,
+                    base: offset,
+                    pos: 0,
+                    section,
+                };
+                let debug = reader.debug(&mut d).map_err(|e| inflated(e, offset))?;
+                d.finish().map_err(|e| inflated(e, offset))?;
+                reader.program.debug = Some(debug);
+                debug_present = true;
+            }
         }
         c.finish()?;
     }
-    Ok((program, layout))
+    if debug_present != (flags & FLAG_DEBUG != 0) {
+        let reason = if debug_present {
+            "a debug section is present but header flag 0 says there is none"
+        } else {
+            "header flag 0 announces a debug section, but there is none"
+        };
+        return Err(LoadError {
+            offset: 6,
+            reason: reason.into(),
+        });
+    }
+    Ok((reader.program, reader.layout))
 }
 
-/// Checks the header and the section table; returns each section's kind, offset and length.
-fn header_and_table(bytes: &[u8]) -> Result<Vec<(Section, usize, usize)>, LoadError> {
+/// The debug section's content: its length, then a deflate stream that must be exactly what
+/// the writer makes of it (so that a program has one encoding).
+fn inflate(c: &mut Cursor<'_>) -> Result<Vec<u8>, LoadError> {
+    let at = c.at();
+    let len = c.varint()? as usize;
+    let bytes = c.bytes;
+    let stream = &bytes[c.pos..];
+    c.pos = bytes.len();
+    // Deflate expands at most 1032-fold; anything claiming more is refused before inflating.
+    if len > stream.len().saturating_mul(1032) {
+        return Err(c.error_at(
+            at,
+            format!(
+                "{len} bytes of content cannot inflate from {} bytes",
+                stream.len()
+            ),
+        ));
+    }
+    let content = miniz_oxide::inflate::decompress_to_vec_with_limit(stream, len)
+        .map_err(|e| c.error_at(at, format!("the content does not inflate: {:?}", e.status)))?;
+    if content.len() != len {
+        return Err(c.error_at(
+            at,
+            format!(
+                "the content inflates to {} bytes, not the {len} announced",
+                content.len()
+            ),
+        ));
+    }
+    if miniz_oxide::deflate::compress_to_vec(&content, DEBUG_LEVEL) != stream {
+        return Err(c.error_at(
+            at,
+            "the content is not compressed as the writer compresses it".into(),
+        ));
+    }
+    Ok(content)
+}
+
+/// An error inside the inflated debug content, placed at the section (its bytes are not the
+/// file's).
+fn inflated(e: LoadError, section: usize) -> LoadError {
+    LoadError {
+        offset: section,
+        reason: format!(
+            "{} (at byte {} of the inflated content)",
+            e.reason,
+            e.offset - section
+        ),
+    }
+}
+
+/// Checks the header and the section table; returns the flags and each section's kind, offset
+/// and length.
+#[allow(clippy::type_complexity)]
+fn header_and_table(bytes: &[u8]) -> Result<(u16, Vec<(Section, usize, usize)>), LoadError> {
     let err = |offset: usize, reason: String| Err(LoadError { offset, reason });
     if bytes.len() < HEADER_LEN {
         return err(
@@ -106,128 +172,108 @@ fn header_and_table(bytes: &[u8]) -> Result<Vec<(Section, usize, usize)>, LoadEr
     if flags & !FLAG_DEBUG != 0 {
         return err(6, format!("unknown header flags {flags:#06x}"));
     }
-    let count = usize::from(u16_at(8));
-    if u16_at(10) != 0 {
-        return err(10, "reserved header bytes 10..12 are not zero".into());
-    }
-    let total = u32_at(12) as usize;
+    let total = u32_at(8) as usize;
     if total != bytes.len() {
         return err(
-            12,
+            8,
             format!(
                 "the header says the file is {total} bytes, but it is {}",
                 bytes.len()
             ),
         );
     }
-    let stored = u32_at(16);
+    let stored = u32_at(12);
     let actual = crc32fast::hash(&bytes[HEADER_LEN..]);
     if stored != actual {
         return err(
-            16,
+            12,
             format!(
                 "checksum mismatch: the header says {stored:#010x}, the content sums to {actual:#010x}"
             ),
         );
     }
-    if u32_at(20) != 0 {
-        return err(20, "reserved header bytes 20..24 are not zero".into());
-    }
-    let table_end = HEADER_LEN + count * SECTION_ENTRY_LEN;
-    if table_end > bytes.len() {
-        return err(
-            8,
-            format!(
-                "a section table of {count} entries does not fit in {} bytes",
-                bytes.len()
-            ),
-        );
-    }
-    let mut sections = Vec::with_capacity(count);
-    let mut expected = table_end;
-    for i in 0..count {
-        let at = HEADER_LEN + i * SECTION_ENTRY_LEN;
-        let kind = u16_at(at);
+    let mut c = Cursor {
+        bytes: &bytes[HEADER_LEN..],
+        base: HEADER_LEN,
+        pos: 0,
+        section: Section::Vocabulary,
+    };
+    let table_error = |at: usize, reason: String| LoadError {
+        offset: at,
+        reason: format!("in the section table: {reason}"),
+    };
+    let count = c.count().map_err(|e| table_error(e.offset, e.reason))?;
+    let mut entries: Vec<(Section, usize, usize)> = Vec::with_capacity(count);
+    for _ in 0..count {
+        let at = c.at();
+        let kind = c.u8().map_err(|e| table_error(e.offset, e.reason))?;
         let Some(section) = Section::from_kind(kind) else {
-            return err(at, format!("unknown section kind {kind}"));
+            return Err(table_error(at, format!("unknown section kind {kind}")));
         };
-        if let Some(&(previous, _, _)) = sections.last()
+        if let Some(&(previous, _, _)) = entries.last()
             && section <= previous
         {
-            return err(
+            return Err(table_error(
                 at,
                 format!(
                     "section {} after section {} (sections are stored once each, in ascending kind order)",
                     section.name(),
                     previous.name()
                 ),
-            );
+            ));
         }
-        if u16_at(at + 2) != 0 {
-            return err(at + 2, "reserved section table bytes are not zero".into());
-        }
-        let offset = u32_at(at + 4) as usize;
-        if offset != expected {
-            return err(
-                at + 4,
+        let len_at = c.at();
+        let len = c.varint().map_err(|e| table_error(e.offset, e.reason))? as usize;
+        if len == 0 {
+            return Err(table_error(
+                len_at,
                 format!(
-                    "section {} starts at byte {offset}, not at {expected} where the one before ends",
+                    "section {} is empty (an empty section is left out)",
                     section.name()
                 ),
-            );
+            ));
         }
-        let len = u32_at(at + 8) as usize;
-        if len > bytes.len() - offset {
+        entries.push((section, 0, len));
+    }
+    let mut offset = c.at();
+    for entry in &mut entries {
+        if entry.2 > bytes.len() - offset {
             return err(
-                at + 8,
+                offset,
                 format!(
-                    "section {} of {len} bytes at {offset} runs past the end of the file ({} bytes)",
-                    section.name(),
+                    "section {} of {} bytes at {offset} runs past the end of the file ({} bytes)",
+                    entry.0.name(),
+                    entry.2,
                     bytes.len()
                 ),
             );
         }
-        expected = offset + len;
-        sections.push((section, offset, len));
+        entry.1 = offset;
+        offset += entry.2;
     }
-    if expected != bytes.len() {
+    if offset != bytes.len() {
         return err(
-            expected,
-            format!("{} bytes follow the last section", bytes.len() - expected),
+            offset,
+            format!("{} bytes follow the last section", bytes.len() - offset),
         );
     }
-    for section in Section::ALL {
-        let present = sections.iter().any(|&(s, _, _)| s == section);
-        let wanted = section != Section::Debug || flags & FLAG_DEBUG != 0;
-        if present != wanted {
-            let reason = match section {
-                Section::Debug if present => {
-                    "a debug section is present but header flag 0 says there is none".to_string()
-                }
-                Section::Debug => {
-                    "header flag 0 announces a debug section, but there is none".into()
-                }
-                _ => format!("section {} is missing", section.name()),
-            };
-            return err(8, reason);
-        }
-    }
-    Ok(sections)
+    Ok((flags, entries))
 }
 
 fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
-    let count = c.count(12)?;
+    let count = c.count()?;
     let mut actions = Vec::with_capacity(count);
     for _ in 0..count {
-        let name = c.string()?;
-        let commands_vehicle = c.tag_bool()?;
-        let count = c.count(12)?;
+        let name = c.name()?;
+        let (count, commands_vehicle) = c.count_and_flag()?;
         let mut arguments = Vec::with_capacity(count);
         for _ in 0..count {
+            let name = c.name()?;
+            let (count, writes_label) = c.count_and_flag()?;
             arguments.push(ArgumentDef {
-                name: c.string()?,
-                writes_label: c.tag_bool()?,
-                values: c.strings()?,
+                name,
+                writes_label,
+                values: (0..count).map(|_| c.name()).collect::<Result<_, _>>()?,
             });
         }
         actions.push(Action {
@@ -236,13 +282,14 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
             arguments,
         });
     }
-    let skills = c.strings()?;
-    let count = c.count(16)?;
+    let skills = c.names()?;
+    let count = c.count()?;
     let mut parameters = Vec::with_capacity(count);
     for _ in 0..count {
-        let name = c.string()?;
+        let name = c.name()?;
         let at = c.at();
-        let ty = match c.u8()? {
+        let kind = c.u8()?;
+        let ty = match kind & 7 {
             0 => ParamType::Number,
             1 => ParamType::Set,
             2 => ParamType::Enum,
@@ -250,21 +297,19 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
             4 => ParamType::Task,
             t => return Err(c.error_at(at, format!("unknown parameter type {t}"))),
         };
-        let at = c.at();
-        let source = match c.u8()? {
+        let source = match kind >> 3 {
             0 => Source::Vehicle,
             1 => Source::CurrentTask,
             2 => Source::ActionOutcome,
             3 => Source::ActionFailure,
             s => return Err(c.error_at(at, format!("unknown parameter source {s}"))),
         };
-        c.zero(2)?;
         parameters.push(Parameter {
             name,
             ty,
             source,
-            skill: c.u32()?,
-            values: c.strings()?,
+            skill: c.option()?,
+            values: c.names()?,
         });
     }
     Ok(Vocabulary {
@@ -274,63 +319,399 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
     })
 }
 
-fn state(c: &mut Cursor) -> Result<State, LoadError> {
-    let parent = c.u32()?;
-    let at = c.at();
-    let kind = c.u8()?;
-    c.zero(3)?;
-    let a = c.u32()?;
-    let b_at = c.at();
-    let b = c.u32()?;
-    let kind = match kind {
-        0 => StateKind::Compound(Range { start: a, len: b }),
-        1 if b == 0 => StateKind::Leaf(a),
-        1 => return Err(c.error_at(b_at, "a leaf's reserved payload word is not zero".into())),
-        k => return Err(c.error_at(at, format!("unknown state kind {k}"))),
-    };
-    Ok(State {
-        parent,
-        kind,
-        next: c.u32()?,
-        repeat: c.u32()?,
-        guard: c.range()?,
-        entry: c.range()?,
-        exit: c.range()?,
-        task: c.u32()?,
-    })
+/// The program as it is rebuilt, and where each record came from.
+struct Reader {
+    program: Program,
+    layout: Layout,
+}
+
+impl Reader {
+    fn numbers(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Numbers, c.base);
+        while !c.done() {
+            self.layout.record(Table::Numbers, c.at());
+            self.program.numbers.push(c.number()?);
+        }
+        Ok(())
+    }
+
+    fn points(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Points, c.base);
+        while !c.done() {
+            self.layout.record(Table::Points, c.at());
+            self.program
+                .points
+                .push([c.number()?, c.number()?, c.number()?]);
+        }
+        Ok(())
+    }
+
+    fn texts(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Texts, c.base);
+        while !c.done() {
+            self.layout.record(Table::Texts, c.at());
+            self.program.texts.push(c.string()?);
+        }
+        Ok(())
+    }
+
+    fn conditions(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Conditions, c.base);
+        while !c.done() {
+            self.layout.record(Table::Conditions, c.at());
+            let condition = condition(c)?;
+            self.program.conditions.push(condition);
+        }
+        Ok(())
+    }
+
+    fn calls(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Calls, c.base);
+        self.layout.section(Table::Arguments, c.base);
+        while !c.done() {
+            self.layout.record(Table::Calls, c.at());
+            let action = c.varint()?;
+            let count = c.count()?;
+            let start = self.program.arguments.len();
+            for _ in 0..count {
+                self.layout.record(Table::Arguments, c.at());
+                let argument = argument(c)?;
+                self.program.arguments.push(argument);
+            }
+            self.program.calls.push(Call {
+                action,
+                arguments: Range::new(start, count),
+            });
+        }
+        Ok(())
+    }
+
+    /// The states, in preorder: each compound's children follow it, subtree by subtree.
+    fn states(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        for table in [
+            Table::States,
+            Table::Children,
+            Table::Guards,
+            Table::Effects,
+        ] {
+            self.layout.section(table, c.base);
+        }
+        // The open compounds: (state, children still to read, the last child read).
+        let mut open: Vec<(u32, u32, u32)> = Vec::new();
+        loop {
+            let index = self.program.states.len() as u32;
+            let at = c.at();
+            let parent = match open.last_mut() {
+                Some((parent, left, last)) => {
+                    *left -= 1;
+                    if *last != NONE {
+                        self.program.states[*last as usize].next = index;
+                    }
+                    *last = index;
+                    *parent
+                }
+                None if index == 0 => NONE,
+                None => break,
+            };
+            if c.done() {
+                return Err(
+                    c.error("the tree is cut off: a compound has children still to come".into())
+                );
+            }
+            self.layout.record(Table::States, at);
+            let state = self.state(c, parent)?;
+            let children = match state.kind {
+                StateKind::Compound(range) => range.len,
+                StateKind::Leaf(_) => 0,
+            };
+            self.program.states.push(state);
+            if children > 0 {
+                open.push((index, children, NONE));
+            }
+            while open.last().is_some_and(|&(_, left, _)| left == 0) {
+                open.pop();
+            }
+        }
+        self.layout_children();
+        Ok(())
+    }
+
+    fn state(&mut self, c: &mut Cursor, parent: u32) -> Result<State, LoadError> {
+        let at = c.at();
+        let head = c.u8()?;
+        if head & !(LEAF | REPEATED | GUARDED | EFFECTS) != 0 {
+            return Err(c.error_at(at, format!("unknown state flags {head:#04x}")));
+        }
+        let kind = if head & LEAF != 0 {
+            StateKind::Leaf(c.varint()?)
+        } else {
+            let count_at = c.at();
+            let count = c.varint()?;
+            if count as usize > c.left() {
+                return Err(c.error_at(
+                    count_at,
+                    format!(
+                        "{count} children cannot follow in the {} bytes left",
+                        c.left()
+                    ),
+                ));
+            }
+            StateKind::Compound(Range {
+                start: 0,
+                len: count,
+            })
+        };
+        let mut repeat = 1;
+        if head & REPEATED != 0 {
+            let repeat_at = c.at();
+            repeat = c.varint()?;
+            if repeat == 1 {
+                return Err(c.error_at(
+                    repeat_at,
+                    "a repeat of 1 is written by leaving it out".into(),
+                ));
+            }
+        }
+        // An empty range starts where its table is at: the layout the compiler emits.
+        let guard = if head & GUARDED != 0 {
+            self.guard(c, true)?
+        } else {
+            Range::new(self.program.guards.len(), 0)
+        };
+        let (entry, exit) = if head & EFFECTS != 0 {
+            self.effects(c)?
+        } else {
+            let at = Range::new(self.program.effects.len(), 0);
+            (at, at)
+        };
+        Ok(State {
+            parent,
+            kind,
+            next: NONE,
+            repeat,
+            guard,
+            entry,
+            exit,
+        })
+    }
+
+    /// A guard's condition list; `present` says it was flagged, so it may not be empty.
+    fn guard(&mut self, c: &mut Cursor, present: bool) -> Result<Range, LoadError> {
+        let at = c.at();
+        let count = c.count()?;
+        if present && count == 0 {
+            return Err(c.error_at(at, "a guard flagged present is empty".into()));
+        }
+        let start = self.program.guards.len();
+        for _ in 0..count {
+            self.layout.record(Table::Guards, c.at());
+            let condition = c.varint()?;
+            self.program.guards.push(condition);
+        }
+        Ok(Range::new(start, count))
+    }
+
+    /// The entry effects, and the exit effects derived from them.
+    fn effects(&mut self, c: &mut Cursor) -> Result<(Range, Range), LoadError> {
+        let at = c.at();
+        let count = c.count()?;
+        if count == 0 {
+            return Err(c.error_at(at, "effects flagged present are empty".into()));
+        }
+        let start = self.program.effects.len();
+        let mut offsets = Vec::with_capacity(count);
+        for _ in 0..count {
+            offsets.push(c.at());
+            let code = c.varint_bits(33)?;
+            let skill = (code >> 1) as u32;
+            self.program.effects.push(if code & 1 == 0 {
+                Effect::SkillOn(skill)
+            } else {
+                Effect::SkillOff(skill)
+            });
+        }
+        for i in (start..start + count).rev() {
+            let mirrored = match self.program.effects[i] {
+                Effect::SkillOn(s) => Effect::SkillOff(s),
+                Effect::SkillOff(s) => Effect::SkillOn(s),
+            };
+            self.program.effects.push(mirrored);
+        }
+        for &offset in offsets.iter().chain(offsets.iter().rev()) {
+            self.layout.record(Table::Effects, offset);
+        }
+        Ok((Range::new(start, count), Range::new(start + count, count)))
+    }
+
+    /// Child lists in state order, each child placed at its own record.
+    fn layout_children(&mut self) {
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); self.program.states.len()];
+        for (i, state) in self.program.states.iter().enumerate().skip(1) {
+            lists[state.parent as usize].push(i as u32);
+        }
+        for (i, list) in lists.into_iter().enumerate() {
+            if let StateKind::Compound(range) = &mut self.program.states[i].kind {
+                *range = Range::new(self.program.children.len(), list.len());
+                for &child in &list {
+                    let offset = self.layout.offset(Table::States, Some(child as usize));
+                    self.layout.record(Table::Children, offset);
+                }
+                self.program.children.extend(list);
+            }
+        }
+    }
+
+    fn events(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        self.layout.section(Table::Events, c.base);
+        self.layout.section(Table::BodyCalls, c.base);
+        while !c.done() {
+            self.layout.record(Table::Events, c.at());
+            let scope = c.varint()?;
+            let at = c.at();
+            let head = c.u8()?;
+            let (kind, outcome) = (head & 7, head >> 3);
+            if kind != 5 && outcome != 0 {
+                return Err(c.error_at(at, format!("unknown termination bits {head:#04x}")));
+            }
+            let termination = match kind {
+                0 => Termination::Next,
+                1 => Termination::Continue,
+                2 => Termination::Repeat(c.option()?),
+                3 => Termination::Abort(c.option()?),
+                4 => Termination::Jump(c.varint()?),
+                5 => Termination::End(match outcome {
+                    0 => Outcome::Completed,
+                    1 => Outcome::Aborted,
+                    2 => Outcome::Failed,
+                    o => return Err(c.error_at(at, format!("unknown outcome {o}"))),
+                }),
+                k => return Err(c.error_at(at, format!("unknown termination kind {k}"))),
+            };
+            let guard = self.guard(c, false)?;
+            let count = c.count()?;
+            let start = self.program.body_calls.len();
+            for _ in 0..count {
+                self.layout.record(Table::BodyCalls, c.at());
+                let call = c.varint()?;
+                self.program.body_calls.push(call);
+            }
+            self.program.events.push(Event {
+                scope,
+                guard,
+                body: Range::new(start, count),
+                termination,
+            });
+        }
+        Ok(())
+    }
+
+    fn debug(&mut self, c: &mut Cursor) -> Result<Debug, LoadError> {
+        let file = c.string()?;
+        let mission = c.string()?;
+        self.names(c)?;
+        let count = c.count()?;
+        let mut task_paths: Vec<String> = Vec::with_capacity(count);
+        let mut prefixes = TaskPrefixes::default();
+        for i in 0..count {
+            let at = c.at();
+            let prefix = c.option()?;
+            let rest = c.string()?;
+            let path = match prefix {
+                NONE => rest.clone(),
+                p if (p as usize) < i => format!("{}/{rest}", task_paths[p as usize]),
+                p => {
+                    return Err(c.error_at(
+                        at,
+                        format!("task {i}'s path extends task {p}, not an earlier one"),
+                    ));
+                }
+            };
+            if prefixes.split(&path) != (prefix, rest.as_str()) {
+                return Err(c.error_at(
+                    at,
+                    format!("task {i}'s path is not split at its longest earlier prefix"),
+                ));
+            }
+            prefixes.add(&path, i as u32);
+            task_paths.push(path);
+        }
+        let program = &self.program;
+        let state_tasks = (0..program.states.len())
+            .map(|_| c.option())
+            .collect::<Result<_, _>>()?;
+        let event_names = (0..program.events.len())
+            .map(|_| c.string())
+            .collect::<Result<_, _>>()?;
+        let labels = (0..program.labels)
+            .map(|_| c.string())
+            .collect::<Result<_, _>>()?;
+        let mut locations = |n: usize| -> Result<Vec<Location>, LoadError> {
+            (0..n)
+                .map(|_| {
+                    Ok(Location {
+                        line: c.varint()?,
+                        column: c.varint()?,
+                    })
+                })
+                .collect()
+        };
+        Ok(Debug {
+            file,
+            mission,
+            task_paths,
+            state_tasks,
+            event_names,
+            labels,
+            state_locations: locations(program.states.len())?,
+            call_locations: locations(program.calls.len())?,
+            condition_locations: locations(program.conditions.len())?,
+            event_locations: locations(program.events.len())?,
+        })
+    }
+
+    /// The vocabulary's names, each checked against the hash the program binds.
+    fn names(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
+        let mut texts = Vec::new();
+        for name in self.program.vocabulary.names() {
+            let at = c.at();
+            let text = c.string()?;
+            if Name::hash_of(&text) != name.hash {
+                return Err(c.error_at(
+                    at,
+                    format!(
+                        "the name `{text}` does not have the hash {:#010x} the program binds",
+                        name.hash
+                    ),
+                ));
+            }
+            texts.push(text);
+        }
+        for (name, text) in self.program.vocabulary.names_mut().zip(texts) {
+            name.text = Some(text);
+        }
+        Ok(())
+    }
 }
 
 fn condition(c: &mut Cursor) -> Result<Condition, LoadError> {
     let at = c.at();
-    let [kind, comparison, value_kind, flag] = [c.u8()?, c.u8()?, c.u8()?, c.u8()?];
-    let a = c.u32()?;
-    let b = c.u32()?;
-    let bad = |offset: usize, what: &str| {
+    let head = c.u8()?;
+    let bad = |what: String| {
         Err(LoadError {
-            offset,
+            offset: at,
             reason: format!("in section conditions: {what}"),
         })
     };
-    if kind > 3 {
-        return bad(at, &format!("unknown condition kind {kind}"));
+    let flag = head >> 2 & 1 == 1;
+    if head & 3 != 0 && head >> 3 != 0 {
+        return bad(format!("unknown condition bits {head:#04x}"));
     }
-    let flag_bool = match flag {
-        0 => false,
-        1 => true,
-        f => return bad(at + 3, &format!("flag byte {f} is neither 0 nor 1")),
-    };
-    if kind != 0 && (comparison != 0 || value_kind != 0) {
-        return bad(at + 1, "reserved bytes of a non-comparison are not zero");
-    }
-    if kind != 0 && kind != 3 && b != 0 {
-        return bad(at + 8, "the unused second word is not zero");
-    }
-    Ok(match kind {
+    Ok(match head & 3 {
         0 => {
-            if flag != 0 {
-                return bad(at + 3, "a comparison's flag byte is not zero");
+            if head & 0x80 != 0 {
+                return bad(format!("unknown condition bits {head:#04x}"));
             }
-            let comparison = match comparison {
+            let comparison = match head >> 2 & 7 {
                 0 => Comparison::Equal,
                 1 => Comparison::NotEqual,
                 2 => Comparison::Less,
@@ -338,54 +719,48 @@ fn condition(c: &mut Cursor) -> Result<Condition, LoadError> {
                 4 => Comparison::Greater,
                 5 => Comparison::GreaterOrEqual,
                 6 => Comparison::Includes,
-                k => return bad(at + 1, &format!("unknown comparison {k}")),
+                k => return bad(format!("unknown comparison {k}")),
             };
-            let value = match value_kind {
-                0 => Value::Number(b),
-                1 => Value::Enum(b),
-                2 if b <= 1 => Value::Bool(b == 1),
-                2 => return bad(at + 8, &format!("boolean value {b} is neither 0 nor 1")),
-                k => return bad(at + 2, &format!("unknown value kind {k}")),
+            let parameter = c.varint()?;
+            let value_at = c.at();
+            let payload = c.varint()?;
+            let value = match head >> 5 & 3 {
+                0 => Value::Number(payload),
+                1 => Value::Enum(payload),
+                2 if payload <= 1 => Value::Bool(payload == 1),
+                2 => {
+                    return Err(c.error_at(
+                        value_at,
+                        format!("boolean value {payload} is neither 0 nor 1"),
+                    ));
+                }
+                k => return bad(format!("unknown value kind {k}")),
             };
             Condition::Compare {
-                parameter: a,
+                parameter,
                 comparison,
                 value,
             }
         }
         1 => Condition::Known {
-            label: a,
-            known: flag_bool,
+            label: c.varint()?,
+            known: flag,
         },
         2 => Condition::InState {
-            state: a,
-            negated: flag_bool,
+            state: c.varint()?,
+            negated: flag,
         },
-        3 if a == 0 && b == 0 => Condition::Const(flag_bool),
-        _ => return bad(at + 4, "a constant's unused words are not zero"),
+        _ => Condition::Const(flag),
     })
 }
 
-fn effect(c: &mut Cursor) -> Result<Effect, LoadError> {
-    let at = c.at();
-    let kind = c.u8()?;
-    c.zero(3)?;
-    let skill = c.u32()?;
-    match kind {
-        0 => Ok(Effect::SkillOn(skill)),
-        1 => Ok(Effect::SkillOff(skill)),
-        k => Err(c.error_at(at, format!("unknown effect kind {k}"))),
-    }
-}
-
 fn argument(c: &mut Cursor) -> Result<Argument, LoadError> {
-    let index = c.u32()?;
     let at = c.at();
-    let kind = c.u8()?;
-    c.zero(3)?;
+    let code = c.varint_bits(35)?;
+    let index = (code >> 3) as u32;
     let payload_at = c.at();
-    let payload = c.u32()?;
-    let value = match kind {
+    let payload = c.varint()?;
+    let value = match code & 7 {
         0 => ArgValue::Number(payload),
         1 => ArgValue::Point(payload),
         2 => ArgValue::Enum(payload),
@@ -403,78 +778,6 @@ fn argument(c: &mut Cursor) -> Result<Argument, LoadError> {
     Ok(Argument { index, value })
 }
 
-fn event(c: &mut Cursor) -> Result<Event, LoadError> {
-    let scope = c.u32()?;
-    let guard = c.range()?;
-    let body = c.range()?;
-    let at = c.at();
-    let kind = c.u8()?;
-    let outcome = c.u8()?;
-    c.zero(2)?;
-    let target_at = c.at();
-    let target = c.u32()?;
-    let termination = match kind {
-        0 => Termination::Next,
-        1 => Termination::Continue,
-        2 => Termination::Repeat(target),
-        3 => Termination::Abort(target),
-        4 => Termination::Jump(target),
-        5 => Termination::End(match outcome {
-            0 => Outcome::Completed,
-            1 => Outcome::Aborted,
-            2 => Outcome::Failed,
-            o => return Err(c.error_at(at + 1, format!("unknown outcome {o}"))),
-        }),
-        k => return Err(c.error_at(at, format!("unknown termination kind {k}"))),
-    };
-    if kind != 5 && outcome != 0 {
-        return Err(c.error_at(
-            at + 1,
-            "the outcome byte of a non-ending termination is not zero".into(),
-        ));
-    }
-    if matches!(kind, 0 | 1 | 5) && target != 0 {
-        return Err(c.error_at(
-            target_at,
-            "the unused termination target is not zero".into(),
-        ));
-    }
-    Ok(Event {
-        scope,
-        guard,
-        body,
-        termination,
-    })
-}
-
-fn debug(c: &mut Cursor) -> Result<Debug, LoadError> {
-    let file = c.string()?;
-    let mission = c.string()?;
-    let task_paths = c.strings()?;
-    let event_names = c.strings()?;
-    let labels = c.strings()?;
-    let mut locations = || -> Result<Vec<Location>, LoadError> {
-        let n = c.count(8)?;
-        c.records(n, |c| {
-            Ok(Location {
-                line: c.u32()?,
-                column: c.u32()?,
-            })
-        })
-    };
-    Ok(Debug {
-        file,
-        mission,
-        task_paths,
-        event_names,
-        labels,
-        state_locations: locations()?,
-        call_locations: locations()?,
-        condition_locations: locations()?,
-        event_locations: locations()?,
-    })
-}
-
 /// A position in one section.
 struct Cursor<'a> {
     bytes: &'a [u8],
@@ -489,6 +792,14 @@ impl Cursor<'_> {
         self.base + self.pos
     }
 
+    fn left(&self) -> usize {
+        self.bytes.len() - self.pos
+    }
+
+    fn done(&self) -> bool {
+        self.pos == self.bytes.len()
+    }
+
     fn error(&self, reason: String) -> LoadError {
         self.error_at(self.at(), reason)
     }
@@ -501,10 +812,10 @@ impl Cursor<'_> {
     }
 
     fn take(&mut self, n: usize) -> Result<&[u8], LoadError> {
-        if self.bytes.len() - self.pos < n {
+        if self.left() < n {
             return Err(self.error(format!(
                 "{n} bytes needed, {} left in the section",
-                self.bytes.len() - self.pos
+                self.left()
             )));
         }
         let slice = &self.bytes[self.pos..self.pos + n];
@@ -522,73 +833,101 @@ impl Cursor<'_> {
         Ok(self.array::<1>()?[0])
     }
 
-    fn u32(&mut self) -> Result<u32, LoadError> {
-        self.array().map(u32::from_le_bytes)
-    }
-
     fn f64(&mut self) -> Result<f64, LoadError> {
         self.array().map(|b| f64::from_bits(u64::from_le_bytes(b)))
     }
 
-    fn range(&mut self) -> Result<Range, LoadError> {
-        Ok(Range {
-            start: self.u32()?,
-            len: self.u32()?,
-        })
-    }
-
-    /// Reserved bytes, which must be zero.
-    fn zero(&mut self, n: usize) -> Result<(), LoadError> {
+    /// A number ([`leb::Out::number`]), refused unless it is in its one encoding.
+    fn number(&mut self) -> Result<f64, LoadError> {
         let at = self.at();
-        match self.take(n)?.iter().position(|b| *b != 0) {
-            Some(i) => Err(self.error_at(at + i, "a reserved byte is not zero".into())),
-            None => Ok(()),
+        let code = self.varint_bits(59)?;
+        let x = if code == leb::RAW {
+            self.f64()?
+        } else {
+            leb::from_decimal(code)
+                .ok_or_else(|| self.error_at(at, format!("number code {code:#x} is no number")))?
+        };
+        if leb::decimal(x).map_or(leb::RAW, leb::code) != code {
+            return Err(self.error_at(
+                at,
+                format!("the number {x} is not in its shortest encoding"),
+            ));
         }
+        Ok(x)
     }
 
-    /// A flag byte (0 or 1) followed by three reserved zero bytes.
-    fn tag_bool(&mut self) -> Result<bool, LoadError> {
+    /// A varint holding a count and, in its lowest bit, a flag.
+    fn count_and_flag(&mut self) -> Result<(usize, bool), LoadError> {
         let at = self.at();
-        let flag = self.u8()?;
-        self.zero(3)?;
-        match flag {
-            0 => Ok(false),
-            1 => Ok(true),
-            f => Err(self.error_at(at, format!("flag byte {f} is neither 0 nor 1"))),
-        }
-    }
-
-    /// A record count, refused unless `count` records of at least `min_len` bytes each fit in
-    /// what is left of the section.
-    fn count(&mut self, min_len: usize) -> Result<usize, LoadError> {
-        let at = self.at();
-        let count = self.u32()? as usize;
-        let left = self.bytes.len() - self.pos;
-        if count > left / min_len {
+        let code = self.varint_bits(33)?;
+        let count = (code >> 1) as usize;
+        if count > self.left() {
             return Err(self.error_at(
                 at,
                 format!(
-                    "a count of {count} records of at least {min_len} bytes each does not fit in the {left} bytes left"
+                    "a count of {count} does not fit in the {} bytes left",
+                    self.left()
+                ),
+            ));
+        }
+        Ok((count, code & 1 == 1))
+    }
+
+    fn varint_bits(&mut self, bits: u32) -> Result<u64, LoadError> {
+        match leb::decode(&self.bytes[self.pos..], bits) {
+            Ok((value, len)) => {
+                self.pos += len;
+                Ok(value)
+            }
+            Err((offset, reason)) => Err(self.error_at(self.at() + offset, reason.into())),
+        }
+    }
+
+    fn varint(&mut self) -> Result<u32, LoadError> {
+        self.varint_bits(32).map(|v| v as u32)
+    }
+
+    /// An index or [`NONE`] (stored as 0, an index as itself plus one).
+    fn option(&mut self) -> Result<u32, LoadError> {
+        let at = self.at();
+        match self.varint_bits(33)? {
+            0 => Ok(NONE),
+            v if v - 1 < u64::from(NONE) => Ok((v - 1) as u32),
+            _ => Err(self.error_at(at, "an index is too large".into())),
+        }
+    }
+
+    /// A count of entries that each take at least a byte, refused unless they fit in what is
+    /// left of the section.
+    fn count(&mut self) -> Result<usize, LoadError> {
+        let at = self.at();
+        let count = self.varint()? as usize;
+        if count > self.left() {
+            return Err(self.error_at(
+                at,
+                format!(
+                    "a count of {count} does not fit in the {} bytes left",
+                    self.left()
                 ),
             ));
         }
         Ok(count)
     }
 
-    fn records<T>(
-        &mut self,
-        n: usize,
-        mut record: impl FnMut(&mut Self) -> Result<T, LoadError>,
-    ) -> Result<Vec<T>, LoadError> {
-        let mut out = Vec::with_capacity(n);
-        for _ in 0..n {
-            out.push(record(self)?);
-        }
-        Ok(out)
+    fn name(&mut self) -> Result<Name, LoadError> {
+        Ok(Name {
+            hash: u32::from_le_bytes(self.array()?),
+            text: None,
+        })
+    }
+
+    fn names(&mut self) -> Result<Vec<Name>, LoadError> {
+        let n = self.count()?;
+        (0..n).map(|_| self.name()).collect()
     }
 
     fn string(&mut self) -> Result<String, LoadError> {
-        let len = self.count(1)?;
+        let len = self.count()?;
         let at = self.at();
         let bytes = self.take(len)?;
         match std::str::from_utf8(bytes) {
@@ -599,13 +938,8 @@ impl Cursor<'_> {
         }
     }
 
-    fn strings(&mut self) -> Result<Vec<String>, LoadError> {
-        let n = self.count(4)?;
-        self.records(n, Cursor::string)
-    }
-
     fn finish(&self) -> Result<(), LoadError> {
-        match self.bytes.len() - self.pos {
+        match self.left() {
             0 => Ok(()),
             n => Err(self.error(format!("{n} bytes are left over at the end of the section"))),
         }

@@ -1,9 +1,15 @@
 //! The encoder: a program to the bytes `docs/bytecode.md` describes. Deterministic: the same
-//! program always gives the same bytes, and every reserved byte is zero.
+//! program always gives the same bytes.
+//!
+//! What the reader can derive is not written: parents, sequence transitions, range starts and
+//! exit effects (the reverse of the entry effects). So `read(write(p)) == p` holds for a program
+//! in the canonical layout the compiler emits (tables filled in state order, then event order),
+//! and `write(read(bytes)) == bytes` for every file the reader accepts.
 
-use super::{FLAG_DEBUG, HEADER_LEN, MAGIC, SECTION_ENTRY_LEN, Section, VERSION};
+use super::leb::Out;
+use super::{FLAG_DEBUG, HEADER_LEN, MAGIC, Section, VERSION};
 use crate::program::{
-    ArgValue, Condition, Debug, Effect, Location, Program, StateKind, Termination, Value,
+    ArgValue, Condition, Debug, Effect, Location, Name, Program, StateKind, Termination, Value,
     Vocabulary,
 };
 
@@ -14,53 +20,37 @@ pub fn write(program: &Program) -> Vec<u8> {
         let mut out = Out::default();
         match section {
             Section::Vocabulary => vocabulary(&mut out, &program.vocabulary),
-            Section::Numbers => program.numbers.iter().for_each(|x| out.f64(*x)),
-            Section::Points => program.points.iter().flatten().for_each(|x| out.f64(*x)),
-            Section::Texts => out.strings(&program.texts),
-            Section::States => states(&mut out, program),
-            Section::Children => out.u32s(&program.children),
+            Section::Numbers => program.numbers.iter().for_each(|x| out.number(*x)),
+            Section::Points => program.points.iter().flatten().for_each(|x| out.number(*x)),
+            Section::Texts => program.texts.iter().for_each(|t| out.string(t)),
             Section::Conditions => program
                 .conditions
                 .iter()
                 .for_each(|c| condition(&mut out, c)),
-            Section::Guards => out.u32s(&program.guards),
-            Section::Effects => program.effects.iter().for_each(|e| effect(&mut out, e)),
-            Section::Calls => {
-                for call in &program.calls {
-                    out.u32(call.action);
-                    out.u32(call.arguments.start);
-                    out.u32(call.arguments.len);
-                }
-            }
-            Section::Arguments => {
-                for argument in &program.arguments {
-                    out.u32(argument.index);
-                    let (kind, payload) = match argument.value {
-                        ArgValue::Number(i) => (0, i),
-                        ArgValue::Point(i) => (1, i),
-                        ArgValue::Enum(i) => (2, i),
-                        ArgValue::Bool(b) => (3, u32::from(b)),
-                        ArgValue::Text(i) => (4, i),
-                        ArgValue::Label(i) => (5, i),
-                    };
-                    out.tag(kind);
-                    out.u32(payload);
-                }
-            }
-            Section::BodyCalls => out.u32s(&program.body_calls),
+            Section::Calls => calls(&mut out, program),
+            Section::States => states(&mut out, program),
             Section::Events => events(&mut out, program),
-            Section::Labels => out.u32(program.labels),
-            Section::Debug => match &program.debug {
-                Some(d) => debug(&mut out, d),
-                None => continue,
-            },
+            Section::Labels if program.labels > 0 => out.varint(program.labels),
+            Section::Labels => {}
+            Section::Debug => {
+                if let Some(d) = &program.debug {
+                    debug(&mut out, program, d);
+                }
+            }
         }
-        sections.push((section, out.0));
+        if !out.0.is_empty() {
+            sections.push((section, out.0));
+        }
     }
 
-    let table_len = sections.len() * SECTION_ENTRY_LEN;
+    let mut table = Out::default();
+    table.varint(sections.len() as u32);
+    for (section, bytes) in &sections {
+        table.0.push(*section as u8);
+        table.varint(bytes.len() as u32);
+    }
     let body_len: usize = sections.iter().map(|(_, bytes)| bytes.len()).sum();
-    let total = HEADER_LEN + table_len + body_len;
+    let total = HEADER_LEN + table.0.len() + body_len;
     let mut file = Out(Vec::with_capacity(total));
     file.0.extend_from_slice(&MAGIC);
     file.u16(VERSION);
@@ -69,175 +59,212 @@ pub fn write(program: &Program) -> Vec<u8> {
     } else {
         0
     });
-    file.u16(sections.len() as u16);
-    file.u16(0);
     file.u32(total as u32);
     file.u32(0); // the checksum, filled in below
-    file.u32(0);
-    let mut offset = HEADER_LEN + table_len;
-    for (section, bytes) in &sections {
-        file.u16(*section as u16);
-        file.u16(0);
-        file.u32(offset as u32);
-        file.u32(bytes.len() as u32);
-        offset += bytes.len();
-    }
+    file.0.extend_from_slice(&table.0);
     for (_, bytes) in &sections {
         file.0.extend_from_slice(bytes);
     }
     let crc = crc32fast::hash(&file.0[HEADER_LEN..]);
-    file.0[16..20].copy_from_slice(&crc.to_le_bytes());
+    file.0[12..16].copy_from_slice(&crc.to_le_bytes());
     file.0
 }
 
 fn vocabulary(out: &mut Out, vocabulary: &Vocabulary) {
-    out.u32(vocabulary.actions.len() as u32);
+    if vocabulary.actions.is_empty()
+        && vocabulary.skills.is_empty()
+        && vocabulary.parameters.is_empty()
+    {
+        return;
+    }
+    out.varint(vocabulary.actions.len() as u32);
     for action in &vocabulary.actions {
-        out.string(&action.name);
-        out.tag(u8::from(action.commands_vehicle));
-        out.u32(action.arguments.len() as u32);
+        out.u32(action.name.hash);
+        out.varint64((action.arguments.len() as u64) << 1 | u64::from(action.commands_vehicle));
         for argument in &action.arguments {
-            out.string(&argument.name);
-            out.tag(u8::from(argument.writes_label));
-            out.strings(&argument.values);
+            out.u32(argument.name.hash);
+            out.varint64((argument.values.len() as u64) << 1 | u64::from(argument.writes_label));
+            argument.values.iter().for_each(|n| out.u32(n.hash));
         }
     }
-    out.strings(&vocabulary.skills);
-    out.u32(vocabulary.parameters.len() as u32);
+    hashes(out, &vocabulary.skills);
+    out.varint(vocabulary.parameters.len() as u32);
     for parameter in &vocabulary.parameters {
-        out.string(&parameter.name);
+        out.u32(parameter.name.hash);
         out.0
-            .extend_from_slice(&[parameter.ty as u8, parameter.source as u8, 0, 0]);
-        out.u32(parameter.skill);
-        out.strings(&parameter.values);
+            .push(parameter.ty as u8 | (parameter.source as u8) << 3);
+        out.option(parameter.skill);
+        hashes(out, &parameter.values);
     }
 }
 
-fn states(out: &mut Out, program: &Program) {
-    for state in &program.states {
-        out.u32(state.parent);
-        let (kind, a, b) = match state.kind {
-            StateKind::Compound(children) => (0, children.start, children.len),
-            StateKind::Leaf(call) => (1, call, 0),
-        };
-        out.tag(kind);
-        out.u32(a);
-        out.u32(b);
-        out.u32(state.next);
-        out.u32(state.repeat);
-        for range in [state.guard, state.entry, state.exit] {
-            out.u32(range.start);
-            out.u32(range.len);
-        }
-        out.u32(state.task);
-    }
+fn hashes(out: &mut Out, names: &[Name]) {
+    out.varint(names.len() as u32);
+    names.iter().for_each(|n| out.u32(n.hash));
 }
 
 fn condition(out: &mut Out, condition: &Condition) {
-    let (kind, comparison, value_kind, flag, a, b) = match *condition {
+    match *condition {
         Condition::Compare {
             parameter,
             comparison,
             value,
         } => {
-            let (value_kind, b) = match value {
+            let (value_kind, payload) = match value {
                 Value::Number(i) => (0, i),
                 Value::Enum(i) => (1, i),
                 Value::Bool(v) => (2, u32::from(v)),
             };
-            (0, comparison as u8, value_kind, 0, parameter, b)
+            out.0.push((comparison as u8) << 2 | value_kind << 5);
+            out.varint(parameter);
+            out.varint(payload);
         }
-        Condition::Known { label, known } => (1, 0, 0, u8::from(known), label, 0),
-        Condition::InState { state, negated } => (2, 0, 0, u8::from(negated), state, 0),
-        Condition::Const(v) => (3, 0, 0, u8::from(v), 0, 0),
-    };
-    out.0
-        .extend_from_slice(&[kind, comparison, value_kind, flag]);
-    out.u32(a);
-    out.u32(b);
+        Condition::Known { label, known } => {
+            out.0.push(1 | u8::from(known) << 2);
+            out.varint(label);
+        }
+        Condition::InState { state, negated } => {
+            out.0.push(2 | u8::from(negated) << 2);
+            out.varint(state);
+        }
+        Condition::Const(v) => out.0.push(3 | u8::from(v) << 2),
+    }
 }
 
-fn effect(out: &mut Out, effect: &Effect) {
-    let (kind, skill) = match *effect {
-        Effect::SkillOn(s) => (0, s),
-        Effect::SkillOff(s) => (1, s),
-    };
-    out.tag(kind);
-    out.u32(skill);
+fn calls(out: &mut Out, program: &Program) {
+    for call in &program.calls {
+        out.varint(call.action);
+        let arguments = program
+            .arguments
+            .get(call.arguments.indices())
+            .unwrap_or(&[]);
+        out.varint(arguments.len() as u32);
+        for argument in arguments {
+            let (kind, payload) = match argument.value {
+                ArgValue::Number(i) => (0, i),
+                ArgValue::Point(i) => (1, i),
+                ArgValue::Enum(i) => (2, i),
+                ArgValue::Bool(b) => (3, u32::from(b)),
+                ArgValue::Text(i) => (4, i),
+                ArgValue::Label(i) => (5, i),
+            };
+            out.varint64(u64::from(argument.index) << 3 | kind);
+            out.varint(payload);
+        }
+    }
+}
+
+/// State flags: what follows the head byte.
+pub(super) const LEAF: u8 = 1;
+pub(super) const REPEATED: u8 = 2;
+pub(super) const GUARDED: u8 = 4;
+pub(super) const EFFECTS: u8 = 8;
+
+fn states(out: &mut Out, program: &Program) {
+    for state in &program.states {
+        let guard = program.guards.get(state.guard.indices()).unwrap_or(&[]);
+        let entry = program.effects.get(state.entry.indices()).unwrap_or(&[]);
+        let mut head = 0;
+        if matches!(state.kind, StateKind::Leaf(_)) {
+            head |= LEAF;
+        }
+        if state.repeat != 1 {
+            head |= REPEATED;
+        }
+        if !guard.is_empty() {
+            head |= GUARDED;
+        }
+        if !entry.is_empty() {
+            head |= EFFECTS;
+        }
+        out.0.push(head);
+        match state.kind {
+            StateKind::Compound(children) => out.varint(children.len),
+            StateKind::Leaf(call) => out.varint(call),
+        }
+        if state.repeat != 1 {
+            out.varint(state.repeat);
+        }
+        if !guard.is_empty() {
+            out.list(guard);
+        }
+        if !entry.is_empty() {
+            out.varint(entry.len() as u32);
+            for effect in entry {
+                let (skill, off) = match *effect {
+                    Effect::SkillOn(s) => (s, 0),
+                    Effect::SkillOff(s) => (s, 1),
+                };
+                out.varint64(u64::from(skill) << 1 | off);
+            }
+        }
+    }
 }
 
 fn events(out: &mut Out, program: &Program) {
     for event in &program.events {
-        out.u32(event.scope);
-        for range in [event.guard, event.body] {
-            out.u32(range.start);
-            out.u32(range.len);
-        }
+        out.varint(event.scope);
         let (kind, outcome, target) = match event.termination {
-            Termination::Next => (0, 0, 0),
-            Termination::Continue => (1, 0, 0),
-            Termination::Repeat(s) => (2, 0, s),
-            Termination::Abort(s) => (3, 0, s),
-            Termination::Jump(s) => (4, 0, s),
-            Termination::End(o) => (5, o as u8, 0),
+            Termination::Next => (0, 0, None),
+            Termination::Continue => (1, 0, None),
+            Termination::Repeat(s) => (2, 0, Some(s.wrapping_add(1))),
+            Termination::Abort(s) => (3, 0, Some(s.wrapping_add(1))),
+            Termination::Jump(s) => (4, 0, Some(s)),
+            Termination::End(o) => (5, o as u8, None),
         };
-        out.0.extend_from_slice(&[kind, outcome, 0, 0]);
-        out.u32(target);
+        out.0.push(kind | outcome << 3);
+        if let Some(target) = target {
+            out.varint(target);
+        }
+        out.list(program.guards.get(event.guard.indices()).unwrap_or(&[]));
+        out.list(program.body_calls.get(event.body.indices()).unwrap_or(&[]));
     }
 }
 
-fn debug(out: &mut Out, debug: &Debug) {
+/// The deflate level of the debug section: part of the format, since the reader accepts only
+/// the stream this level makes (one encoding per program).
+pub(super) const DEBUG_LEVEL: u8 = 9;
+
+/// The debug section: its content's length, then the content compressed (raw deflate).
+fn debug(out: &mut Out, program: &Program, debug: &Debug) {
+    let mut content = Out::default();
+    debug_content(&mut content, program, debug);
+    out.varint(content.0.len() as u32);
+    out.0
+        .extend_from_slice(&miniz_oxide::deflate::compress_to_vec(
+            &content.0,
+            DEBUG_LEVEL,
+        ));
+}
+
+fn debug_content(out: &mut Out, program: &Program, debug: &Debug) {
     out.string(&debug.file);
     out.string(&debug.mission);
-    out.strings(&debug.task_paths);
-    out.strings(&debug.event_names);
-    out.strings(&debug.labels);
+    for name in program.vocabulary.names() {
+        out.string(name.text.as_deref().unwrap_or(""));
+    }
+    out.varint(debug.task_paths.len() as u32);
+    let mut prefixes = super::TaskPrefixes::default();
+    for (i, path) in debug.task_paths.iter().enumerate() {
+        let (prefix, rest) = prefixes.split(path);
+        out.option(prefix);
+        out.string(rest);
+        prefixes.add(path, i as u32);
+    }
+    for task in &debug.state_tasks {
+        out.option(*task);
+    }
+    debug.event_names.iter().for_each(|n| out.string(n));
+    debug.labels.iter().for_each(|n| out.string(n));
     for locations in [
         &debug.state_locations,
         &debug.call_locations,
         &debug.condition_locations,
         &debug.event_locations,
     ] {
-        out.u32(locations.len() as u32);
         for &Location { line, column } in locations {
-            out.u32(line);
-            out.u32(column);
+            out.varint(line);
+            out.varint(column);
         }
-    }
-}
-
-#[derive(Default)]
-struct Out(Vec<u8>);
-
-impl Out {
-    fn u16(&mut self, v: u16) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-
-    fn f64(&mut self, v: f64) {
-        self.0.extend_from_slice(&v.to_bits().to_le_bytes());
-    }
-
-    fn u32s(&mut self, vs: &[u32]) {
-        vs.iter().for_each(|v| self.u32(*v));
-    }
-
-    /// A one-byte tag followed by three reserved zero bytes.
-    fn tag(&mut self, v: u8) {
-        self.0.extend_from_slice(&[v, 0, 0, 0]);
-    }
-
-    fn string(&mut self, s: &str) {
-        self.u32(s.len() as u32);
-        self.0.extend_from_slice(s.as_bytes());
-    }
-
-    fn strings(&mut self, list: &[String]) {
-        self.u32(list.len() as u32);
-        list.iter().for_each(|s| self.string(s));
     }
 }

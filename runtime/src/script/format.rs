@@ -5,7 +5,7 @@
 
 use super::motion;
 use super::{Change, Ending, NEVER, Override, Reply, Script, ScriptError, Site, Value};
-use crate::program::{NONE, ParamType, Program, Source, StateKind};
+use crate::program::{self, NONE, Name, ParamType, Program, Source, StateKind};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use toml::Spanned;
@@ -154,7 +154,7 @@ pub(super) fn parse(text: &str, program: &Program) -> Result<Script, ScriptError
         .parameters
         .iter()
         .position(|p| {
-            p.name == "BATTERY_CHARGE_PERCENTAGE"
+            p.name.is("BATTERY_CHARGE_PERCENTAGE")
                 && p.source == Source::Vehicle
                 && p.ty == ParamType::Number
         })
@@ -222,11 +222,12 @@ fn sites(program: &Program) -> Vec<Site> {
             }
         }
     }
-    for state in program.states.iter().rev() {
+    for (s, state) in program.states.iter().enumerate().rev() {
         if let StateKind::Leaf(call) = state.kind
             && let Some(site) = sites.get_mut(call as usize)
         {
-            *site = Site::Task(state.task);
+            let task = program.debug.as_ref().and_then(|d| d.state_tasks.get(s));
+            *site = Site::Task(task.copied().unwrap_or(NONE));
         }
     }
     sites
@@ -303,7 +304,7 @@ impl Binder<'_> {
                     .parameters
                     .iter()
                     .find(|p| p.source == Source::ActionFailure)
-                    .and_then(|p| p.values.iter().position(|v| v.eq_ignore_ascii_case(word)))
+                    .and_then(|p| p.values.iter().position(|v| v.matches(word)))
                     .map_or(NONE, |i| i as u32);
                 Ok(Some(Ending::Failed {
                     reason: word.to_string(),
@@ -353,20 +354,20 @@ impl Binder<'_> {
     }
 
     fn action(&self, name: &Spanned<String>) -> Result<u32, ScriptError> {
-        let names: Vec<&str> = self
+        let names: Vec<&Name> = self
             .program
             .vocabulary
             .actions
             .iter()
-            .map(|a| a.name.as_str())
+            .map(|a| &a.name)
             .collect();
-        self.find(name, &names, "action")
+        self.find_name(name, &names, "action")
     }
 
     fn parameter(&self, name: &Spanned<String>) -> Result<u32, ScriptError> {
         let parameters = &self.program.vocabulary.parameters;
-        let names: Vec<&str> = parameters.iter().map(|p| p.name.as_str()).collect();
-        let p = self.find(name, &names, "parameter")?;
+        let names: Vec<&Name> = parameters.iter().map(|p| &p.name).collect();
+        let p = self.find_name(name, &names, "parameter")?;
         if parameters[p as usize].source != Source::Vehicle {
             return Err(self.error(
                 name.span(),
@@ -418,6 +419,30 @@ impl Binder<'_> {
         };
         let names: Vec<&str> = debug.event_names.iter().map(String::as_str).collect();
         self.find(name, &names, "event")
+    }
+
+    /// A vocabulary name's index among `names` (by hash, so a stripped program's too), or an
+    /// error naming the closest one when the program has the names' texts.
+    fn find_name(
+        &self,
+        name: &Spanned<String>,
+        names: &[&Name],
+        what: &str,
+    ) -> Result<u32, ScriptError> {
+        if let Some(i) = names.iter().position(|n| n.is(name.get_ref())) {
+            return Ok(i as u32);
+        }
+        let texts: Option<Vec<&str>> = names.iter().map(|n| n.text.as_deref()).collect();
+        match texts {
+            Some(texts) => self.find(name, &texts, what),
+            None => Err(self.error(
+                name.span(),
+                format!(
+                    "the mission has no {what} `{}` (its program is stripped, so no closer name can be suggested)",
+                    name.get_ref()
+                ),
+            )),
+        }
     }
 
     /// A name's index among `names`, or an error naming the closest one.
@@ -491,8 +516,10 @@ impl Binder<'_> {
                 let index = def
                     .values
                     .iter()
-                    .position(|v| v.eq_ignore_ascii_case(word))
-                    .ok_or_else(|| wrong(&format!("one of: {}", def.values.join(", "))))?;
+                    .position(|v| v.matches(word))
+                    .ok_or_else(|| {
+                        wrong(&format!("one of: {}", program::join(&def.values, ", ")))
+                    })?;
                 Value::Enum(index as u32)
             }
             ParamType::Task => return Err(wrong("no value from a script")),
@@ -505,7 +532,7 @@ impl Binder<'_> {
             .vocabulary
             .parameters
             .iter()
-            .position(|p| p.name == "BATTERY_CHARGE_PERCENTAGE")
+            .position(|p| p.name.is("BATTERY_CHARGE_PERCENTAGE"))
             .map(|i| i as u32)
     }
 }

@@ -4,7 +4,7 @@
 //! duration. Headings are in degrees, counter-clockwise from the x axis; `forward` is along the
 //! heading, `left` 90° counter-clockwise from it, `up` is +z.
 
-use crate::program::Action;
+use crate::program::{Action, ArgumentDef};
 use crate::vm::{ArgRef, CallRef};
 
 /// What an action does to the vehicle.
@@ -36,45 +36,52 @@ pub(super) enum Role {
     Rotation,
 }
 
+const KINDS: [(&str, Kind); 6] = [
+    ("TAKE_OFF", Kind::TakeOff),
+    ("LAND", Kind::Land),
+    ("GO_TO_POINT", Kind::GoTo),
+    ("MOVE", Kind::Move),
+    ("MOVE_FORWARDS", Kind::Forwards),
+    ("ROTATE_YAW", Kind::Rotate),
+];
+
+const DIRECTIONS: [(&str, [f64; 3]); 6] = [
+    ("forward", [1.0, 0.0, 0.0]),
+    ("backward", [-1.0, 0.0, 0.0]),
+    ("left", [0.0, 1.0, 0.0]),
+    ("right", [0.0, -1.0, 0.0]),
+    ("up", [0.0, 0.0, 1.0]),
+    ("down", [0.0, 0.0, -1.0]),
+];
+
 /// Binds an action of the vocabulary by its name and its arguments' names.
 pub(super) fn bind(action: &Action) -> (Kind, Vec<Role>) {
-    let kind = match action.name.as_str() {
-        "TAKE_OFF" => Kind::TakeOff,
-        "LAND" => Kind::Land,
-        "GO_TO_POINT" => Kind::GoTo,
-        "MOVE" => Kind::Move,
-        "MOVE_FORWARDS" => Kind::Forwards,
-        "ROTATE_YAW" => Kind::Rotate,
-        _ => Kind::Still,
-    };
-    let roles = action
-        .arguments
+    let kind = KINDS
         .iter()
-        .map(|a| match (kind, a.name.as_str()) {
-            (Kind::GoTo, "coordinates") => Role::Absolute,
-            (Kind::GoTo, "relative coordinates") | (Kind::Move, "coordinates") => Role::Relative,
-            (Kind::Move, "direction") => {
-                Role::Direction(a.values.iter().map(|w| direction(w)).collect())
-            }
-            (Kind::Move | Kind::Forwards, "distance") => Role::Distance,
-            (Kind::Rotate, "orientation angle") => Role::Orientation,
-            (Kind::Rotate, "rotation angle") => Role::Rotation,
-            _ => Role::Other,
-        })
-        .collect();
+        .find(|(name, _)| action.name.is(name))
+        .map_or(Kind::Still, |&(_, kind)| kind);
+    let roles = action.arguments.iter().map(|a| role(kind, a)).collect();
     (kind, roles)
 }
 
-fn direction(word: &str) -> Option<[f64; 3]> {
-    Some(match word {
-        "forward" => [1.0, 0.0, 0.0],
-        "backward" => [-1.0, 0.0, 0.0],
-        "left" => [0.0, 1.0, 0.0],
-        "right" => [0.0, -1.0, 0.0],
-        "up" => [0.0, 0.0, 1.0],
-        "down" => [0.0, 0.0, -1.0],
-        _ => return None,
-    })
+fn role(kind: Kind, argument: &ArgumentDef) -> Role {
+    let named = |name: &str| argument.name.is(name);
+    match kind {
+        Kind::GoTo if named("coordinates") => Role::Absolute,
+        Kind::GoTo if named("relative coordinates") => Role::Relative,
+        Kind::Move if named("coordinates") => Role::Relative,
+        Kind::Move if named("direction") => Role::Direction(
+            argument
+                .values
+                .iter()
+                .map(|w| DIRECTIONS.iter().find(|(d, _)| w.is(d)).map(|&(_, v)| v))
+                .collect(),
+        ),
+        Kind::Move | Kind::Forwards if named("distance") => Role::Distance,
+        Kind::Rotate if named("orientation angle") => Role::Orientation,
+        Kind::Rotate if named("rotation angle") => Role::Rotation,
+        _ => Role::Other,
+    }
 }
 
 /// Where a request takes the vehicle: the position (None: it stays) and the heading (None: it

@@ -143,12 +143,7 @@ impl<'p> Machine<'p> {
         let outcome_words = parameters
             .iter()
             .map(|p| {
-                let find = |word: &str| {
-                    p.values
-                        .iter()
-                        .position(|v| v == word)
-                        .map_or(NONE, |i| i as u32)
-                };
+                let find = |word: &str| p.value(word).unwrap_or(NONE);
                 if p.source == Source::ActionOutcome {
                     [find("success"), find("failure")]
                 } else {

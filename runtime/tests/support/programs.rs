@@ -4,6 +4,7 @@
 //! compiler. Use with `#[path = "support/programs.rs"] mod programs;`.
 #![allow(dead_code)]
 
+use tml_runtime::binary;
 use tml_runtime::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Condition, Debug, Effect, Event, Location, NONE,
     Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind, Termination,
@@ -14,7 +15,7 @@ pub fn vocabulary() -> Vocabulary {
     let arg = |name: &str, values: &[&str], writes_label: bool| ArgumentDef {
         name: name.into(),
         writes_label,
-        values: values.iter().map(|v| v.to_string()).collect(),
+        values: values.iter().map(|&v| v.into()).collect(),
     };
     let action = |name: &str, commands_vehicle: bool, arguments: Vec<ArgumentDef>| Action {
         name: name.into(),
@@ -26,7 +27,7 @@ pub fn vocabulary() -> Vocabulary {
         ty,
         source,
         skill,
-        values: values.iter().map(|v| v.to_string()).collect(),
+        values: values.iter().map(|&v| v.into()).collect(),
     };
     Vocabulary {
         actions: vec![
@@ -208,14 +209,14 @@ impl Builder {
             .vocabulary
             .actions
             .iter()
-            .position(|x| x.name == action)
+            .position(|x| x.name.is(action))
             .expect("an action of the test vocabulary");
         let start = self.p.arguments.len();
         for (name, value) in args {
             let index = self.p.vocabulary.actions[a]
                 .arguments
                 .iter()
-                .position(|x| x.name == *name)
+                .position(|x| x.name.is(name))
                 .expect("an argument of the action");
             self.p.arguments.push(Argument {
                 index: index as u32,
@@ -315,8 +316,8 @@ impl Builder {
             guard,
             entry: Range::new(entry_start, task.skills.len()),
             exit: Range::new(exit_start, task.skills.len()),
-            task: task_index,
         });
+        self.debug.state_tasks.push(task_index);
         let kind = match &task.body {
             Body::Call(action, args) => StateKind::Leaf(self.call(action, args)),
             Body::Children(children) => {
@@ -338,10 +339,10 @@ impl Builder {
 
     pub fn finish(self, debug: bool) -> Program {
         let mut p = self.p;
-        if debug {
-            p.debug = Some(self.debug);
-        }
-        p
+        p.debug = Some(self.debug);
+        // The layout the binary reader rebuilds (tables in state order, then event order).
+        let p = binary::read(&binary::write(&p)).expect("the builder's program encodes");
+        if debug { p } else { binary::strip(&p) }
     }
 }
 
@@ -610,10 +611,72 @@ pub fn large(sections: usize) -> Program {
 
 /// Recomputes the header's checksum after a test changed the content.
 pub fn fix_checksum(bytes: &mut [u8]) {
-    if bytes.len() >= 24 {
-        let crc = crc32fast::hash(&bytes[24..]);
-        bytes[16..20].copy_from_slice(&crc.to_le_bytes());
+    if bytes.len() >= HEADER {
+        let crc = crc32fast::hash(&bytes[HEADER..]);
+        bytes[12..16].copy_from_slice(&crc.to_le_bytes());
     }
+}
+
+/// The header's length: the checksum covers what follows it.
+pub const HEADER: usize = 16;
+
+/// Reads a varint at `at`: its value and the offset after it.
+pub fn varint(bytes: &[u8], mut at: usize) -> (u64, usize) {
+    let mut value = 0;
+    let mut shift = 0;
+    loop {
+        let b = bytes[at];
+        at += 1;
+        value |= u64::from(b & 0x7f) << shift;
+        shift += 7;
+        if b & 0x80 == 0 {
+            return (value, at);
+        }
+    }
+}
+
+/// A section as the table lists it.
+#[derive(Debug, Clone, Copy)]
+pub struct SectionEntry {
+    pub kind: u8,
+    /// Where its entry in the table is, and where its length varint is.
+    pub entry: usize,
+    pub len_at: usize,
+    pub offset: usize,
+    pub len: usize,
+}
+
+/// The section table of a well-formed file.
+pub fn sections(bytes: &[u8]) -> Vec<SectionEntry> {
+    let (count, mut at) = varint(bytes, HEADER);
+    let mut out = Vec::new();
+    for _ in 0..count {
+        let entry = at;
+        let kind = bytes[at];
+        let (len, next) = varint(bytes, at + 1);
+        out.push(SectionEntry {
+            kind,
+            entry,
+            len_at: at + 1,
+            offset: 0,
+            len: len as usize,
+        });
+        at = next;
+    }
+    for s in &mut out {
+        s.offset = at;
+        at += s.len;
+    }
+    out
+}
+
+/// The offset of section `kind`'s first byte.
+pub fn section_at(bytes: &[u8], kind: u8) -> usize {
+    sections(bytes)
+        .into_iter()
+        .find(|s| s.kind == kind)
+        .expect("the section is present")
+        .offset
 }
 
 /// CRC-32 (IEEE), bitwise, as `docs/bytecode.md` defines it: to check the crate agrees.

@@ -150,7 +150,7 @@ fn vocabulary() -> Vocabulary {
         ty,
         source,
         skill,
-        values: values.iter().map(|v| v.to_string()).collect(),
+        values: values.iter().map(|&v| v.into()).collect(),
     };
     Vocabulary {
         actions: vec![
@@ -278,7 +278,6 @@ impl Builder {
             guard: Range::EMPTY,
             entry: Range::new(entry_start, n),
             exit: Range::new(exit_start, n),
-            task: if s == 0 { NONE } else { s as u32 - 1 },
         });
         self.pending.push((s, task.guard.clone()));
         let kind = match &task.body {
@@ -474,7 +473,7 @@ pub fn run_with(verified: &Verified, steps: Vec<Step>, max: u64, all: bool) -> (
                 VmEvent::Request { call, by, skills } => {
                     let c = program.calls[call as usize];
                     let who = match by {
-                        By::Task(s) => format!("task {}", program.states[s as usize].task),
+                        By::Task(s) => format!("task {}", s - 1),
                         By::Event(e) => format!("event {e}"),
                     };
                     let skills: Vec<u32> = skills.iter().collect();

@@ -9,7 +9,7 @@ use serde::Serialize;
 use serde_json::{Map, Value as Json};
 use std::io::Write;
 use tml_runtime::Program;
-use tml_runtime::program::{ArgValue, NONE, Outcome};
+use tml_runtime::program::{ArgValue, NONE, Name, Outcome};
 use tml_runtime::vm::{By, End, Fault, Status, VmEvent};
 
 /// The vehicle's state during a step: the same for every event of it.
@@ -66,7 +66,7 @@ struct Line<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     run: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    action: Option<&'a str>,
+    action: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     call: Option<u32>,
     /// The event whose handler requested the action.
@@ -79,7 +79,7 @@ struct Line<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     reason: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    skill: Option<&'a str>,
+    skill: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     name: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -183,7 +183,11 @@ impl<'p> Tracer<'p> {
     }
 
     fn state_task(&self, state: u32) -> Option<String> {
-        self.task_name(self.program.states.get(state as usize)?.task)
+        match self.program.debug.as_ref() {
+            Some(debug) => self.task_name(*debug.state_tasks.get(state as usize)?),
+            None if state == 0 => None,
+            None => Some(format!("state {state}")),
+        }
     }
 
     /// The innermost active task.
@@ -222,7 +226,11 @@ impl<'p> Tracer<'p> {
         };
         let mut line = Line::new(self.here, kind, task);
         let action = self.program.calls[call as usize].action;
-        line.action = Some(&self.program.vocabulary.actions[action as usize].name);
+        line.action = Some(
+            self.program.vocabulary.actions[action as usize]
+                .name
+                .to_string(),
+        );
         line.call = Some(call);
         if let By::Event(e) = by {
             line.event = Some(self.event_name(e));
@@ -308,7 +316,7 @@ impl<'p> Tracer<'p> {
                     .vocabulary
                     .skills
                     .get(skill as usize)
-                    .map(String::as_str);
+                    .map(Name::to_string);
                 self.write(&line);
             }
             VmEvent::Memorize { label, point } => {
@@ -358,7 +366,7 @@ impl<'p> Tracer<'p> {
             let value = match a.value {
                 ArgValue::Number(i) => Json::from(p.numbers[i as usize]),
                 ArgValue::Point(i) => point(p.points[i as usize]),
-                ArgValue::Enum(v) => Json::from(arg.values[v as usize].as_str()),
+                ArgValue::Enum(v) => Json::from(arg.values[v as usize].to_string()),
                 ArgValue::Bool(b) => Json::from(b),
                 ArgValue::Text(i) => Json::from(p.texts[i as usize].as_str()),
                 ArgValue::Label(l) => {
@@ -369,7 +377,7 @@ impl<'p> Tracer<'p> {
                     Json::Object(label)
                 }
             };
-            args.insert(arg.name.clone(), value);
+            args.insert(arg.name.to_string(), value);
         }
         Json::Object(args)
     }
