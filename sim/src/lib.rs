@@ -1,4 +1,23 @@
 //! The drone simulator the runtime flies missions against: a deterministic, fixed-step world
-//! (`world`) and a vehicle in it that implements the runtime's `Vehicle` trait.
+//! (`world`) and a vehicle in it ([`Sim`]) that implements the runtime's `Vehicle` trait.
+//! `docs/simulator.md` describes the physics and every action.
 
 pub mod world;
+
+mod actions;
+mod binding;
+mod explore;
+mod faults;
+mod geometry;
+mod guidance;
+mod planner;
+mod sensors;
+mod sim;
+mod state;
+#[cfg(test)]
+mod test_world;
+mod vehicle;
+
+pub use sim::Sim;
+pub use state::{FlightMode, ItemState, Note, Sample, SimFault, SimFaultKind};
+pub mod plot;

@@ -1,4 +1,4 @@
-//! The world as the simulator uses it: plain data, already checked (`super::load` builds it from
+//! The world as the simulator uses it: plain data, already checked (`super::parse` builds it from
 //! a TOML file and refuses anything inconsistent, so the simulator never checks again).
 //!
 //! Units: metres, seconds, degrees (headings counter-clockwise from +x), percent of battery.
@@ -104,8 +104,14 @@ pub struct Obstacle {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shape {
     /// An axis-aligned box: centre and full size in x and y.
-    Box { center: Point2<f64>, size: Vector2<f64> },
-    Cylinder { center: Point2<f64>, radius: f64 },
+    Box {
+        center: Point2<f64>,
+        size: Vector2<f64>,
+    },
+    Cylinder {
+        center: Point2<f64>,
+        radius: f64,
+    },
 }
 
 /// An ArUco-like marker: an identifier on a vertical face.
@@ -164,13 +170,19 @@ pub struct Fault {
 pub enum FaultKind {
     /// The next request of `action` (or of any action when `None`) at or after `at` fails with
     /// `reason` (one of `ACTION_FAILURE`'s words: `timeout`, `general`).
-    ActionFailure { action: Option<String>, reason: String },
+    ActionFailure {
+        action: Option<String>,
+        reason: String,
+    },
     /// The charge drops by `percent` at once.
     BatteryDrop { percent: f64 },
     /// The drain rates are multiplied by `factor` from `at` on.
     BatteryDrain { factor: f64 },
     /// A constant push, m/s, added to the velocity for `duration` s.
-    WindGust { velocity: Vector2<f64>, duration: f64 },
+    WindGust {
+        velocity: Vector2<f64>,
+        duration: f64,
+    },
     /// The position estimate drifts by `drift` m/s for `duration` s (the vehicle believes it is
     /// where it is not; SELF_LOCATE_BY_MARKERS corrects it when a marker is in view).
     LocalizationLoss { drift: Vector2<f64>, duration: f64 },

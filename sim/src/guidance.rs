@@ -1,0 +1,192 @@
+//! How the vehicle follows a path or holds a point: the velocity it commands, from where it
+//! believes it is. Along a segment it flies at the speed that still lets it slow to the next
+//! corner's speed at `BRAKE` of its acceleration, steering back onto the segment; at the last
+//! waypoint it closes in proportionally. Limits are applied by scaling the whole vector, so that
+//! straight legs stay straight.
+
+use crate::geometry::{V3, wrap_deg};
+use crate::world::VehicleSpec;
+
+/// Position gain near the target, 1/s.
+const KP: f64 = 1.5;
+/// Cross-track gain, 1/s.
+const KC: f64 = 2.0;
+/// The share of the acceleration limit planned for braking.
+const BRAKE: f64 = 0.8;
+/// A waypoint is passed when this close along the segment, m.
+const PASS: f64 = 0.02;
+/// The last waypoint is closed in proportionally from this distance, m.
+const CLOSE: f64 = 0.1;
+/// Arrival: within this distance, m, slower than this speed, m/s, heading within this, deg.
+pub(crate) const ARRIVE_DIST: f64 = 0.05;
+pub(crate) const ARRIVE_SPEED: f64 = 0.05;
+pub(crate) const ARRIVE_YAW: f64 = 1.0;
+/// Segments shorter than this, m, do not turn the heading when facing the travel.
+const TURN_MIN: f64 = 0.3;
+
+#[derive(Debug, Clone)]
+pub(crate) struct Guide {
+    /// Waypoints; those from `next` on remain.
+    path: Vec<V3>,
+    next: usize,
+    /// The start of the current segment.
+    from: V3,
+    /// The point held once the path is flown (its last waypoint).
+    pub hold: V3,
+    /// The heading wanted, degrees (not wrapped: a relative turn of 360 is a full turn).
+    pub yaw: f64,
+    /// Turn to face each segment.
+    face: bool,
+}
+
+impl Guide {
+    pub(crate) fn holding(at: V3, yaw: f64) -> Guide {
+        Guide {
+            path: Vec::new(),
+            next: 0,
+            from: at,
+            hold: at,
+            yaw,
+            face: false,
+        }
+    }
+
+    /// Holds where the vehicle can stop from `vel`, at its current heading.
+    pub(crate) fn stop(&mut self, est: V3, vel: V3, yaw: f64, spec: &VehicleSpec) {
+        let ahead = vel * (vel.norm() / (2.0 * spec.max_acceleration));
+        *self = Guide::holding(est + ahead, yaw);
+    }
+
+    /// Follows `path` (non-empty) from `est`.
+    pub(crate) fn follow(&mut self, est: V3, path: Vec<V3>, face: bool, yaw: f64) {
+        self.hold = *path.last().expect("a path");
+        self.path = path;
+        self.next = 0;
+        self.from = est;
+        self.face = face;
+        self.yaw = yaw;
+        self.turn_to_segment();
+    }
+
+    pub(crate) fn arrived(&self, est: V3, vel: V3) -> bool {
+        self.next >= self.path.len()
+            && (self.hold - est).norm() < ARRIVE_DIST
+            && vel.norm() < ARRIVE_SPEED
+    }
+
+    /// Moves on past the waypoints reached, then gives the velocity to command.
+    pub(crate) fn command(&mut self, est: V3, spec: &VehicleSpec) -> V3 {
+        while self.next < self.path.len() {
+            let to = self.path[self.next];
+            let seg = to - self.from;
+            let len = seg.norm();
+            let last = self.next + 1 == self.path.len();
+            let left = if len < 1e-9 {
+                0.0
+            } else {
+                (to - est).dot(&seg) / len
+            };
+            if left > if last { CLOSE } else { PASS } {
+                return limit(self.along(est, to, seg / len, left, spec), spec);
+            }
+            self.from = to;
+            self.next += 1;
+            self.turn_to_segment();
+        }
+        let d = self.hold - est;
+        let dist = d.norm();
+        if dist < 1e-12 {
+            return V3::zeros();
+        }
+        let speed = (2.0 * spec.max_acceleration * BRAKE * dist)
+            .sqrt()
+            .min(KP * dist)
+            .min(top_speed(d / dist, spec));
+        limit(d * (speed / dist), spec)
+    }
+
+    fn along(&self, est: V3, to: V3, dir: V3, left: f64, spec: &VehicleSpec) -> V3 {
+        let corner = match self.path.get(self.next + 1) {
+            Some(after) => {
+                let out = after - to;
+                let n = out.norm();
+                if n < 1e-9 {
+                    0.0
+                } else {
+                    spec.max_speed * dir.dot(&(out / n)).max(0.0).powi(2)
+                }
+            }
+            None => 0.0,
+        };
+        let speed = (corner * corner + 2.0 * spec.max_acceleration * BRAKE * left)
+            .sqrt()
+            .min(top_speed(dir, spec));
+        let off = est - self.from;
+        let cross = off - dir * off.dot(&dir);
+        dir * speed - cross * KC
+    }
+
+    fn turn_to_segment(&mut self) {
+        let Some(to) = self.path.get(self.next) else {
+            return;
+        };
+        let seg = to - self.from;
+        if self.face && seg.xy().norm() > TURN_MIN {
+            let heading = seg.y.atan2(seg.x).to_degrees();
+            self.yaw += wrap_deg(heading - self.yaw);
+        }
+    }
+}
+
+/// The fastest speed along the unit vector `dir` within the limits.
+fn top_speed(dir: V3, spec: &VehicleSpec) -> f64 {
+    limit(dir * 1e6, spec).norm()
+}
+
+/// Scales `v` to the speed, climb and descent limits.
+fn limit(v: V3, spec: &VehicleSpec) -> V3 {
+    let mut k: f64 = 1.0;
+    let h = v.xy().norm();
+    if h > spec.max_speed {
+        k = k.min(spec.max_speed / h);
+    }
+    if v.z > spec.max_climb_rate {
+        k = k.min(spec.max_climb_rate / v.z);
+    }
+    if -v.z > spec.max_descent_rate {
+        k = k.min(spec.max_descent_rate / -v.z);
+    }
+    v * k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_world::room;
+
+    #[test]
+    fn commands_respect_the_limits() {
+        let spec = room().vehicle;
+        let mut g = Guide::holding(V3::zeros(), 0.0);
+        g.follow(V3::zeros(), vec![V3::new(10.0, 0.0, 10.0)], true, 0.0);
+        let v = g.command(V3::zeros(), &spec);
+        assert!(v.xy().norm() <= spec.max_speed + 1e-12);
+        assert!(v.z <= spec.max_climb_rate + 1e-12);
+        assert!((v.x - v.z).abs() < 1e-12, "straight: {v:?}");
+    }
+
+    #[test]
+    fn facing_the_travel_takes_the_short_way_round() {
+        let mut g = Guide::holding(V3::zeros(), 170.0);
+        g.follow(V3::zeros(), vec![V3::new(0.0, -2.0, 0.0)], true, 170.0);
+        assert_eq!(g.yaw, 270.0);
+    }
+
+    #[test]
+    fn a_held_point_pulls_back() {
+        let spec = room().vehicle;
+        let mut g = Guide::holding(V3::zeros(), 0.0);
+        let v = g.command(V3::new(0.1, 0.0, 0.0), &spec);
+        assert!(v.x < 0.0 && v.y == 0.0);
+    }
+}

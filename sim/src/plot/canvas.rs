@@ -1,0 +1,99 @@
+//! The drawing surface: the SVG's size from the world's bounds (one scale for x and y, so
+//! the room keeps its shape), the axes, the title, and the layers drawn in order.
+
+use super::style::{self, FONT};
+use super::{PlotError, Scene, layers};
+use crate::world::Bounds;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+pub type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+const TOP: u32 = 44;
+const BOTTOM: u32 = 44;
+const LEFT: u32 = 64;
+const RIGHT: u32 = 80;
+/// The longer side of the plotting area, pixels.
+const LONG_SIDE: f64 = 640.0;
+
+pub struct Layout {
+    pub width: u32,
+    pub height: u32,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Layout {
+    pub fn of(b: &Bounds) -> Self {
+        let (w, h) = (b.max.x - b.min.x, b.max.y - b.min.y);
+        let scale = (LONG_SIDE / w.max(h)).clamp(1.0, 200.0);
+        let px = |m: f64| (m * scale).round().clamp(50.0, 4000.0) as u32;
+        Layout {
+            width: px(w) + LEFT + RIGHT,
+            height: px(h) + TOP + BOTTOM,
+            x: (b.min.x, b.max.x),
+            y: (b.min.y, b.max.y),
+        }
+    }
+}
+
+pub fn draw(out: &mut String, layout: &Layout, scene: &Scene) -> Result<(), PlotError> {
+    {
+        let root = SVGBackend::with_string(out, (layout.width, layout.height)).into_drawing_area();
+        root.fill(&WHITE).map_err(fail)?;
+        title(&root, layout, &scene.title)?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin_top(TOP - 10)
+            .margin_right(RIGHT)
+            .x_label_area_size(BOTTOM - 10)
+            .y_label_area_size(LEFT - 10)
+            .build_cartesian_2d(layout.x.0..layout.x.1, layout.y.0..layout.y.1)
+            .map_err(fail)?;
+        chart
+            .configure_mesh()
+            .max_light_lines(0)
+            .bold_line_style(style::GRID)
+            .x_labels(axis_labels(layout.x))
+            .y_labels(axis_labels(layout.y))
+            .x_label_formatter(&|v| format!("{v}"))
+            .y_label_formatter(&|v| format!("{v}"))
+            .label_style((FONT, style::LABEL_SIZE))
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .axis_desc_style((FONT, style::LABEL_SIZE))
+            .draw()
+            .map_err(fail)?;
+        layers::world(&mut chart, scene.world)?;
+        layers::flight(&mut chart, scene)?;
+        root.present().map_err(fail)?;
+    }
+    Ok(())
+}
+
+/// About one label per metre, at most 15 on an axis.
+fn axis_labels((lo, hi): (f64, f64)) -> usize {
+    ((hi - lo).round() as usize + 1).clamp(2, 15)
+}
+
+fn title(
+    root: &DrawingArea<SVGBackend, Shift>,
+    layout: &Layout,
+    text: &str,
+) -> Result<(), PlotError> {
+    let style = TextStyle::from((FONT, style::TITLE_SIZE))
+        .color(&style::TEXT)
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    root.draw(&Text::new(
+        text.to_string(),
+        ((layout.width / 2) as i32, 8),
+        style,
+    ))
+    .map_err(fail)
+}
+
+pub fn fail(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw(e.to_string())
+}

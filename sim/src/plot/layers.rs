@@ -1,0 +1,213 @@
+//! What is drawn, back to front: zones, obstacles, frames, buckets, items, markers, then the
+//! path, the start and end, and the marks.
+
+use super::canvas::{Chart, fail};
+use super::style::{self, FONT};
+use super::{MarkKind, PlotError, Scene};
+use crate::world::{Obstacle, Shape, World};
+use plotters::element::{DashedPathElement, Drawable, PointCollection};
+use plotters::prelude::*;
+
+type Result = std::result::Result<(), PlotError>;
+
+pub fn world(chart: &mut Chart, world: &World) -> Result {
+    let b = &world.bounds;
+    let outline = [
+        (b.min.x, b.min.y),
+        (b.max.x, b.min.y),
+        (b.max.x, b.max.y),
+        (b.min.x, b.max.y),
+        (b.min.x, b.min.y),
+    ];
+    draw(
+        chart,
+        PathElement::new(outline.to_vec(), style::BOUNDS.stroke_width(2)),
+    )?;
+    for z in &world.zones {
+        let corners = [(z.min.x, z.min.y), (z.max.x, z.max.y)];
+        draw(
+            chart,
+            Rectangle::new(corners, style::ZONE.mix(0.2).filled()),
+        )?;
+        draw(chart, Rectangle::new(corners, style::ZONE.stroke_width(1)))?;
+        label(chart, (z.min.x, z.max.y), &z.name, style::ZONE, (4, 4))?;
+    }
+    for o in &world.obstacles {
+        obstacle(chart, o)?;
+    }
+    for f in &world.frames {
+        frame(chart, f)?;
+    }
+    for k in &world.buckets {
+        let ring = circle(k.position.x, k.position.y, k.radius);
+        draw(chart, PathElement::new(ring, style::BUCKET.stroke_width(2)))?;
+        let at = (k.position.x, k.position.y);
+        label(
+            chart,
+            at,
+            &format!("bucket {}", k.name),
+            style::BUCKET,
+            (6, 6),
+        )?;
+    }
+    for i in &world.items {
+        let at = (i.position.x, i.position.y);
+        dot(chart, at, 5, style::ITEM)?;
+        label(
+            chart,
+            at,
+            &format!("item {}", i.name),
+            style::ITEM,
+            (7, -16),
+        )?;
+    }
+    for m in &world.markers {
+        let at = (m.position.x, m.position.y);
+        let tip = ahead(at, m.facing_deg, 0.4);
+        draw(
+            chart,
+            PathElement::new(vec![at, tip], style::MARKER.stroke_width(2)),
+        )?;
+        let half = 4;
+        let square = EmptyElement::at(at)
+            + Rectangle::new([(-half, -half), (half, half)], style::MARKER.filled());
+        draw(chart, square)?;
+        label(
+            chart,
+            at,
+            &format!("marker {}", m.id),
+            style::MARKER,
+            (7, 4),
+        )?;
+    }
+    Ok(())
+}
+
+fn obstacle(chart: &mut Chart, o: &Obstacle) -> Result {
+    let outline = match o.shape {
+        Shape::Box { center, size } => {
+            let (x0, y0) = (center.x - size.x / 2.0, center.y - size.y / 2.0);
+            let (x1, y1) = (center.x + size.x / 2.0, center.y + size.y / 2.0);
+            vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]
+        }
+        Shape::Cylinder { center, radius } => circle(center.x, center.y, radius),
+    };
+    let (center, small) = match o.shape {
+        Shape::Box { center, size } => (center, size.x.max(size.y) <= 1.0),
+        Shape::Cylinder { center, radius } => (center, radius <= 0.5),
+    };
+    let at = (center.x, center.y);
+    match o.appears_at {
+        None => {
+            draw(chart, Polygon::new(outline, style::OBSTACLE.filled()))?;
+            if small {
+                label(chart, at, &o.name, style::OBSTACLE, (8, 4))?;
+            }
+        }
+        Some(t) => {
+            draw(
+                chart,
+                Polygon::new(outline.clone(), style::OBSTACLE.mix(0.3).filled()),
+            )?;
+            let dashed = DashedPathElement::new(outline, 4, 3, style::OBSTACLE.stroke_width(1));
+            draw(chart, dashed)?;
+            let text = format!("{} (from {t} s)", o.name);
+            label(chart, at, &text, style::OBSTACLE, (8, 4))?;
+        }
+    }
+    Ok(())
+}
+
+/// A bar across the opening in the frame's colour, and a tick along its facing.
+fn frame(chart: &mut Chart, f: &crate::world::Frame) -> Result {
+    let at = (f.center.x, f.center.y);
+    let across = f.facing_deg + 90.0;
+    let ends = vec![
+        ahead(at, across, f.width / 2.0),
+        ahead(at, across, -f.width / 2.0),
+    ];
+    let color = style::frame_color(&f.color);
+    draw(chart, PathElement::new(ends.clone(), BLACK.stroke_width(7)))?;
+    draw(chart, PathElement::new(ends, color.stroke_width(5)))?;
+    let tick = vec![at, ahead(at, f.facing_deg, 0.4)];
+    draw(chart, PathElement::new(tick, BLACK.stroke_width(1)))?;
+    label(
+        chart,
+        at,
+        &format!("{} frame", f.color),
+        style::TEXT,
+        (8, 8),
+    )
+}
+
+pub fn flight(chart: &mut Chart, scene: &Scene) -> Result {
+    let path: Vec<(f64, f64)> = scene.path.iter().map(|p| (p[0], p[1])).collect();
+    if path.len() >= 2 {
+        draw(
+            chart,
+            PathElement::new(path.clone(), style::PATH.stroke_width(2)),
+        )?;
+    }
+    let start = scene.world.start.position;
+    let start = (start.x, start.y);
+    dot(chart, start, 5, style::START)?;
+    label(chart, start, "start", style::START, (-40, 6))?;
+    if let Some(&end) = path.last() {
+        let cross = EmptyElement::at(end)
+            + PathElement::new(vec![(-5, -5), (5, 5)], style::END.stroke_width(2))
+            + PathElement::new(vec![(-5, 5), (5, -5)], style::END.stroke_width(2));
+        draw(chart, cross)?;
+        label(chart, end, "end", style::END, (7, 6))?;
+    }
+    for m in &scene.marks {
+        let color = match m.kind {
+            MarkKind::Event => style::EVENT,
+            MarkKind::Fault => style::FAULT,
+            MarkKind::Note => style::NOTE,
+        };
+        let at = (m.at[0], m.at[1]);
+        dot(chart, at, 4, color)?;
+        label(chart, at, &m.label, color, (7, -16))?;
+    }
+    Ok(())
+}
+
+fn draw<'b, E>(chart: &mut Chart<'_, 'b>, element: E) -> Result
+where
+    for<'e> &'e E: PointCollection<'e, (f64, f64)>,
+    E: Drawable<SVGBackend<'b>>,
+{
+    chart.plotting_area().draw(&element).map_err(fail)
+}
+
+fn dot(chart: &mut Chart, at: (f64, f64), radius: i32, color: RGBColor) -> Result {
+    draw(chart, Circle::new(at, radius, color.filled()))
+}
+
+/// Text next to a point, `offset` pixels right and down from it.
+fn label(
+    chart: &mut Chart,
+    at: (f64, f64),
+    text: &str,
+    color: RGBColor,
+    offset: (i32, i32),
+) -> Result {
+    let style = TextStyle::from((FONT, style::LABEL_SIZE)).color(&color);
+    draw(
+        chart,
+        EmptyElement::at(at) + Text::new(text.to_string(), offset, style),
+    )
+}
+
+/// The point `distance` m from `at` along heading `deg`.
+fn ahead(at: (f64, f64), deg: f64, distance: f64) -> (f64, f64) {
+    let r = deg.to_radians();
+    (at.0 + distance * r.cos(), at.1 + distance * r.sin())
+}
+
+/// A circle as a closed polygon of 36 sides.
+fn circle(x: f64, y: f64, radius: f64) -> Vec<(f64, f64)> {
+    (0..=36)
+        .map(|i| ahead((x, y), f64::from(i) * 10.0, radius))
+        .collect()
+}
