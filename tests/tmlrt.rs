@@ -432,12 +432,7 @@ fn disassembly_and_usage() {
     );
 
     let o = tmlrt(&[&bin, "--sim"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        text(&o.stderr).contains("simulator is not built yet"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     for args in [
         &[&bin[..]][..],
         &[][..],

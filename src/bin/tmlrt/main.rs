@@ -1,16 +1,19 @@
 //! `tmlrt`: the TML runtime's command line. It loads a compiled mission (`tmlc -o`), refusing
 //! any file the verifier does not accept, and runs it on the VM against a scripted vehicle
-//! (`--script`, `docs/script.md`), printing a summary and, with `--trace`, one JSON line per
-//! event; `--disasm` prints a verified file's disassembly.
+//! (`--script`, `docs/script.md`) or the drone simulator (`--sim`, `docs/simulator.md`),
+//! printing a summary and, with `--trace`, one JSON line per event; `--disasm` prints a
+//! verified file's disassembly.
 //!
-//! Exit codes: 0 completed, 3 aborted by the mission, 4 failed, faulted or stopped at the step
-//! limit, 1 the file refused, 2 usage or I/O (a bad script included).
+//! Exit codes: 0 completed, 3 aborted by the mission, 4 failed, faulted, crashed or stopped at
+//! the step or time limit, 1 the file refused, 2 usage or I/O (a bad script or world included).
 
 #[path = "../../common.rs"]
 mod common;
 
 use common::{same_file, write_file, write_stdout};
+mod sim;
 mod trace;
+mod world;
 
 use clap::Parser;
 use std::cell::RefCell;
@@ -35,7 +38,7 @@ struct Cli {
     script: Option<String>,
     /// Write the run's events as JSON lines to FILE (atomically); `-` is standard output (the
     /// summary then goes to standard error).
-    #[arg(long, value_name = "FILE", requires = "script")]
+    #[arg(long, value_name = "FILE", conflicts_with = "disasm")]
     trace: Option<String>,
     /// Stop after N steps if the mission has not ended (exit 4).
     #[arg(long, value_name = "N", default_value_t = 100_000, requires = "script")]
@@ -43,9 +46,32 @@ struct Cli {
     /// Print the disassembly of the verified file instead of running it.
     #[arg(long, conflicts_with_all = ["script", "sim"])]
     disasm: bool,
-    /// Run against the drone simulator (not built yet).
+    /// Fly in the drone simulator (docs/simulator.md), in the default world unless `--world`.
     #[arg(long, conflicts_with = "script")]
     sim: bool,
+    /// With `--sim`: the world to fly in (TOML, docs/world.md).
+    #[arg(long, value_name = "FILE", requires = "sim")]
+    world: Option<String>,
+    /// With `--sim`: the seed of the simulator's randomness.
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "sim")]
+    seed: u64,
+    /// With `--sim`: draw the flight from above into FILE, an SVG (atomically).
+    #[arg(long, value_name = "FILE.svg", requires = "sim")]
+    plot: Option<String>,
+    /// With `--sim`: fly at wall-clock speed (the output is the same).
+    #[arg(long, requires = "sim")]
+    realtime: bool,
+    /// With `--sim`: stop after this many simulated seconds if the mission has not ended (exit 4).
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 3600.0,
+        requires = "sim"
+    )]
+    max_time: f64,
+    /// With `--sim` and `--trace`: simulated seconds between `sample` lines.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.1, requires = "sim")]
+    sample_every: f64,
 }
 
 fn main() -> ExitCode {
@@ -63,6 +89,10 @@ fn main() -> ExitCode {
             let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(1)
         }
+        Err(Failure::Diagnosed(rendered)) => {
+            let _ = std::io::stderr().write_all(rendered.as_bytes());
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -71,6 +101,8 @@ enum Failure {
     Usage(String),
     /// The bytecode refused: exit 1.
     Refused(String),
+    /// A broken input whose diagnostics are rendered already: exit 2.
+    Diagnosed(String),
 }
 
 impl From<String> for Failure {
@@ -80,13 +112,6 @@ impl From<String> for Failure {
 }
 
 fn run(cli: &Cli) -> Result<ExitCode, Failure> {
-    if cli.sim {
-        return Err(Failure::Usage(
-            "the simulator is not built yet: `--sim` is to come; run against a script with \
-             `--script FILE`"
-                .to_string(),
-        ));
-    }
     let bytes = read(&cli.file, "mission binary")?;
     let verified = tml_runtime::load(&bytes).map_err(|e| {
         Failure::Refused(format!(
@@ -97,6 +122,9 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     if cli.disasm {
         write_stdout(tml_runtime::disasm::print(&verified).as_bytes())?;
         return Ok(ExitCode::SUCCESS);
+    }
+    if cli.sim {
+        return fly(cli, &verified);
     }
     let Some(script_path) = cli.script.as_deref() else {
         return Err("nothing to run against: give `--script FILE`"
@@ -111,19 +139,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     let trace_to = match cli.trace.as_deref() {
         None => None,
         Some("-") => Some(None),
-        Some(path) => {
-            let path = PathBuf::from(path);
-            for input in [&cli.file, script_path] {
-                if same_file(Path::new(input), &path) {
-                    return Err(format!(
-                        "`{}` is an input of the run; refusing to write the trace over it",
-                        path.display()
-                    )
-                    .into());
-                }
-            }
-            Some(Some(path))
-        }
+        Some(path) => Some(Some(output(path, "trace", &[&cli.file, script_path])?)),
     };
 
     let tracer = RefCell::new(Tracer::new(program, trace_to.is_some()));
@@ -185,6 +201,57 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
         Some(Finish::Outcome(Outcome::Aborted)) => 3,
         _ => 4,
     }))
+}
+
+/// An output file's path, refused when it names one of the run's inputs.
+fn output(path: &str, what: &str, inputs: &[&str]) -> Result<PathBuf, String> {
+    let path = PathBuf::from(path);
+    if inputs
+        .iter()
+        .any(|input| same_file(Path::new(input), &path))
+    {
+        return Err(format!(
+            "`{}` is an input of the run; refusing to write the {what} over it",
+            path.display()
+        ));
+    }
+    Ok(path)
+}
+
+/// `--sim`: reads the world and the options, then flies.
+fn fly(cli: &Cli, verified: &tml_runtime::Verified) -> Result<ExitCode, Failure> {
+    let world = world::load(cli.world.as_deref()).map_err(|r| match r {
+        world::Refusal::Unreadable(message) => Failure::Usage(message),
+        world::Refusal::Broken(rendered) => Failure::Diagnosed(rendered),
+    })?;
+    let mut inputs = vec![cli.file.as_str()];
+    inputs.extend(cli.world.as_deref());
+    let trace = match cli.trace.as_deref() {
+        None => None,
+        Some("-") => Some(None),
+        Some(path) => Some(Some(output(path, "trace", &inputs)?)),
+    };
+    let plot = cli
+        .plot
+        .as_deref()
+        .map(|p| output(p, "plot", &inputs))
+        .transpose()?;
+    if let (Some(Some(t)), Some(p)) = (&trace, &plot)
+        && (t == p || same_file(t, p))
+    {
+        return Err("`--trace` and `--plot` name the same file"
+            .to_string()
+            .into());
+    }
+    let opts = sim::Options {
+        seed: cli.seed,
+        trace,
+        plot,
+        realtime: cli.realtime,
+        max_ticks: sim::ticks(cli.max_time, "`--max-time`")?,
+        sample_ticks: sim::ticks(cli.sample_every, "`--sample-every`")?,
+    };
+    sim::run(verified, &world, &opts).map(ExitCode::from)
 }
 
 /// The scripted vehicle, with its cancellations and failure reasons reported to the trace.
@@ -254,7 +321,7 @@ fn summary(
         Some(Finish::Outcome(Outcome::Aborted)) => "aborted".to_string(),
         Some(Finish::Outcome(Outcome::Failed)) => "failed".to_string(),
         Some(Finish::Budget) => format!("faulted: the instruction budget ran out at step {step}"),
-        Some(Finish::StepLimit) | None => {
+        Some(Finish::StepLimit | Finish::TimeLimit | Finish::Vehicle(_)) | None => {
             format!("stopped: the step limit ({step} steps) was reached before the mission ended")
         }
     };

@@ -1,5 +1,7 @@
 //! What a run shows: the VM's events turned into JSON lines (one per event, with the simulated
 //! time, the task by its path, the vehicle's position and battery) and counted for the summary.
+//! Against the simulator the run also writes `sample` lines of the vehicle's state and `note`
+//! lines of what the simulator noted.
 //!
 //! The sink and the vehicle's wrapper both report here, so a cancelled action's end sits where
 //! the VM gave it up. Names come from the program's vocabulary and debug section; a stripped
@@ -27,6 +29,16 @@ pub enum Finish {
     Outcome(Outcome),
     Budget,
     StepLimit,
+    /// The simulator stopped the flight: a crash or an empty battery.
+    Vehicle(VehicleFault),
+    /// The simulated time ran out before the mission ended.
+    TimeLimit,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum VehicleFault {
+    Collision,
+    BatteryEmpty,
 }
 
 pub struct Tracer<'p> {
@@ -53,6 +65,9 @@ pub struct Tracer<'p> {
     /// Events fired, with the time.
     pub fired: Vec<(u32, f64)>,
     pub finish: Option<Finish>,
+    /// Task entries, events, faults and failures as the progress summary shows them, not yet printed;
+    /// None when no progress is wanted.
+    pub progress: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -90,6 +105,8 @@ struct Line<'a> {
     status: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     fault: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    text: Option<&'a str>,
     pos: [f64; 3],
     #[serde(skip_serializing_if = "Option::is_none")]
     battery: Option<f64>,
@@ -116,10 +133,39 @@ impl<'a> Line<'a> {
             point: None,
             status: None,
             fault: None,
+            text: None,
             pos: here.pos.map(|x| round(x, 1e6)),
             battery: here.battery.map(|x| round(x, 1e6)),
         }
     }
+}
+
+/// What a `sample` line shows beyond [`Here`].
+pub struct SampleState<'a> {
+    pub vel: [f64; 3],
+    pub yaw: f64,
+    pub mode: &'a str,
+    /// The carried item's name.
+    pub carrying: Option<&'a str>,
+    /// Where the vehicle believes it is, when that is not where it is.
+    pub estimate: Option<[f64; 3]>,
+}
+
+#[derive(Serialize)]
+struct SampleLine<'a> {
+    t: f64,
+    step: u64,
+    kind: &'a str,
+    task: Option<String>,
+    pos: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    estimate: Option<[f64; 3]>,
+    vel: [f64; 3],
+    yaw: f64,
+    mode: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    battery: Option<f64>,
+    carrying: Option<&'a str>,
 }
 
 /// `x` to the nearest `1 / scale`, without a negative zero.
@@ -149,6 +195,15 @@ impl<'p> Tracer<'p> {
             cancelled: 0,
             fired: Vec::new(),
             finish: None,
+            progress: None,
+        }
+    }
+
+    /// A line of the progress summary: the time, then `text`.
+    fn progress(&mut self, text: std::fmt::Arguments<'_>) {
+        if let Some(p) = &mut self.progress {
+            use std::fmt::Write as _;
+            let _ = writeln!(p, "{:>9} s  {text}", format!("{:.2}", self.here.t));
         }
     }
 
@@ -290,13 +345,24 @@ impl<'p> Tracer<'p> {
             VmEvent::Fire { event } => {
                 self.fired.push((event, here.t));
                 let mut line = Line::new(here, "event", self.current());
-                line.name = Some(self.event_name(event));
+                let name = self.event_name(event);
+                let [x, y, z] = here.pos;
+                self.progress(format_args!("event \"{name}\" at ({x:.2}, {y:.2}, {z:.2})"));
+                line.name = Some(name);
                 self.write(&line);
             }
             VmEvent::TaskEnter { state, run } => {
                 self.stack.push(state);
                 let mut line = Line::new(here, "task_enter", self.state_task(state));
                 line.run = Some(run);
+                if let Some(task) = &line.task {
+                    let again = if run > 1 {
+                        format!(" (run {run})")
+                    } else {
+                        String::new()
+                    };
+                    self.progress(format_args!("task {task}{again}"));
+                }
                 self.write(&line);
             }
             VmEvent::TaskExit { state } => {
@@ -339,8 +405,14 @@ impl<'p> Tracer<'p> {
 
     /// The run's last line.
     pub fn end(&mut self, finish: Finish) {
+        self.end_because(finish, None);
+    }
+
+    /// The run's last line, with why the vehicle stopped.
+    pub fn end_because(&mut self, finish: Finish, reason: Option<&str>) {
         self.finish = Some(finish);
         let mut line = Line::new(self.here, "mission_end", None);
+        line.reason = reason;
         line.status = Some(match finish {
             Finish::Outcome(Outcome::Completed) => "completed",
             Finish::Outcome(Outcome::Aborted) => "aborted",
@@ -349,9 +421,53 @@ impl<'p> Tracer<'p> {
         line.fault = match finish {
             Finish::Budget => Some("budget"),
             Finish::StepLimit => Some("step_limit"),
+            Finish::TimeLimit => Some("time_limit"),
+            Finish::Vehicle(VehicleFault::Collision) => Some("collision"),
+            Finish::Vehicle(VehicleFault::BatteryEmpty) => Some("battery_empty"),
             Finish::Outcome(_) => None,
         };
         self.write(&line);
+    }
+
+    /// A `note` line: something the simulator noted, with its own time.
+    pub fn note(&mut self, t: f64, text: &str) {
+        let mut line = Line::new(Here { t, ..self.here }, "note", self.current());
+        line.text = Some(text);
+        self.write(&line);
+        if text.starts_with("fault:") || text.contains(" fails: ") {
+            self.progress(format_args!("{text}"));
+        }
+    }
+
+    /// The vehicle stopped the flight (a crash, an empty battery): a progress line.
+    pub fn vehicle_fault(&mut self, message: &str) {
+        let [x, y, z] = self.here.pos;
+        self.progress(format_args!("fault: {message} at ({x:.2}, {y:.2}, {z:.2})"));
+    }
+
+    /// A `sample` line: the vehicle's state now.
+    pub fn sample(&mut self, state: &SampleState<'_>) {
+        if self.out.is_none() {
+            return;
+        }
+        let line = SampleLine {
+            t: round(self.here.t, 1e9),
+            step: self.here.step,
+            kind: "sample",
+            task: self.current(),
+            pos: self.here.pos.map(|x| round(x, 1e6)),
+            estimate: state.estimate.map(|p| p.map(|x| round(x, 1e6))),
+            vel: state.vel.map(|x| round(x, 1e6)),
+            yaw: round(state.yaw, 1e6),
+            mode: state.mode,
+            battery: self.here.battery.map(|x| round(x, 1e6)),
+            carrying: state.carrying,
+        };
+        self.settle();
+        if let Some(out) = &mut self.out {
+            let _ = serde_json::to_writer(&mut *out, &line);
+            out.push(b'\n');
+        }
     }
 
     /// A call's arguments by name, labels with the point they hold now.

@@ -1,0 +1,524 @@
+//! `tmlrt --sim`: the VM and the drone simulator in lockstep, one VM step per simulator tick
+//! (100 Hz). The run prints its progress task by task, writes the trace of the script mode
+//! with `sample` and `note` lines added, and can plot the flight from above.
+//!
+//! Everything shown is a function of the binary, the world and the seed: the wall clock is read
+//! only to pace `--realtime`, which changes no output.
+
+use super::{Failure, num};
+use crate::common::{write_file, write_stdout};
+use crate::trace::{Finish, Here, SampleState, Tracer, VehicleFault};
+use std::cell::RefCell;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+use tml_runtime::Verified;
+use tml_runtime::program::Outcome;
+use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
+use tml_sim::plot::{self, Mark, MarkKind, Scene};
+use tml_sim::world::World;
+use tml_sim::{Sim, SimFaultKind};
+
+/// How to fly.
+pub struct Options {
+    pub seed: u64,
+    /// `None`: no trace; `Some(None)`: to standard output; else to the file.
+    pub trace: Option<Option<PathBuf>>,
+    pub plot: Option<PathBuf>,
+    pub realtime: bool,
+    /// Ticks after which a mission that has not ended is stopped.
+    pub max_ticks: u64,
+    /// Ticks between `sample` lines (and points of the plotted path).
+    pub sample_ticks: u64,
+}
+
+/// Simulated seconds as whole ticks: `what` must be a positive, finite duration of at least
+/// one tick.
+pub fn ticks(seconds: f64, what: &str) -> Result<u64, String> {
+    let most = 1e7;
+    if !seconds.is_finite() || seconds <= 0.0 || seconds > most {
+        return Err(format!(
+            "{what} must be a number of seconds above 0 and at most {most}, not {seconds}"
+        ));
+    }
+    let n = (seconds * Sim::HZ as f64).round() as u64;
+    if n == 0 {
+        return Err(format!(
+            "{what} must be at least one tick ({} s), not {seconds}",
+            1.0 / Sim::HZ as f64
+        ));
+    }
+    Ok(n)
+}
+
+/// What a flight left: the tracer (trace, counts, end), the simulator and the plot's scene.
+struct Flight<'p> {
+    tracer: Tracer<'p>,
+    sim: Sim,
+    path: Vec<[f64; 2]>,
+    marks: Vec<Mark>,
+}
+
+/// Flies the mission; the exit code is the script mode's (0 completed, 3 aborted, 4 anything
+/// else).
+pub fn run(verified: &Verified, world: &World, opts: &Options) -> Result<u8, Failure> {
+    let streaming = matches!(opts.trace, Some(None));
+    let mut progress: Box<dyn Write> = if streaming {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
+    let flight = fly(verified, world, opts, &mut *progress)?;
+    let Flight {
+        mut tracer,
+        sim,
+        path,
+        marks,
+    } = flight;
+    if let Some(Some(file)) = &opts.trace {
+        write_file(file, tracer.out.as_deref().unwrap_or_default())?;
+    } else if streaming {
+        let mut stdout = std::io::stdout().lock();
+        tracer
+            .flush(&mut stdout)
+            .and_then(|()| stdout.flush())
+            .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+    }
+    if let Some(file) = &opts.plot {
+        let scene = Scene {
+            world,
+            title: title(&tracer, world),
+            path,
+            marks: merge(marks),
+        };
+        let svg = plot::svg(&scene).map_err(|e| format!("cannot plot the flight: {e}"))?;
+        write_file(file, svg.as_bytes())?;
+    }
+    let summary = summary(&tracer, &sim);
+    if streaming {
+        let _ = std::io::stderr().write_all(summary.as_bytes());
+    } else {
+        write_stdout(summary.as_bytes())?;
+    }
+    Ok(match tracer.finish {
+        Some(Finish::Outcome(Outcome::Completed)) => 0,
+        Some(Finish::Outcome(Outcome::Aborted)) => 3,
+        _ => 4,
+    })
+}
+
+/// The lockstep loop: per tick, the simulator's notes and a sample when due, then one VM step,
+/// then the tick. It stops at the mission's end, at a simulator fault or at the time limit.
+fn fly<'p>(
+    verified: &'p Verified,
+    world: &World,
+    opts: &Options,
+    progress: &mut dyn Write,
+) -> Result<Flight<'p>, Failure> {
+    let program = verified.program();
+    let streaming = matches!(opts.trace, Some(None));
+    let mut tracer = Tracer::new(program, opts.trace.is_some());
+    tracer.progress = Some(String::new());
+    let tracer = RefCell::new(tracer);
+    let mut sim = Sim::new(world, program, opts.seed);
+    let mut machine = Machine::new(verified);
+    let mut reasons = Reasons::of(verified);
+    let (mut path, mut marks) = (Vec::new(), Vec::new());
+    let clock = opts.realtime.then(Instant::now);
+    let mut stdout = std::io::stdout();
+    loop {
+        let tick = sim.ticks();
+        let state = sim.state();
+        let at = [state.pos[0], state.pos[1]];
+        let mut t = tracer.borrow_mut();
+        t.here = Here {
+            step: tick,
+            t: state.t,
+            pos: state.pos,
+            battery: Some(state.battery),
+        };
+        if tick == 0 {
+            t.mission_start();
+        }
+        for note in sim.take_notes() {
+            if let Some((_, why)) = note.text.split_once(" fails: ") {
+                reasons.why = why.to_string();
+            }
+            t.note(note.t, &note.text);
+            marks.extend(note_mark(&note.text, at));
+        }
+        if tick.is_multiple_of(opts.sample_ticks) {
+            let carrying = state.carrying.map(|i| sim.items()[i].name.as_str());
+            t.sample(&SampleState {
+                vel: state.vel,
+                yaw: state.yaw_deg,
+                mode: state.mode.as_str(),
+                carrying,
+                estimate: (state.estimate != state.pos).then_some(state.estimate),
+            });
+            path.push(at);
+        }
+        if let Some(fault) = sim.fault() {
+            let kind = match fault.kind {
+                SimFaultKind::Collision { .. } => VehicleFault::Collision,
+                SimFaultKind::BatteryEmpty => VehicleFault::BatteryEmpty,
+            };
+            t.vehicle_fault(&fault.message);
+            t.end_because(Finish::Vehicle(kind), Some(&fault.message));
+            marks.push(mark(at, &fault.message, MarkKind::Fault));
+        } else if tick >= opts.max_ticks {
+            t.end(Finish::TimeLimit);
+        }
+        let fired = t.fired.len();
+        drop(t);
+        let ended = tracer.borrow().finish.is_some();
+        let result = if ended {
+            StepResult::Running
+        } else {
+            let mut vehicle = Observed {
+                inner: &mut sim,
+                tracer: &tracer,
+                reasons: &reasons,
+            };
+            let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
+            machine.step(&mut vehicle, &mut sink)
+        };
+        let mut t = tracer.borrow_mut();
+        for &(event, _) in &t.fired[fired..] {
+            marks.push(mark(at, &t.event_name(event), MarkKind::Event));
+        }
+        if let Some(p) = &mut t.progress {
+            let _ = progress.write_all(p.as_bytes());
+            p.clear();
+        }
+        if streaming {
+            t.flush(&mut stdout)
+                .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+        }
+        if ended || result != StepResult::Running {
+            break;
+        }
+        drop(t);
+        sim.tick();
+        if let Some(start) = clock {
+            pace(start, sim.time());
+        }
+    }
+    if path.last() != Some(&[sim.state().pos[0], sim.state().pos[1]]) {
+        path.push([sim.state().pos[0], sim.state().pos[1]]);
+    }
+    let _ = progress.flush();
+    Ok(Flight {
+        tracer: tracer.into_inner(),
+        sim,
+        path,
+        marks,
+    })
+}
+
+/// Sleeps until `simulated` seconds of wall-clock time have passed since `start`.
+fn pace(start: Instant, simulated: f64) {
+    let due = start + Duration::from_secs_f64(simulated);
+    let now = Instant::now();
+    if due > now {
+        std::thread::sleep(due - now);
+    }
+}
+
+fn mark(at: [f64; 2], label: &str, kind: MarkKind) -> Mark {
+    Mark {
+        at,
+        label: label.to_string(),
+        kind,
+    }
+}
+
+/// The plot's mark for a note worth pointing at: a scripted fault, a failure, a first sighting,
+/// an item picked up or delivered.
+fn note_mark(text: &str, at: [f64; 2]) -> Option<Mark> {
+    if let Some(fault) = text.strip_prefix("fault: ") {
+        return Some(mark(at, fault, MarkKind::Fault));
+    }
+    if text.contains(" fails: ") {
+        return Some(mark(at, text, MarkKind::Fault));
+    }
+    let noted =
+        text.ends_with(" seen") || text.contains(" picked up") || text.contains(" delivered");
+    noted.then(|| mark(at, text, MarkKind::Note))
+}
+
+/// The trace's `reason` for a failure: its `ACTION_FAILURE` word, or when the program has none,
+/// why the simulator noted it failed.
+struct Reasons {
+    words: Vec<String>,
+    why: String,
+}
+
+impl Reasons {
+    fn of(verified: &Verified) -> Reasons {
+        let v = &verified.program().vocabulary;
+        let words = v
+            .parameter("ACTION_FAILURE")
+            .map(|p| {
+                v.parameters[p as usize]
+                    .values
+                    .iter()
+                    .map(|w| w.to_string())
+                    .collect()
+            })
+            .unwrap_or_default();
+        Reasons {
+            words,
+            why: String::new(),
+        }
+    }
+
+    fn word(&self, reason: u32) -> String {
+        match self.words.get(reason as usize) {
+            Some(word) => word.clone(),
+            None if self.why.is_empty() => "general".to_string(),
+            None => self.why.clone(),
+        }
+    }
+}
+
+/// The simulator, with its requests, cancellations and failure reasons reported to the trace.
+struct Observed<'a, 's> {
+    inner: &'a mut Sim,
+    tracer: &'a RefCell<Tracer<'s>>,
+    reasons: &'a Reasons,
+}
+
+impl Vehicle for Observed<'_, '_> {
+    fn request(&mut self, call: CallRef<'_>) {
+        self.tracer.borrow_mut().requested(call.call());
+        self.inner.request(call);
+    }
+
+    fn cancel(&mut self) {
+        self.tracer.borrow_mut().cancelled();
+        self.inner.cancel();
+    }
+
+    fn status(&mut self) -> Status {
+        let status = self.inner.status();
+        if let Status::Failed(reason) = status {
+            self.tracer.borrow_mut().reason = self.reasons.word(reason);
+        }
+        status
+    }
+
+    fn set_skill(&mut self, skill: u32, on: bool) {
+        self.inner.set_skill(skill, on);
+    }
+
+    fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
+        self.inner.parameter(parameter)
+    }
+
+    fn position(&mut self) -> [f64; 3] {
+        self.inner.position()
+    }
+}
+
+fn mission_name<'a>(tracer: &Tracer<'a>) -> &'a str {
+    tracer
+        .program()
+        .debug
+        .as_ref()
+        .map_or("(stripped)", |d| d.mission.as_str())
+}
+
+fn outcome(tracer: &Tracer<'_>, sim: &Sim) -> String {
+    match tracer.finish {
+        Some(Finish::Outcome(Outcome::Completed)) => "completed".to_string(),
+        Some(Finish::Outcome(Outcome::Aborted)) => "aborted".to_string(),
+        Some(Finish::Outcome(Outcome::Failed)) => "failed".to_string(),
+        Some(Finish::Budget) => "faulted: the VM's instruction budget ran out".to_string(),
+        Some(Finish::Vehicle(_)) => match sim.fault() {
+            Some(f) => {
+                let [x, y, z] = f.pos;
+                format!(
+                    "failed: {} at ({}, {}, {})",
+                    f.message,
+                    num(x),
+                    num(y),
+                    num(z)
+                )
+            }
+            None => "failed".to_string(),
+        },
+        Some(Finish::TimeLimit | Finish::StepLimit) | None => format!(
+            "stopped: the mission did not end within {} simulated seconds",
+            num(sim.time())
+        ),
+    }
+}
+
+/// The plot's title: the world and how the flight ended, when that fits the plot's width.
+fn title(tracer: &Tracer<'_>, world: &World) -> String {
+    let end = match tracer.finish {
+        Some(Finish::Outcome(Outcome::Completed)) => "completed",
+        Some(Finish::Outcome(Outcome::Aborted)) => "aborted",
+        Some(Finish::Vehicle(VehicleFault::Collision)) => "crashed",
+        Some(Finish::Vehicle(VehicleFault::BatteryEmpty)) => "battery empty",
+        Some(Finish::TimeLimit) => "did not end",
+        _ => "failed",
+    };
+    let full = format!("{}: {end}", world.name);
+    if full.chars().count() <= TITLE_CHARS {
+        full
+    } else {
+        world.name.clone()
+    }
+}
+
+/// What the plot's title shows in full.
+const TITLE_CHARS: usize = 60;
+
+/// One mark per place: what happened at one tick is listed in one label, in order; a note
+/// there is left out when an event or a fault is there too. The colour is the fault's, else
+/// the event's.
+fn merge(marks: Vec<Mark>) -> Vec<Mark> {
+    let mut out: Vec<(Mark, Vec<Mark>)> = Vec::new();
+    for m in marks {
+        match out.iter_mut().find(|(first, _)| first.at == m.at) {
+            Some((_, same)) => same.push(m),
+            None => out.push((m.clone(), vec![m])),
+        }
+    }
+    out.into_iter()
+        .map(|(first, same)| {
+            let rank = |k: MarkKind| match k {
+                MarkKind::Fault => 2,
+                MarkKind::Event => 1,
+                MarkKind::Note => 0,
+            };
+            let kind = same.iter().map(|m| m.kind).max_by_key(|&k| rank(k));
+            let kind = kind.unwrap_or(first.kind);
+            let shown: Vec<&str> = same
+                .iter()
+                .filter(|m| kind == MarkKind::Note || m.kind != MarkKind::Note)
+                .map(|m| m.label.as_str())
+                .collect();
+            mark(first.at, &shown.join(", "), kind)
+        })
+        .collect()
+}
+
+fn summary(tracer: &Tracer<'_>, sim: &Sim) -> String {
+    let mut s = String::new();
+    s += &format!("mission: {}\n", mission_name(tracer));
+    s += &format!("world: {}\n", sim.world().name);
+    s += &format!("outcome: {}\n", outcome(tracer, sim));
+    s += &format!(
+        "simulated time: {} s ({} ticks of {} s)\n",
+        num(sim.time()),
+        sim.ticks(),
+        num(1.0 / Sim::HZ as f64)
+    );
+    s += &format!(
+        "actions requested: {} ({} failed, {} cancelled)\n",
+        tracer.requests, tracer.failed, tracer.cancelled
+    );
+    let fired: Vec<String> = tracer
+        .fired
+        .iter()
+        .map(|&(e, t)| format!("{} at {} s", tracer.event_name(e), num(t)))
+        .collect();
+    if fired.is_empty() {
+        s += "events fired: 0\n";
+    } else {
+        s += &format!("events fired: {} ({})\n", fired.len(), fired.join(", "));
+    }
+    let state = sim.state();
+    let [x, y, z] = state.pos;
+    s += &format!(
+        "final position: ({}, {}, {}), {}\n",
+        num(x),
+        num(y),
+        num(z),
+        state.mode.as_str()
+    );
+    s += &format!("battery: {} %\n", num(state.battery));
+    s += &items(sim);
+    s
+}
+
+fn items(sim: &Sim) -> String {
+    let items = sim.items();
+    if items.is_empty() {
+        return "items: none in the world\n".to_string();
+    }
+    let delivered: Vec<&str> = items
+        .iter()
+        .filter(|i| i.delivered)
+        .map(|i| i.name.as_str())
+        .collect();
+    let names = if delivered.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", delivered.join(", "))
+    };
+    format!(
+        "items delivered: {} of {}{names}\n",
+        delivered.len(),
+        items.len()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_become_whole_ticks() {
+        assert_eq!(ticks(0.1, "x"), Ok(10));
+        assert_eq!(ticks(3600.0, "x"), Ok(360_000));
+        assert_eq!(ticks(0.014, "x"), Ok(1));
+        assert!(ticks(0.001, "x").is_err());
+        assert!(ticks(0.0, "x").is_err());
+        assert!(ticks(-1.0, "x").is_err());
+        assert!(ticks(f64::NAN, "x").is_err());
+        assert!(ticks(f64::INFINITY, "x").is_err());
+    }
+
+    #[test]
+    fn marks_at_one_place_are_one_label() {
+        let at = |x: f64, label: &str, kind| mark([x, 0.0], label, kind);
+        let merged = merge(vec![
+            at(1.0, "marker 1 seen", MarkKind::Note),
+            at(1.0, "Subject found", MarkKind::Event),
+            at(2.0, "the battery drops", MarkKind::Fault),
+            at(2.0, "Low battery", MarkKind::Event),
+            at(3.0, "item A picked up", MarkKind::Note),
+        ]);
+        let got: Vec<(&str, MarkKind)> =
+            merged.iter().map(|m| (m.label.as_str(), m.kind)).collect();
+        assert_eq!(
+            got,
+            [
+                ("Subject found", MarkKind::Event),
+                ("the battery drops, Low battery", MarkKind::Fault),
+                ("item A picked up", MarkKind::Note),
+            ]
+        );
+    }
+
+    #[test]
+    fn notes_worth_a_mark() {
+        let kind = |t: &str| note_mark(t, [0.0, 0.0]).map(|m| m.kind);
+        assert_eq!(
+            kind("fault: the battery drops by 85.0 %"),
+            Some(MarkKind::Fault)
+        );
+        assert_eq!(kind("TAKE_OFF fails: not landed"), Some(MarkKind::Fault));
+        assert_eq!(kind("marker 1 seen"), Some(MarkKind::Note));
+        assert_eq!(kind("item A picked up"), Some(MarkKind::Note));
+        assert_eq!(kind("landed at (4.00, 4.00)"), None);
+        assert_eq!(
+            note_mark("fault: x", [1.0, 2.0]).map(|m| m.label),
+            Some("x".to_string())
+        );
+    }
+}
