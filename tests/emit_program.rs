@@ -84,3 +84,35 @@ fn every_mission_round_trips_and_verifies() {
     }
     assert!(compiled >= 4, "the missions in missions/ compile");
 }
+
+/// The size targets of `docs/performance.md` for the shipped missions: the stripped program at
+/// most 10% of the XML, with the debug section at most 30% (the file name as `tmlc` records it).
+#[test]
+fn the_shipped_missions_meet_the_size_targets() {
+    let profile = Profile::builtin();
+    for name in ["imav2016.xml", "search_5_1.xml"] {
+        let path = root().join("missions").join(name);
+        let bytes = std::fs::read(&path).unwrap();
+        let source = String::from_utf8_lossy(&bytes);
+        let options = Options { optimize: true };
+        let module = compile_bytes(&bytes, &profile, &Limits::default(), options)
+            .module
+            .expect("a shipped mission compiles");
+        let file = format!("missions/{name}");
+        let input = DebugInput {
+            file: &file,
+            source: &source,
+        };
+        let stripped = binary::write(&back::emit(&module, &profile, None)).len();
+        let debug = binary::write(&back::emit(&module, &profile, Some(&input))).len();
+        let percent = |n: usize| 100.0 * n as f64 / bytes.len() as f64;
+        eprintln!(
+            "{name}: {} bytes of XML, {stripped} stripped ({:.1}%), {debug} with debug ({:.1}%)",
+            bytes.len(),
+            percent(stripped),
+            percent(debug)
+        );
+        assert!(percent(stripped) <= 10.0, "{name}: stripped {stripped}");
+        assert!(percent(debug) <= 30.0, "{name}: with debug {debug}");
+    }
+}

@@ -57,6 +57,11 @@ pub enum Table {
     Debug,
 }
 
+impl Table {
+    /// How many tables there are.
+    pub const COUNT: usize = Table::Debug as usize + 1;
+}
+
 /// Why a program was refused.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct VerifyError {

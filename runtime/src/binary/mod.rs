@@ -97,24 +97,24 @@ impl std::error::Error for LoadError {}
 /// bytes it was derived from are.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Layout {
-    records: HashMap<Table, Vec<usize>>,
-    sections: HashMap<Table, usize>,
+    records: [Vec<usize>; Table::COUNT],
+    sections: [Option<usize>; Table::COUNT],
 }
 
 impl Layout {
     pub(crate) fn section(&mut self, table: Table, offset: usize) {
-        self.sections.insert(table, offset);
+        self.sections[table as usize] = Some(offset);
     }
 
     pub(crate) fn record(&mut self, table: Table, offset: usize) {
-        self.records.entry(table).or_default().push(offset);
+        self.records[table as usize].push(offset);
     }
 
     /// The offset of a table's record, or of its section when the record is not known.
     pub(crate) fn offset(&self, table: Table, index: Option<usize>) -> usize {
         index
-            .and_then(|i| self.records.get(&table)?.get(i).copied())
-            .or_else(|| self.sections.get(&table).copied())
+            .and_then(|i| self.records[table as usize].get(i).copied())
+            .or(self.sections[table as usize])
             .unwrap_or(0)
     }
 }

@@ -223,7 +223,7 @@ fn events(out: &mut Out, program: &Program) {
 
 /// The deflate level of the debug section: part of the format, since the reader accepts only
 /// the stream this level makes (one encoding per program).
-pub(super) const DEBUG_LEVEL: u8 = 9;
+pub(super) const DEBUG_LEVEL: u8 = 1;
 
 /// The debug section: its content's length, then the content compressed (raw deflate).
 fn debug(out: &mut Out, program: &Program, debug: &Debug) {
