@@ -5,7 +5,8 @@
 //!
 //! - a ```xml Example draws its code with the stated severity, and no code the prose does not
 //!   name (a cascade the reader is told of); a ```xml Fix checks with no diagnostic at all;
-//! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads.
+//! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads;
+//! - for the world file codes (TML09xx), the same through `tml_sim::world::parse`.
 //!
 //! The graph checks' examples (TML08xx) go through the whole compiler (`compile::compile_source`),
 //! since their findings need the lowered mission; the others through `check` alone.
@@ -132,6 +133,24 @@ fn check_xml(code: Code, text: &str) -> Vec<Diagnostic> {
     }
 }
 
+fn is_world(code: Code) -> bool {
+    code.0 / 100 == 9
+}
+
+/// The codes a world file draws, or `None` when it reads.
+fn world_codes(text: &str) -> Option<Vec<&'static str>> {
+    tml_sim::world::parse(text)
+        .err()
+        .map(|errors| errors.iter().map(|e| e.code).collect())
+}
+
+/// A world Example must draw its code and no other (world errors are all errors).
+fn world_problem(code: Code, found: &[&str]) -> Option<String> {
+    let own = code.to_string();
+    (found.is_empty() || found.iter().any(|c| *c != own))
+        .then(|| format!("the Example draws {found:?}, not only {own}"))
+}
+
 /// The problems with one code's explanation, if any.
 fn problems(info: &CodeInfo) -> Vec<String> {
     let mut out = Vec::new();
@@ -160,6 +179,10 @@ fn problems(info: &CodeInfo) -> Vec<String> {
                 &check_xml(code, &text),
             ));
         }
+        Ok(Block { lang: "toml", text }) if is_world(code) => match world_codes(&text) {
+            None => out.push(format!("the Example world reads; expected {code}")),
+            Some(found) => out.extend(world_problem(code, &found)),
+        },
         Ok(Block { lang: "toml", text }) => match profile::load(&text) {
             Ok(_) => out.push(format!("the Example profile loads; expected {code}")),
             Err(found) => out.extend(example_problem(code, prose, severity, &found)),
@@ -175,6 +198,11 @@ fn problems(info: &CodeInfo) -> Vec<String> {
                 out.push(format!("the Fix is not clean: {}", describe(&found)));
             }
         }
+        Ok(Block { lang: "toml", text }) if is_world(code) => {
+            if let Some(found) = world_codes(&text) {
+                out.push(format!("the Fix world does not read: {found:?}"));
+            }
+        }
         Ok(Block { lang: "toml", text }) => {
             if let Err(found) = profile::load(&text) {
                 out.push(format!(
@@ -186,6 +214,16 @@ fn problems(info: &CodeInfo) -> Vec<String> {
         Ok(Block { lang, .. }) => out.push(format!("the Fix is ```{lang}, not xml or toml")),
     }
     out
+}
+
+#[test]
+fn the_world_codes_are_the_simulators() {
+    let registered: Vec<String> = codes::ALL
+        .iter()
+        .filter(|info| is_world(info.code))
+        .map(|info| info.code.to_string())
+        .collect();
+    assert_eq!(registered, tml_sim::world::codes::ALL);
 }
 
 #[test]
@@ -208,4 +246,31 @@ fn blocks_are_found_in_their_section() {
     assert_eq!((example.lang, example.text.as_str()), ("xml", "<a/>\n"));
     assert!(block(text, "Fix").is_err());
     assert!(block(text, "Missing").is_err());
+}
+
+/// `docs/diagnostics.md` lists every code, in order, and no other, each with its summary (which
+/// the document may quote code in, or follow with the limit's default).
+#[test]
+fn the_diagnostics_document_lists_every_code() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/diagnostics.md"))
+        .expect("docs/diagnostics.md");
+    let listed: Vec<(String, String)> = text
+        .lines()
+        .filter_map(|line| {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            (cells.len() >= 5 && cells[1].starts_with("TML") && cells[1].len() == 7)
+                .then(|| (cells[1].to_string(), cells[3].to_string()))
+        })
+        .collect();
+    let plain = |s: &str| s.replace('`', "");
+    let codes_listed: Vec<&str> = listed.iter().map(|(c, _)| c.as_str()).collect();
+    let registered: Vec<String> = codes::ALL.iter().map(|i| i.code.to_string()).collect();
+    assert_eq!(codes_listed, registered);
+    for ((code, summary), info) in listed.iter().zip(codes::ALL) {
+        assert!(
+            plain(summary).starts_with(&plain(info.summary)),
+            "{code}: the document says {summary:?}, the registry {:?}",
+            info.summary
+        );
+    }
 }

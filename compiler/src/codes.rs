@@ -127,6 +127,16 @@ codes! {
     ENDS_AIRBORNE = 803, "TML0803", "the mission may complete with the vehicle in the air";
     GROUNDED_MOVE = 804, "TML0804", "an action that needs the air may run on the ground";
     ANALYSIS_SKIPPED = 805, "TML0805", "the graph checks were skipped: too many events watch too many tasks";
+
+    // World files of the simulator (`tmlrt --sim --world`, `docs/world.md`): found by
+    // `tml_sim::world`, listed here so that `tmlc --explain` explains every code.
+    WORLD_SYNTAX = 900, "TML0900", "the world file is not TOML";
+    WORLD_UNKNOWN_KEY = 901, "TML0901", "the world file has a key or section the format does not have";
+    WORLD_WRONG_TYPE = 902, "TML0902", "a world file value is of the wrong kind";
+    WORLD_MISSING_KEY = 903, "TML0903", "a world file lacks a required section or key";
+    WORLD_OUT_OF_RANGE = 904, "TML0904", "a world file number is out of range";
+    WORLD_GEOMETRY = 905, "TML0905", "the parts of a world do not fit together";
+    WORLD_UNKNOWN_WORD = 906, "TML0906", "a world file word is not one the format knows";
 }
 
 pub fn lookup(text: &str) -> Option<&'static CodeInfo> {
