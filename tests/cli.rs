@@ -1,6 +1,8 @@
 //! `tmlc` as a user runs it: exit codes, standard input, both renderings, `--explain`, the
 //! binary (`-o`, the default name, `--strip`, `--emit=asm`).
 
+mod support;
+
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
@@ -202,9 +204,7 @@ fn junk_never_crashes() {
 }
 
 fn temp_dir(test: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("tmlc-{test}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::temp_dir("tmlc", test)
 }
 
 fn stdout(o: &Output) -> String {

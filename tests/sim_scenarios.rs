@@ -6,21 +6,17 @@
 //! Each flight takes tens of milliseconds, so every scenario runs through the binaries. The
 //! files of `../shared/` are skipped with a notice when it is absent.
 
+mod support;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+use support::root;
 use tml_sim::world::{self, Shape, World};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// A fresh directory for one test's files.
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tml-sim-test-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir
+    support::temp_dir("tml-sim-test", test)
 }
 
 fn run(program: &str, args: &[&str]) -> Output {
@@ -38,8 +34,8 @@ fn text(bytes: &[u8]) -> String {
 
 /// A file of `../shared/`, or None with a notice.
 fn shared(path: &str) -> Option<PathBuf> {
-    let p = root().join("../shared").join(path);
-    if p.exists() {
+    let p = support::shared(path)?.join(path);
+    if p.is_file() {
         Some(p)
     } else {
         eprintln!("skipped: ../shared/{path} is absent");

@@ -2,20 +2,16 @@
 //! of `missions/scripts/`, their exit codes, summaries and JSON-lines traces; a refused binary,
 //! a bad script, determinism, `--disasm` and the usage errors.
 
+mod support;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use support::root;
 
 /// A fresh directory for one test's files.
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tmlrt-test-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir
+    support::temp_dir("tmlrt-test", test)
 }
 
 fn run(program: &str, args: &[&str], stdin: Option<&[u8]>) -> Output {

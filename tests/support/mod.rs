@@ -13,6 +13,14 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// A fresh, empty directory for one test's files: `prefix-test-pid` in the system's temp dir.
+pub fn temp_dir(prefix: &str, test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("{prefix}-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    dir
+}
+
 /// `../shared` beside the project, or None with a printed notice when it is absent.
 pub fn shared(test: &str) -> Option<PathBuf> {
     let dir = root().join("../shared");

@@ -38,10 +38,20 @@ pub(crate) fn read_with_layout(bytes: &[u8]) -> Result<(Program, Layout), LoadEr
                 reader.layout.section(Table::Vocabulary, offset);
                 reader.program.vocabulary = vocabulary(&mut c)?;
             }
-            Section::Numbers => reader.numbers(&mut c)?,
-            Section::Points => reader.points(&mut c)?,
-            Section::Texts => reader.texts(&mut c)?,
-            Section::Conditions => reader.conditions(&mut c)?,
+            Section::Numbers => {
+                reader.program.numbers = reader.records(&mut c, Table::Numbers, Cursor::number)?;
+            }
+            Section::Points => {
+                reader.program.points = reader.records(&mut c, Table::Points, |c| {
+                    Ok([c.number()?, c.number()?, c.number()?])
+                })?;
+            }
+            Section::Texts => {
+                reader.program.texts = reader.records(&mut c, Table::Texts, Cursor::string)?;
+            }
+            Section::Conditions => {
+                reader.program.conditions = reader.records(&mut c, Table::Conditions, condition)?;
+            }
             Section::Calls => reader.calls(&mut c)?,
             Section::States => reader.states(&mut c)?,
             Section::Events => reader.events(&mut c)?,
@@ -326,43 +336,20 @@ struct Reader {
 }
 
 impl Reader {
-    fn numbers(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
-        self.layout.section(Table::Numbers, c.base);
+    /// The records of one table, up to the end of its section, each placed where it starts.
+    fn records<'b, T>(
+        &mut self,
+        c: &mut Cursor<'b>,
+        table: Table,
+        mut read: impl FnMut(&mut Cursor<'b>) -> Result<T, LoadError>,
+    ) -> Result<Vec<T>, LoadError> {
+        self.layout.section(table, c.base);
+        let mut out = Vec::new();
         while !c.done() {
-            self.layout.record(Table::Numbers, c.at());
-            self.program.numbers.push(c.number()?);
+            self.layout.record(table, c.at());
+            out.push(read(c)?);
         }
-        Ok(())
-    }
-
-    fn points(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
-        self.layout.section(Table::Points, c.base);
-        while !c.done() {
-            self.layout.record(Table::Points, c.at());
-            self.program
-                .points
-                .push([c.number()?, c.number()?, c.number()?]);
-        }
-        Ok(())
-    }
-
-    fn texts(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
-        self.layout.section(Table::Texts, c.base);
-        while !c.done() {
-            self.layout.record(Table::Texts, c.at());
-            self.program.texts.push(c.string()?);
-        }
-        Ok(())
-    }
-
-    fn conditions(&mut self, c: &mut Cursor) -> Result<(), LoadError> {
-        self.layout.section(Table::Conditions, c.base);
-        while !c.done() {
-            self.layout.record(Table::Conditions, c.at());
-            let condition = condition(c)?;
-            self.program.conditions.push(condition);
-        }
-        Ok(())
+        Ok(out)
     }
 
     fn calls(&mut self, c: &mut Cursor) -> Result<(), LoadError> {

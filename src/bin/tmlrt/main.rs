@@ -331,20 +331,7 @@ fn summary(
         num(script.time(step)),
         num(script.step_seconds())
     );
-    s += &format!(
-        "actions requested: {} ({} failed, {} cancelled)\n",
-        tracer.requests, tracer.failed, tracer.cancelled
-    );
-    let fired: Vec<String> = tracer
-        .fired
-        .iter()
-        .map(|&(e, t)| format!("{} at {} s", tracer.event_name(e), num(t)))
-        .collect();
-    if fired.is_empty() {
-        s += "events fired: 0\n";
-    } else {
-        s += &format!("events fired: {} ({})\n", fired.len(), fired.join(", "));
-    }
+    s += &tracer.activity();
     let p = vehicle.here();
     s += &format!(
         "final position: ({}, {}, {})\n",

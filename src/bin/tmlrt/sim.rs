@@ -417,20 +417,7 @@ fn summary(tracer: &Tracer<'_>, sim: &Sim) -> String {
         sim.ticks(),
         num(1.0 / Sim::HZ as f64)
     );
-    s += &format!(
-        "actions requested: {} ({} failed, {} cancelled)\n",
-        tracer.requests, tracer.failed, tracer.cancelled
-    );
-    let fired: Vec<String> = tracer
-        .fired
-        .iter()
-        .map(|&(e, t)| format!("{} at {} s", tracer.event_name(e), num(t)))
-        .collect();
-    if fired.is_empty() {
-        s += "events fired: 0\n";
-    } else {
-        s += &format!("events fired: {} ({})\n", fired.len(), fired.join(", "));
-    }
+    s += &tracer.activity();
     let state = sim.state();
     let [x, y, z] = state.pos;
     s += &format!(

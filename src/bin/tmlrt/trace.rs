@@ -7,6 +7,7 @@
 //! the VM gave it up. Names come from the program's vocabulary and debug section; a stripped
 //! program's tasks, events and labels are written `#N`.
 
+use super::num;
 use serde::Serialize;
 use serde_json::{Map, Value as Json};
 use std::io::Write;
@@ -248,6 +249,26 @@ impl<'p> Tracer<'p> {
     /// The innermost active task.
     fn current(&self) -> Option<String> {
         self.stack.last().and_then(|&s| self.state_task(s))
+    }
+
+    /// The summary's lines on what the mission did: the actions it requested and the events
+    /// that fired, for both kinds of run.
+    pub fn activity(&self) -> String {
+        let mut s = format!(
+            "actions requested: {} ({} failed, {} cancelled)\n",
+            self.requests, self.failed, self.cancelled
+        );
+        let fired: Vec<String> = self
+            .fired
+            .iter()
+            .map(|&(e, t)| format!("{} at {} s", self.event_name(e), num(t)))
+            .collect();
+        if fired.is_empty() {
+            s += "events fired: 0\n";
+        } else {
+            s += &format!("events fired: {} ({})\n", fired.len(), fired.join(", "));
+        }
+        s
     }
 
     pub fn event_name(&self, event: u32) -> String {
