@@ -194,13 +194,15 @@ fn every_broken_profile_draws_its_diagnostic() {
 
 /// A new code fails here until a broken file draws it. TML0007 (file too large) cannot be a
 /// shipped file: `file_too_large` below draws it with a lowered limit. The graph checks'
-/// codes (TML08xx) are drawn by `missions/defects/` instead (`tests/graph_checks.rs`).
+/// codes (TML08xx) are drawn by `missions/defects/` instead (`tests/graph_checks.rs`), the
+/// world file codes (TML09xx) by `missions/broken/worlds/` (`sim/tests/world_errors.rs`).
 #[test]
 fn every_code_has_a_broken_file() {
     let dir = broken_dir();
     let mut covered: Vec<Code> = files(&dir, "xml")
         .iter()
         .chain(files(&dir.join("profiles"), "toml").iter())
+        .chain(files(&dir.join("worlds"), "toml").iter())
         .chain(files(&root().join("missions/defects"), "xml").iter())
         .map(|p| expectation(p).code)
         .collect();

@@ -10,6 +10,7 @@ mod explore;
 mod faults;
 mod geometry;
 mod guidance;
+mod noise;
 mod planner;
 mod sensors;
 mod sim;

@@ -1,13 +1,15 @@
 //! The simulator: the world, the vehicle's state in it and the fixed-step loop. A tick applies the
 //! faults due, moves the vehicle (a point mass tracking the velocity its guidance commands, under
 //! the acceleration, speed, climb and yaw-rate limits), drains the battery, checks collisions,
-//! updates the sensors and advances the running action (`actions`).
+//! updates the sensors and advances the running action (`actions`). The tick's sensor noise
+//! (`noise`) is drawn before anything else.
 
 use crate::actions::Running;
 use crate::binding::Names;
 use crate::faults::{Applied, Faults, ticks};
 use crate::geometry::{V3, solid_distance, wrap_deg};
 use crate::guidance::Guide;
+use crate::noise::Noise;
 use crate::sensors::{self, Camera};
 use crate::state::{FlightMode, ItemState, Note, Sample, SimFault, SimFaultKind};
 use crate::world::World;
@@ -43,10 +45,8 @@ pub struct Sim {
     pub(crate) last: Status,
     pub(crate) fault: Option<SimFault>,
     pub(crate) notes: Vec<Note>,
-    /// The run's seed. Nothing is random yet (sensors are noise-free); a subsystem that needs
-    /// randomness seeds its own ChaCha8 stream from it and a constant of its own.
-    #[allow(dead_code)]
-    seed: u64,
+    /// Seeded from the run's seed, a stream per noise source.
+    noise: Noise,
 }
 
 /// The sensed values the parameters read, kept between ticks.
@@ -115,9 +115,16 @@ impl Sim {
             last: Status::Done,
             fault: None,
             notes: Vec::new(),
-            seed,
+            noise: Noise::new(
+                seed,
+                &world.sensors,
+                world.markers.len(),
+                world.items.len(),
+                world.buckets.len(),
+            ),
             world: world.clone(),
         };
+        sim.noise.draw();
         sim.apply_faults();
         sim
     }
@@ -128,6 +135,7 @@ impl Sim {
         if self.fault.is_some() {
             return;
         }
+        self.noise.draw();
         self.apply_faults();
         let moved = self.fly();
         self.drain(moved);
@@ -180,8 +188,15 @@ impl Sim {
         &self.world
     }
 
+    /// Where the vehicle believes it is: the true position, a localisation loss's drift and
+    /// this tick's position noise.
     pub(crate) fn estimate(&self) -> V3 {
-        self.pos + self.offset
+        let believed = self.pos + self.offset;
+        if self.noise.jitters() {
+            believed + self.noise.jitter
+        } else {
+            believed
+        }
     }
 
     pub(crate) fn note(&mut self, text: String) {
@@ -368,13 +383,15 @@ impl Sim {
                 let at = V3::from(self.items[i].position);
                 self.sensed.items[i] = airborne
                     && self.carrying != Some(i)
+                    && !self.noise.item_missed(i)
                     && sensors::below(&self.world, self.pos, at, 0.0);
             }
         }
         if self.skill_on(sk.buckets) {
             for (i, b) in self.world.buckets.iter().enumerate() {
-                self.sensed.buckets[i] =
-                    airborne && sensors::below(&self.world, self.pos, b.position.coords, b.radius);
+                self.sensed.buckets[i] = airborne
+                    && !self.noise.bucket_missed(i)
+                    && sensors::below(&self.world, self.pos, b.position.coords, b.radius);
             }
         }
         if !self.world.frames.is_empty() {
@@ -391,6 +408,7 @@ impl Sim {
         let mut first = Vec::new();
         for (i, m) in self.world.markers.iter().enumerate() {
             if self.faults.dropped(m.id)
+                || self.noise.marker_missed(i)
                 || !sensors::marker_visible(&self.world, &self.present, cam, m)
             {
                 continue;

@@ -1,6 +1,7 @@
 //! The drawing surface: the SVG's size from the world's bounds (one scale for x and y, so
-//! the room keeps its shape), the axes, the title, and the layers drawn in order.
+//! the room keeps its shape), the axes, the title, and the layers drawn in order, labels last.
 
+use super::placement::Rect;
 use super::style::{self, FONT};
 use super::{PlotError, Scene, layers};
 use crate::world::Bounds;
@@ -38,6 +39,16 @@ impl Layout {
             y: (b.min.y, b.max.y),
         }
     }
+
+    /// Where the world is drawn, inside the axes, pixels; labels stay in it.
+    pub fn plot_area(&self) -> Rect {
+        Rect {
+            x0: (LEFT - 10) as i32,
+            y0: (TOP - 10) as i32,
+            x1: (self.width - RIGHT) as i32,
+            y1: (self.height - (BOTTOM - 10)) as i32,
+        }
+    }
 }
 
 pub fn draw(out: &mut String, layout: &Layout, scene: &Scene) -> Result<(), PlotError> {
@@ -66,8 +77,16 @@ pub fn draw(out: &mut String, layout: &Layout, scene: &Scene) -> Result<(), Plot
             .axis_desc_style((FONT, style::LABEL_SIZE))
             .draw()
             .map_err(fail)?;
-        layers::world(&mut chart, scene.world)?;
-        layers::flight(&mut chart, scene)?;
+        let mut labels = layers::Labels::default();
+        layers::world(&mut chart, scene.world, &mut labels)?;
+        layers::flight(&mut chart, scene, &mut labels)?;
+        let area = layout.plot_area();
+        let (xs, ys) = chart.plotting_area().get_pixel_range();
+        debug_assert_eq!(
+            (xs.start, ys.start, xs.end, ys.end),
+            (area.x0, area.y0, area.x1, area.y1)
+        );
+        layers::labels(&chart, &labels, area)?;
         root.present().map_err(fail)?;
     }
     Ok(())

@@ -1,7 +1,9 @@
 //! What is drawn, back to front: zones, obstacles, frames, buckets, items, markers, then the
-//! path, the start and end, and the marks.
+//! path, the start and end, and the marks; their labels last, over everything, placed in
+//! that same order so that none covers another.
 
 use super::canvas::{Chart, fail};
+use super::placement::{self, Label, Rect};
 use super::style::{self, FONT};
 use super::{MarkKind, PlotError, Scene};
 use crate::world::{Obstacle, Shape, World};
@@ -10,7 +12,7 @@ use plotters::prelude::*;
 
 type Result = std::result::Result<(), PlotError>;
 
-pub fn world(chart: &mut Chart, world: &World) -> Result {
+pub fn world(chart: &mut Chart, world: &World, labels: &mut Labels) -> Result {
     let b = &world.bounds;
     let outline = [
         (b.min.x, b.min.y),
@@ -30,36 +32,37 @@ pub fn world(chart: &mut Chart, world: &World) -> Result {
             Rectangle::new(corners, style::ZONE.mix(0.2).filled()),
         )?;
         draw(chart, Rectangle::new(corners, style::ZONE.stroke_width(1)))?;
-        label(chart, (z.min.x, z.max.y), &z.name, style::ZONE, (4, 4))?;
+        labels.add(chart, (z.min.x, z.max.y), &z.name, style::ZONE, (4, 4));
     }
     for o in &world.obstacles {
-        obstacle(chart, o)?;
+        obstacle(chart, o, labels)?;
     }
     for f in &world.frames {
-        frame(chart, f)?;
+        frame(chart, f, labels)?;
     }
     for k in &world.buckets {
         let ring = circle(k.position.x, k.position.y, k.radius);
         draw(chart, PathElement::new(ring, style::BUCKET.stroke_width(2)))?;
         let at = (k.position.x, k.position.y);
-        label(
+        labels.add(
             chart,
             at,
             &format!("bucket {}", k.name),
             style::BUCKET,
             (6, 6),
-        )?;
+        );
     }
     for i in &world.items {
         let at = (i.position.x, i.position.y);
         dot(chart, at, 5, style::ITEM)?;
-        label(
+        labels.keep_clear(chart, at, at, 5);
+        labels.add(
             chart,
             at,
             &format!("item {}", i.name),
             style::ITEM,
             (7, -16),
-        )?;
+        );
     }
     for m in &world.markers {
         let at = (m.position.x, m.position.y);
@@ -72,18 +75,19 @@ pub fn world(chart: &mut Chart, world: &World) -> Result {
         let square = EmptyElement::at(at)
             + Rectangle::new([(-half, -half), (half, half)], style::MARKER.filled());
         draw(chart, square)?;
-        label(
+        labels.keep_clear(chart, at, tip, half);
+        labels.add(
             chart,
             at,
             &format!("marker {}", m.id),
             style::MARKER,
             (7, 4),
-        )?;
+        );
     }
     Ok(())
 }
 
-fn obstacle(chart: &mut Chart, o: &Obstacle) -> Result {
+fn obstacle(chart: &mut Chart, o: &Obstacle, labels: &mut Labels) -> Result {
     let outline = match o.shape {
         Shape::Box { center, size } => {
             let (x0, y0) = (center.x - size.x / 2.0, center.y - size.y / 2.0);
@@ -101,7 +105,10 @@ fn obstacle(chart: &mut Chart, o: &Obstacle) -> Result {
         None => {
             draw(chart, Polygon::new(outline, style::OBSTACLE.filled()))?;
             if small {
-                label(chart, at, &o.name, style::OBSTACLE, (8, 4))?;
+                let (lo, hi) = corners(&o.shape);
+                labels.keep_clear(chart, lo, hi, 0);
+                let edge = chart.backend_coord(&(hi.0, at.1)).0 - chart.backend_coord(&at).0;
+                labels.add(chart, at, &o.name, style::OBSTACLE, ((edge + 4).max(8), 4));
             }
         }
         Some(t) => {
@@ -112,14 +119,23 @@ fn obstacle(chart: &mut Chart, o: &Obstacle) -> Result {
             let dashed = DashedPathElement::new(outline, 4, 3, style::OBSTACLE.stroke_width(1));
             draw(chart, dashed)?;
             let text = format!("{} (from {t} s)", o.name);
-            label(chart, at, &text, style::OBSTACLE, (8, 4))?;
+            labels.add(chart, at, &text, style::OBSTACLE, (8, 4));
         }
     }
     Ok(())
 }
 
+/// The lower-left and upper-right corners around a shape.
+fn corners(shape: &Shape) -> ((f64, f64), (f64, f64)) {
+    let (c, half) = match *shape {
+        Shape::Box { center, size } => (center, (size.x / 2.0, size.y / 2.0)),
+        Shape::Cylinder { center, radius } => (center, (radius, radius)),
+    };
+    ((c.x - half.0, c.y - half.1), (c.x + half.0, c.y + half.1))
+}
+
 /// A bar across the opening in the frame's colour, and a tick along its facing.
-fn frame(chart: &mut Chart, f: &crate::world::Frame) -> Result {
+fn frame(chart: &mut Chart, f: &crate::world::Frame, labels: &mut Labels) -> Result {
     let at = (f.center.x, f.center.y);
     let across = f.facing_deg + 90.0;
     let ends = vec![
@@ -131,16 +147,17 @@ fn frame(chart: &mut Chart, f: &crate::world::Frame) -> Result {
     draw(chart, PathElement::new(ends, color.stroke_width(5)))?;
     let tick = vec![at, ahead(at, f.facing_deg, 0.4)];
     draw(chart, PathElement::new(tick, BLACK.stroke_width(1)))?;
-    label(
+    labels.add(
         chart,
         at,
         &format!("{} frame", f.color),
         style::TEXT,
         (8, 8),
-    )
+    );
+    Ok(())
 }
 
-pub fn flight(chart: &mut Chart, scene: &Scene) -> Result {
+pub fn flight(chart: &mut Chart, scene: &Scene, labels: &mut Labels) -> Result {
     let path: Vec<(f64, f64)> = scene.path.iter().map(|p| (p[0], p[1])).collect();
     if path.len() >= 2 {
         draw(
@@ -151,13 +168,15 @@ pub fn flight(chart: &mut Chart, scene: &Scene) -> Result {
     let start = scene.world.start.position;
     let start = (start.x, start.y);
     dot(chart, start, 5, style::START)?;
-    label(chart, start, "start", style::START, (-40, 6))?;
+    labels.keep_clear(chart, start, start, 5);
+    labels.add(chart, start, "start", style::START, (-40, 6));
     if let Some(&end) = path.last() {
         let cross = EmptyElement::at(end)
             + PathElement::new(vec![(-5, -5), (5, 5)], style::END.stroke_width(2))
             + PathElement::new(vec![(-5, 5), (5, -5)], style::END.stroke_width(2));
         draw(chart, cross)?;
-        label(chart, end, "end", style::END, (7, 6))?;
+        labels.keep_clear(chart, end, end, 5);
+        labels.add(chart, end, "end", style::END, (7, 6));
     }
     for m in &scene.marks {
         let color = match m.kind {
@@ -167,7 +186,8 @@ pub fn flight(chart: &mut Chart, scene: &Scene) -> Result {
         };
         let at = (m.at[0], m.at[1]);
         dot(chart, at, 4, color)?;
-        label(chart, at, &m.label, color, (7, -16))?;
+        labels.keep_clear(chart, at, at, 4);
+        labels.add(chart, at, &m.label, color, (7, -16));
     }
     Ok(())
 }
@@ -184,19 +204,66 @@ fn dot(chart: &mut Chart, at: (f64, f64), radius: i32, color: RGBColor) -> Resul
     draw(chart, Circle::new(at, radius, color.filled()))
 }
 
-/// Text next to a point, `offset` pixels right and down from it.
-fn label(
-    chart: &mut Chart,
-    at: (f64, f64),
-    text: &str,
-    color: RGBColor,
-    offset: (i32, i32),
-) -> Result {
-    let style = TextStyle::from((FONT, style::LABEL_SIZE)).color(&color);
-    draw(
-        chart,
-        EmptyElement::at(at) + Text::new(text.to_string(), offset, style),
-    )
+/// The labels of everything drawn, in the order they are placed, each in its colour, and
+/// the small things drawn that no label may cover.
+#[derive(Default)]
+pub struct Labels {
+    list: Vec<Label>,
+    colors: Vec<RGBColor>,
+    clear: Vec<Rect>,
+}
+
+impl Labels {
+    /// Text for the point `at`, best `prefer` pixels right and down from it.
+    fn add(
+        &mut self,
+        chart: &Chart,
+        at: (f64, f64),
+        text: &str,
+        color: RGBColor,
+        prefer: (i32, i32),
+    ) {
+        self.list.push(Label {
+            point: chart.backend_coord(&at),
+            text: text.to_string(),
+            prefer,
+        });
+        self.colors.push(color);
+    }
+
+    /// Keeps labels off the line from `a` to `b` and `margin` pixels around it.
+    fn keep_clear(&mut self, chart: &Chart, a: (f64, f64), b: (f64, f64), margin: i32) {
+        let (a, b) = (chart.backend_coord(&a), chart.backend_coord(&b));
+        self.clear.push(Rect {
+            x0: a.0.min(b.0) - margin,
+            y0: a.1.min(b.1) - margin,
+            x1: a.0.max(b.0) + margin,
+            y1: a.1.max(b.1) + margin,
+        });
+    }
+}
+
+/// Every label where [`placement::place`] puts it inside `area`, with a thin
+/// line back to its point when it had to go further out.
+pub fn labels(chart: &Chart, labels: &Labels, area: Rect) -> Result {
+    let screen = chart.plotting_area().use_screen_coord();
+    let placed = placement::place(&labels.list, &labels.clear, area);
+    for ((label, &color), p) in labels.list.iter().zip(&labels.colors).zip(placed) {
+        if p.leader {
+            let line = vec![label.point, p.rect.nearest(label.point)];
+            screen
+                .draw(&PathElement::new(line, color.mix(0.7).stroke_width(1)))
+                .map_err(fail)?;
+        }
+        let style = TextStyle::from((FONT, style::LABEL_SIZE)).color(&color);
+        for (row, line) in (0..).zip(p.lines) {
+            let corner = (p.rect.x0, p.rect.y0 + row * placement::line_height());
+            screen
+                .draw(&Text::new(line, corner, style.clone()))
+                .map_err(fail)?;
+        }
+    }
+    Ok(())
 }
 
 /// The point `distance` m from `at` along heading `deg`.

@@ -7,6 +7,7 @@
 
 mod canvas;
 mod layers;
+mod placement;
 mod style;
 
 use crate::world::World;

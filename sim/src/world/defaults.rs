@@ -45,6 +45,9 @@ impl Default for SensorSpec {
             marker_max_incidence_deg: 60.0,
             footprint_radius: 0.5,
             frame_max_range: 8.0,
+            position_noise: 0.0,
+            marker_miss: 0.0,
+            item_miss: 0.0,
         }
     }
 }

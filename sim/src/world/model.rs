@@ -89,6 +89,13 @@ pub struct SensorSpec {
     pub footprint_radius: f64,
     /// Frames are seen up to this distance, m (and within the camera's field of view).
     pub frame_max_range: f64,
+    /// The standard deviation of the position estimate's error, m, fresh each tick in x and y
+    /// (0: exact).
+    pub position_noise: f64,
+    /// The probability that a marker in view is missed in a tick (0: never).
+    pub marker_miss: f64,
+    /// The probability that an item or a bucket in the footprint is missed in a tick (0: never).
+    pub item_miss: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]

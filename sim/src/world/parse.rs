@@ -194,6 +194,31 @@ mod tests {
     }
 
     #[test]
+    fn the_noise_keys_default_to_none_and_are_range_checked() {
+        let w = parse(MINIMAL).unwrap();
+        let s = w.sensors;
+        assert_eq!(
+            (s.position_noise, s.marker_miss, s.item_miss),
+            (0.0, 0.0, 0.0)
+        );
+        let noisy = "[sensors]\nposition_noise = 0.02\nmarker_miss = 0.3\nitem_miss = 1\n";
+        let s = parse(&format!("{MINIMAL}{noisy}")).unwrap().sensors;
+        assert_eq!(
+            (s.position_noise, s.marker_miss, s.item_miss),
+            (0.02, 0.3, 1.0)
+        );
+        let broken = "[sensors]\nposition_noise = 1.5\nmarker_miss = -0.1\nitem_miss = 2\n";
+        assert_eq!(
+            errors(&format!("{MINIMAL}{broken}")),
+            [
+                (codes::OUT_OF_RANGE, "1.5".to_string()),
+                (codes::OUT_OF_RANGE, "-0.1".to_string()),
+                (codes::OUT_OF_RANGE, "2".to_string()),
+            ]
+        );
+    }
+
+    #[test]
     fn every_error_is_reported_not_just_the_first() {
         let text = "[bounds]\nx = [0, 9]\ny = [-1, 13]\nceiling = -3\n\n[start]\nposition = [4, 4]\n\
                     [vehicle]\nmax_sped = 2\nradius = \"big\"\n";

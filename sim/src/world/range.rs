@@ -13,6 +13,8 @@ pub(super) enum Rule {
     Between(f64, f64),
     /// Above zero, at most this.
     UpTo(f64),
+    /// From the first to the second, both included.
+    Within(f64, f64),
 }
 
 impl Rule {
@@ -22,6 +24,7 @@ impl Rule {
             Rule::NonNegative => n >= 0.0,
             Rule::Between(lo, hi) => lo < n && n < hi,
             Rule::UpTo(hi) => 0.0 < n && n <= hi,
+            Rule::Within(lo, hi) => lo <= n && n <= hi,
         }
     }
 
@@ -31,6 +34,7 @@ impl Rule {
             Rule::NonNegative => "0 or above".to_string(),
             Rule::Between(lo, hi) => format!("between {lo} and {hi} (exclusive)"),
             Rule::UpTo(hi) => format!("above 0 and at most {hi}"),
+            Rule::Within(lo, hi) => format!("from {lo} to {hi}"),
         }
     }
 }

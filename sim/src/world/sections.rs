@@ -198,6 +198,9 @@ pub(super) fn sensors(report: &mut Report, root: &Section, draft: &mut Draft) {
         "marker_max_incidence",
         "footprint_radius",
         "frame_max_range",
+        "position_noise",
+        "marker_miss",
+        "item_miss",
     ];
     let mut v = SensorSpec::default();
     if let Some(s) = root.table(report, "sensors", "[sensors]", &keys) {
@@ -235,6 +238,7 @@ pub(super) fn sensors(report: &mut Report, root: &Section, draft: &mut Draft) {
             Rule::Positive,
             &mut v.frame_max_range,
         );
+        noise(report, &s, &mut v);
         if v.marker_min_range >= v.marker_max_range {
             report.push(
                 WorldError::new(
@@ -251,4 +255,16 @@ pub(super) fn sensors(report: &mut Report, root: &Section, draft: &mut Draft) {
         }
     }
     draft.sensors = v;
+}
+
+/// The largest `position_noise`, m: beyond it the estimate is no estimate.
+pub(super) const MAX_POSITION_NOISE: f64 = 1.0;
+
+/// `[sensors]`' noise keys: all 0 (noise-free) by default.
+fn noise(report: &mut Report, s: &Section, v: &mut SensorSpec) {
+    let metres = Rule::Within(0.0, MAX_POSITION_NOISE);
+    range::set(s, report, "position_noise", metres, &mut v.position_noise);
+    let probability = Rule::Within(0.0, 1.0);
+    range::set(s, report, "marker_miss", probability, &mut v.marker_miss);
+    range::set(s, report, "item_miss", probability, &mut v.item_miss);
 }
