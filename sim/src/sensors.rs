@@ -60,12 +60,26 @@ pub(crate) fn marker_visible(world: &World, present: &[bool], cam: Camera, m: &M
     incidence <= s.marker_max_incidence_deg && !occluded(world, present, cam.pos, target)
 }
 
+/// A frame is an opening, recognized from either side, but not seen nearly edge-on: the camera
+/// must be within this angle of its normal, deg.
+const FRAME_MAX_INCIDENCE: f64 = 75.0;
+/// Nor when its opening, as the camera sees it, is narrower than this angle, deg.
+const FRAME_MIN_ANGLE: f64 = 2.0;
+
 /// The distance to the frame's centre, if the camera sees it.
 pub(crate) fn frame_seen(world: &World, present: &[bool], cam: Camera, f: &Frame) -> Option<f64> {
     let target = f.center.coords;
-    in_view(world, cam, target).filter(|&r| {
-        r <= world.sensors.frame_max_range && !occluded(world, present, cam.pos, target)
-    })
+    let range = in_view(world, cam, target)?;
+    if range > world.sensors.frame_max_range || range == 0.0 {
+        return None;
+    }
+    let facing = f.facing_deg.to_radians();
+    let normal = V3::new(facing.cos(), facing.sin(), 0.0);
+    let cos_incidence = normal.dot(&((cam.pos - target) / range)).abs().min(1.0);
+    let apparent = 2.0 * (f.width * cos_incidence / 2.0 / range).atan().to_degrees();
+    let face_on = cos_incidence.acos().to_degrees() <= FRAME_MAX_INCIDENCE;
+    (face_on && apparent >= FRAME_MIN_ANGLE && !occluded(world, present, cam.pos, target))
+        .then_some(range)
 }
 
 /// Whether a point on the ground lies in the downward footprint, `extra` m widened.
@@ -130,6 +144,56 @@ mod tests {
         assert!(!seen(&marker(7.0, 6.0, 0.0), V3::new(4.0, 6.0, 1.0), 0.0));
         assert!(!seen(&marker(7.0, 6.0, 110.0), V3::new(4.0, 6.0, 1.0), 0.0));
         assert!(seen(&marker(7.0, 6.0, 130.0), V3::new(4.0, 6.0, 1.0), 0.0));
+    }
+
+    fn frame(width: f64, facing: f64) -> Frame {
+        Frame {
+            color: "red".into(),
+            center: Point3::new(7.0, 6.0, 1.0),
+            width,
+            height: 1.0,
+            facing_deg: facing,
+        }
+    }
+
+    fn frame_seen_from(f: &Frame, cam: V3, yaw: f64) -> bool {
+        let w = room();
+        let present = vec![true; w.obstacles.len()];
+        let cam = Camera {
+            pos: cam,
+            yaw_deg: yaw,
+        };
+        frame_seen(&w, &present, cam, f).is_some()
+    }
+
+    #[test]
+    fn a_frame_is_seen_from_either_side_but_not_edge_on() {
+        let here = V3::new(4.0, 6.0, 1.0);
+        assert!(
+            frame_seen_from(&frame(1.0, 180.0), here, 0.0),
+            "facing the camera"
+        );
+        assert!(
+            frame_seen_from(&frame(1.0, 0.0), here, 0.0),
+            "from behind: an opening"
+        );
+        assert!(!frame_seen_from(&frame(1.0, 90.0), here, 0.0), "edge-on");
+        assert!(
+            !frame_seen_from(&frame(1.0, 100.0), here, 0.0),
+            "10 deg from edge-on"
+        );
+        assert!(
+            frame_seen_from(&frame(1.0, 120.0), here, 0.0),
+            "60 deg off its normal"
+        );
+    }
+
+    #[test]
+    fn a_narrow_frame_far_away_is_not_seen() {
+        // 3 m away: a 0.1 m opening spans 1.9 deg, a 0.2 m one 3.8 deg.
+        let here = V3::new(4.0, 6.0, 1.0);
+        assert!(!frame_seen_from(&frame(0.1, 180.0), here, 0.0));
+        assert!(frame_seen_from(&frame(0.2, 180.0), here, 0.0));
     }
 
     #[test]
