@@ -2,6 +2,7 @@
 //! (`world`) and a vehicle in it ([`Sim`]) that implements the runtime's `Vehicle` trait.
 //! `docs/simulator.md` describes the physics and every action.
 
+pub mod feasibility;
 pub mod world;
 
 mod actions;

@@ -15,6 +15,9 @@ pub struct ProfileFile {
     pub skill: Vec<SkillDef>,
     #[serde(default)]
     pub parameter: Vec<ParameterDef>,
+    /// The vehicle's physical limits; the built-in vehicle's when absent.
+    #[serde(default)]
+    pub vehicle: Option<VehicleDef>,
 }
 
 #[derive(Deserialize)]
@@ -220,4 +223,50 @@ pub enum ParamType {
     Enum,
     Bool,
     Task,
+}
+
+/// `[vehicle]`: every key optional, each defaulting to the built-in vehicle's
+/// ([`super::Vehicle`] documents units and meaning). Values keep their spans for range errors.
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleDef {
+    pub max_speed: Option<Spanned<f64>>,
+    pub max_acceleration: Option<Spanned<f64>>,
+    pub max_climb_rate: Option<Spanned<f64>>,
+    pub max_descent_rate: Option<Spanned<f64>>,
+    pub radius: Option<Spanned<f64>>,
+    pub clearance: Option<Spanned<f64>>,
+    pub takeoff_altitude: Option<Spanned<f64>>,
+    pub drain_per_metre: Option<Spanned<f64>>,
+    pub drain_per_second: Option<Spanned<f64>>,
+    pub drain_per_skill_second: Option<Spanned<f64>>,
+    pub drain_per_item_second: Option<Spanned<f64>>,
+    pub reserve: Option<Spanned<f64>>,
+    pub max_altitude: Option<Spanned<f64>>,
+    pub geofence: Option<GeofenceDef>,
+    pub action_timeout: Option<Spanned<f64>>,
+}
+
+/// `geofence = { x = [min, max], y = [min, max] }`, in metres.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeofenceDef {
+    pub x: Spanned<Pair>,
+    pub y: Spanned<Pair>,
+}
+
+/// `[min, max]`: exactly two numbers. (With toml, serde's `[f64; 2]` ignores a third.)
+pub struct Pair(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for Pair {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let numbers = Vec::<f64>::deserialize(d)?;
+        match numbers[..] {
+            [min, max] => Ok(Pair([min, max])),
+            _ => Err(serde::de::Error::invalid_length(
+                numbers.len(),
+                &"two numbers, `[min, max]`",
+            )),
+        }
+    }
 }

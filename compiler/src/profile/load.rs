@@ -65,7 +65,7 @@ fn toml_error(code: codes::Code, text: &str, e: &toml::de::Error) -> Diagnostic 
         .with_help("compare with the built-in profile: `tmlc --print-profile` writes it out")
 }
 
-fn span_of<T>(s: &Spanned<T>) -> Span {
+pub(super) fn span_of<T>(s: &Spanned<T>) -> Span {
     let r = s.span();
     Span::new(r.start, r.end)
 }
@@ -109,6 +109,7 @@ impl Builder {
     }
 
     fn build(&mut self, parsed: ProfileFile) -> Profile {
+        let vehicle = super::vehicle_load::vehicle(parsed.vehicle, &mut self.diagnostics);
         let mut skill_names = NameIndex::default();
         let mut skills = Vec::new();
         for (i, def) in parsed.skill.into_iter().enumerate() {
@@ -200,6 +201,7 @@ impl Builder {
             actions,
             skills,
             parameters,
+            vehicle,
             action_names,
             skill_names,
             parameter_names,

@@ -2,15 +2,19 @@
 //!
 //! Actions (with typed arguments, units, defaults and aliases), skills and parameters come from a
 //! TOML file; [`Profile::builtin`] is the embedded default that covers every real TML dialect's
-//! vocabulary. The checker knows no action by name: all it knows comes from here.
+//! vocabulary. The checker knows no action by name: all it knows comes from here. The same file
+//! gives the vehicle's physical limits ([`Vehicle`]), which the feasibility checks use.
 
 mod file;
 mod load;
 mod names;
+mod vehicle;
+mod vehicle_load;
 
 pub use file::{ArgType, Category, Flight, LabelUse, ParamType, Source};
 pub use load::load;
 pub use names::{Found, NameIndex, fold as names_fold};
+pub use vehicle::{Geofence, Vehicle};
 
 /// The default profile's source, embedded in the compiler.
 pub const BUILTIN_SOURCE: &str = include_str!("default.toml");
@@ -29,6 +33,8 @@ pub struct Profile {
     pub actions: Vec<Action>,
     pub skills: Vec<Skill>,
     pub parameters: Vec<Parameter>,
+    /// The vehicle's physical limits, for the feasibility checks.
+    pub vehicle: Vehicle,
     pub(crate) action_names: NameIndex,
     pub(crate) skill_names: NameIndex,
     pub(crate) parameter_names: NameIndex,

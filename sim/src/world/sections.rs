@@ -154,10 +154,10 @@ pub(super) fn vehicle(report: &mut Report, root: &Section, draft: &mut Draft) {
 pub(super) fn battery(report: &mut Report, root: &Section, draft: &mut Draft) {
     let keys = [
         "initial",
-        "per_second_airborne",
-        "per_metre",
-        "per_second_per_skill",
-        "per_second_per_item",
+        "drain_per_second",
+        "drain_per_metre",
+        "drain_per_skill_second",
+        "drain_per_item_second",
     ];
     let mut b = BatterySpec::default();
     if let Some(s) = root.table(report, "battery", "[battery]", &keys) {
@@ -166,22 +166,22 @@ pub(super) fn battery(report: &mut Report, root: &Section, draft: &mut Draft) {
         range::set(
             &s,
             report,
-            "per_second_airborne",
+            "drain_per_second",
             n,
             &mut b.per_second_airborne,
         );
-        range::set(&s, report, "per_metre", n, &mut b.per_metre);
+        range::set(&s, report, "drain_per_metre", n, &mut b.per_metre);
         range::set(
             &s,
             report,
-            "per_second_per_skill",
+            "drain_per_skill_second",
             n,
             &mut b.per_second_per_skill,
         );
         range::set(
             &s,
             report,
-            "per_second_per_item",
+            "drain_per_item_second",
             n,
             &mut b.per_second_per_item,
         );
