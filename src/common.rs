@@ -1,8 +1,9 @@
 //! What `tmlc` and `tmlrt` share (each includes this file): reading the command line with the
-//! exit codes both promise (2 for a usage error, never clap's own), and writing outputs safely
-//! (files atomically and never over an input, standard output without panicking).
+//! exit codes both promise (2 for a usage error, never clap's own), reading an input file with a
+//! size limit, and writing outputs safely (files atomically and never over an input, standard
+//! output without panicking).
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -17,6 +18,21 @@ pub fn parse_args<C: clap::Parser>() -> Result<C, ExitCode> {
             ExitCode::SUCCESS
         }
     })
+}
+
+/// Reads the text of `path` (a `what`: "world"), refusing more than `max` bytes without reading
+/// them all, and anything not UTF-8.
+pub fn read_text(path: &str, max: usize, what: &str) -> Result<String, String> {
+    let fail = |e: std::io::Error| format!("cannot read {what} `{path}`: {e}");
+    let f = std::fs::File::open(path).map_err(fail)?;
+    let mut bytes = Vec::new();
+    f.take(max as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(fail)?;
+    if bytes.len() > max {
+        return Err(format!("{what} `{path}` is larger than {} KiB", max >> 10));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("cannot read {what} `{path}`: not UTF-8: {e}"))
 }
 
 /// Whether two paths name one file (through symbolic or hard links); false when either is absent.

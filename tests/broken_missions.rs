@@ -195,7 +195,8 @@ fn every_broken_profile_draws_its_diagnostic() {
 /// A new code fails here until a broken file draws it. TML0007 (file too large) cannot be a
 /// shipped file: `file_too_large` below draws it with a lowered limit. The graph checks'
 /// codes (TML08xx) are drawn by `missions/defects/` instead (`tests/graph_checks.rs`), the
-/// world file codes (TML09xx) by `missions/broken/worlds/` (`sim/tests/world_errors.rs`).
+/// world file codes (TML09xx) by `missions/broken/worlds/` (`sim/tests/world_errors.rs`), the
+/// feasibility codes (TML10xx) by `missions/infeasible/` (`tests/feasibility_checks.rs`).
 #[test]
 fn every_code_has_a_broken_file() {
     let dir = broken_dir();
@@ -204,6 +205,7 @@ fn every_code_has_a_broken_file() {
         .chain(files(&dir.join("profiles"), "toml").iter())
         .chain(files(&dir.join("worlds"), "toml").iter())
         .chain(files(&root().join("missions/defects"), "xml").iter())
+        .chain(files(&root().join("missions/infeasible"), "xml").iter())
         .map(|p| expectation(p).code)
         .collect();
     covered.sort();

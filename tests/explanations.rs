@@ -9,7 +9,9 @@
 //! - for the world file codes (TML09xx), the same through `tml_sim::world::parse`.
 //!
 //! The graph checks' examples (TML08xx) go through the whole compiler (`compile::compile_source`),
-//! since their findings need the lowered mission; the others through `check` alone.
+//! since their findings need the lowered mission; the feasibility checks' (TML10xx) through it
+//! too, in the default world (`tml_sim::world::default_world()`) with the built-in profile's
+//! vehicle; the others through `check` alone.
 
 use tml_compiler::check;
 use tml_compiler::codes::{self, Code, CodeInfo};
@@ -31,6 +33,8 @@ const EXAMPLE_NOT_INLINE: &[Code] = &[
     codes::TOO_MANY,
     // Millions of (event, task) pairs would bury it too.
     codes::ANALYSIS_SKIPPED,
+    // No leg in the default room outlasts the built-in profile's 120 s action timeout.
+    codes::TOO_SLOW,
 ];
 
 /// A fenced code block: its language tag and its text.
@@ -128,6 +132,11 @@ fn check_xml(code: Code, text: &str) -> Vec<Diagnostic> {
     let (profile, limits) = (Profile::builtin(), Limits::default());
     if code.0 / 100 == 8 {
         compile::compile_source(text, &profile, &limits, Options::default()).diagnostics
+    } else if code.0 / 100 == 10 {
+        let world = tml_sim::world::default_world();
+        let feasibility = compile::Feasibility::In(&world);
+        compile::compile_source_in(text, &profile, &limits, Options::default(), feasibility)
+            .diagnostics
     } else {
         check::check_source(text, &profile, &limits).diagnostics
     }

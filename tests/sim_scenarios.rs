@@ -35,7 +35,7 @@ fn text(bytes: &[u8]) -> String {
 /// A file of `../shared/`, or None with a notice.
 fn shared(path: &str) -> Option<PathBuf> {
     let p = support::shared(path)?.join(path);
-    if p.is_file() {
+    if p.exists() {
         Some(p)
     } else {
         eprintln!("skipped: ../shared/{path} is absent");
@@ -320,7 +320,9 @@ fn without_avoid_obstacles_the_search_crashes_into_the_pole() {
     let without = xml.replace("<skill name=\"AVOID_OBSTACLES\"/>", "");
     assert_ne!(without, xml);
     let bin = compile_text(&dir, "straight", &without);
-    let f = fly(&dir, &bin, None, &[]);
+    // The checks in flight would refuse the leg (tests/feasibility_in_flight.rs): this is the
+    // crash they prevent.
+    let f = fly(&dir, &bin, None, &["--no-flight-checks"]);
     assert_eq!(f.code, 4, "{}", f.stdout);
     let end = f.last();
     assert_eq!(end["status"], "failed");
@@ -503,8 +505,9 @@ fn every_d1_file_flies_to_the_end_its_physics_dictates() {
         // AVOID_OBSTACLES on for the square: it goes round the pole and lands.
         ("d1_search_in_a_square_gregale.xml", 0, None),
         ("d1_square_with_pole.xml", 0, None),
-        // MOVE (1, 0, 0) from the start without AVOID_OBSTACLES flies straight at the pole,
-        // 0.1 m from the line, below its top.
+        // MOVE (1, 0, 0) from the start without AVOID_OBSTACLES would fly straight at the pole,
+        // 0.1 m from the line, below its top: the check in flight refuses it (the mission then
+        // fails), and without that check it crashes.
         (
             "d1_wiki_example_gregale.xml",
             4,
@@ -528,8 +531,16 @@ fn every_d1_file_flies_to_the_end_its_physics_dictates() {
         assert_eq!(f.code, code, "{file}: {}", f.stdout);
         match crash {
             Some(why) => {
-                assert_eq!(f.last()["fault"], "collision", "{file}");
-                assert!(f.stdout.contains(why), "{file}: {}", f.stdout);
+                assert_eq!(f.last()["status"], "failed", "{file}");
+                assert!(f.stdout.contains("infeasible"), "{file}: {}", f.stdout);
+                let unchecked = fly(&dir, &bin, None, &["--no-flight-checks"]);
+                assert_eq!(unchecked.code, code, "{file}: {}", unchecked.stdout);
+                assert_eq!(unchecked.last()["fault"], "collision", "{file}");
+                assert!(
+                    unchecked.stdout.contains(why),
+                    "{file}: {}",
+                    unchecked.stdout
+                );
             }
             None => {
                 assert_eq!(f.last()["status"], "completed", "{file}");

@@ -137,6 +137,16 @@ codes! {
     WORLD_OUT_OF_RANGE = 904, "TML0904", "a world file number is out of range";
     WORLD_GEOMETRY = 905, "TML0905", "the parts of a world do not fit together";
     WORLD_UNKNOWN_WORD = 906, "TML0906", "a world file word is not one the format knows";
+
+    // Physical feasibility (`tmlc --world W`, `docs/feasibility.md`): the mission walked as it
+    // flies through the world, each action against the vehicle's limits.
+    TOO_CLOSE = 1000, "TML1000", "an action takes the vehicle too close to an obstacle";
+    BATTERY_SHORT = 1001, "TML1001", "the battery does not last through an action";
+    TOO_SLOW = 1002, "TML1002", "a leg cannot be flown in the time it has";
+    OUTSIDE_FENCE = 1003, "TML1003", "an action leaves the geofence or goes above the ceiling";
+    NO_PATH = 1004, "TML1004", "AVOID_OBSTACLES finds no path to the destination";
+    STRAIGHT_INTO_OBSTACLE = 1005, "TML1005", "a straight leg without AVOID_OBSTACLES passes too close to an obstacle";
+    NO_RETURN = 1007, "TML1007", "after an action the vehicle cannot return to its take-off point and land";
 }
 
 pub fn lookup(text: &str) -> Option<&'static CodeInfo> {

@@ -6,7 +6,8 @@ use crate::diagnostic::{self, Diagnostic};
 use crate::ir::{self, Module};
 use crate::limits::Limits;
 use crate::profile::Profile;
-use crate::{analysis, opt};
+use crate::{analysis, feasibility, opt};
+use tml_sim::world::World;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
@@ -18,6 +19,16 @@ impl Default for Options {
     fn default() -> Self {
         Options { optimize: true }
     }
+}
+
+/// Which feasibility checks run ([`crate::feasibility`]) after the graph checks, when there is no
+/// error: none (the default of [`compile_bytes`] and [`compile_source`]), those that need no
+/// world, or all of them in a world.
+#[derive(Debug, Clone, Copy)]
+pub enum Feasibility<'w> {
+    Off,
+    WithoutWorld,
+    In(&'w World),
 }
 
 /// What compiling gives: the state machine when there were no errors, and every diagnostic in
@@ -39,12 +50,7 @@ pub fn compile_bytes(
     limits: &Limits,
     options: Options,
 ) -> Compiled {
-    middle(
-        check::check_bytes(bytes, profile, limits),
-        profile,
-        limits,
-        options,
-    )
+    compile_bytes_in(bytes, profile, limits, options, Feasibility::Off)
 }
 
 pub fn compile_source(
@@ -53,15 +59,40 @@ pub fn compile_source(
     limits: &Limits,
     options: Options,
 ) -> Compiled {
-    middle(
-        check::check_source(source, profile, limits),
-        profile,
-        limits,
-        options,
-    )
+    compile_source_in(source, profile, limits, options, Feasibility::Off)
 }
 
-fn middle(checked: Checked, profile: &Profile, limits: &Limits, options: Options) -> Compiled {
+/// [`compile_bytes`] with the feasibility checks of `feasibility`.
+pub fn compile_bytes_in(
+    bytes: &[u8],
+    profile: &Profile,
+    limits: &Limits,
+    options: Options,
+    feasibility: Feasibility<'_>,
+) -> Compiled {
+    let checked = check::check_bytes(bytes, profile, limits);
+    middle(checked, profile, limits, options, feasibility)
+}
+
+/// [`compile_source`] with the feasibility checks of `feasibility`.
+pub fn compile_source_in(
+    source: &str,
+    profile: &Profile,
+    limits: &Limits,
+    options: Options,
+    feasibility: Feasibility<'_>,
+) -> Compiled {
+    let checked = check::check_source(source, profile, limits);
+    middle(checked, profile, limits, options, feasibility)
+}
+
+fn middle(
+    checked: Checked,
+    profile: &Profile,
+    limits: &Limits,
+    options: Options,
+    feasibility: Feasibility<'_>,
+) -> Compiled {
     let Checked {
         mission,
         mut diagnostics,
@@ -75,6 +106,14 @@ fn middle(checked: Checked, profile: &Profile, limits: &Limits, options: Options
     let mut module = ir::lower(&mission, profile);
     debug_assert_eq!(ir::validate(&module, profile), Ok(()));
     diagnostics.extend(analysis::analyse(&module, profile, limits));
+    // On the unoptimized machine, whose actions are the source's one for one.
+    if !diagnostics.iter().any(Diagnostic::is_error) {
+        diagnostics.extend(match feasibility {
+            Feasibility::Off => Vec::new(),
+            Feasibility::WithoutWorld => feasibility::check_without_world(&module, profile),
+            Feasibility::In(world) => feasibility::check(&module, profile, world),
+        });
+    }
     if options.optimize {
         opt::optimize(&mut module, profile);
         debug_assert_eq!(ir::validate(&module, profile), Ok(()));

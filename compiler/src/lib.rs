@@ -14,6 +14,7 @@ pub mod check;
 pub mod codes;
 pub mod compile;
 pub mod diagnostic;
+pub mod feasibility;
 pub mod interp;
 pub mod ir;
 pub mod limits;

@@ -30,12 +30,14 @@ fly() {
 
 fly search_empty_room "$tmp/search.bin" --world missions/worlds/empty_room.toml
 fly search_pole "$tmp/search.bin"
-fly search_no_avoidance "$tmp/straight.bin"
+fly search_no_avoidance "$tmp/straight.bin" --no-flight-checks
 for side in east north west; do
     fly "search_marker_$side" "$tmp/search.bin" --world "missions/worlds/marker_$side.toml"
 done
 fly search_battery_drop "$tmp/search.bin" --world missions/worlds/battery_drop.toml
 fly imav2016 "$tmp/imav.bin" --world missions/imav_world.toml
+$tmlc missions/feasibility_in_flight.xml -o "$tmp/fif.bin"
+fly feasibility_in_flight "$tmp/fif.bin" --world missions/worlds/obstacle_appears.toml
 
 paper=../shared/paper
 if [ -f "$paper/example1_mission.xml" ] && [ -f "$paper/example3_event_fragment.xml" ]; then

@@ -5,6 +5,8 @@
 use crate::binding::{Bound, Direction, Kind};
 use crate::explore;
 use crate::faults::ticks;
+use crate::feasibility::Motion;
+use crate::flight_checks::Step;
 use crate::geometry::{V3, wrap_deg};
 use crate::guidance::{ARRIVE_SPEED, ARRIVE_YAW};
 use crate::planner;
@@ -60,7 +62,10 @@ enum Task {
         then: Then,
     },
     Route(Route),
-    Rotate,
+    /// Turn in place to the yaw.
+    Rotate {
+        yaw: f64,
+    },
     Search {
         word: u32,
         turned: f64,
@@ -133,10 +138,13 @@ impl Sim {
                 why: format!("scripted fault: {}", armed.text),
             })
         } else {
+            self.take_over(bound.kind);
             self.begin(&bound, &call)
+                .and_then(|task| self.check_flight(&task).map(|()| task))
         };
         match started {
             Ok(task) => {
+                self.engage(&task);
                 run.task = task;
                 run.outcome = match run.task {
                     Task::Instant => Some(Status::Done),
@@ -186,8 +194,8 @@ impl Sim {
         self.guide.stop(est, vel, yaw, &self.world.vehicle);
     }
 
-    /// Checks the request and sets the vehicle going.
-    fn begin(&mut self, bound: &Bound, call: &CallRef<'_>) -> Result<Task, Failure> {
+    /// Checks the request and works out its task, moving nothing yet (`engage` does).
+    fn begin(&self, bound: &Bound, call: &CallRef<'_>) -> Result<Task, Failure> {
         let kind = bound.kind;
         let arg = |slot: usize| {
             let index = bound.args[slot];
@@ -199,12 +207,8 @@ impl Sim {
             Some(ArgRef::Number(x)) => Some(x),
             _ => None,
         };
-        let airborne_only = !matches!(kind, Kind::TakeOff | Kind::Wait | Kind::Memorize);
-        if airborne_only && !self.mode.airborne() {
+        if airborne_only(kind) && !self.mode.airborne() {
             return Err(self.fail("the vehicle is not flying"));
-        }
-        if airborne_only && kind != Kind::Land && self.mode != FlightMode::Flying {
-            self.mode = FlightMode::Flying;
         }
         let est = self.estimate();
         let avoid = self.skill_on(self.names.skills.avoid);
@@ -231,31 +235,17 @@ impl Sim {
                 }
                 let spec = self.world.vehicle;
                 let z = self.pos.z + spec.takeoff_altitude;
-                self.mode = FlightMode::TakingOff;
-                self.guide = crate::guidance::Guide::holding(V3::new(est.x, est.y, z), self.yaw);
                 Task::TakeOff {
                     end: self.tick + ticks(spec.takeoff_time),
                     z,
                 }
             }
-            Kind::Land => {
-                self.mode = FlightMode::Landing;
-                self.hold_here();
-                Task::Land
-            }
-            Kind::Stabilize => {
-                self.hold_here();
-                Task::Stabilize { steady: 0 }
-            }
-            Kind::Wait => {
-                if self.mode.airborne() {
-                    self.hold_here();
-                }
-                Task::Hold {
-                    end: self.tick + ticks(number(0).unwrap_or(0.0)),
-                    then: Then::Done,
-                }
-            }
+            Kind::Land => Task::Land,
+            Kind::Stabilize => Task::Stabilize { steady: 0 },
+            Kind::Wait => Task::Hold {
+                end: self.tick + ticks(number(0).unwrap_or(0.0)),
+                then: Then::Done,
+            },
             Kind::GoToPoint => {
                 let to = match (arg(0), arg(1)) {
                     (Some(ArgRef::Point(p)), _) => V3::from(p),
@@ -293,15 +283,12 @@ impl Sim {
                     (_, Some(a)) => self.yaw + a,
                     _ => return Err(self.fail("no angle given")),
                 };
-                self.hold_here();
-                self.guide.yaw = target;
-                Task::Rotate
+                Task::Rotate { yaw: target }
             }
             Kind::Flip => {
                 if self.pos.z < FLIP_MIN_ALTITUDE {
                     return Err(self.fail("too low to flip"));
                 }
-                self.hold_here();
                 Task::Hold {
                     end: self.tick + ticks(FLIP_TIME),
                     then: Then::Done,
@@ -311,7 +298,6 @@ impl Sim {
                 let Some(ArgRef::Enum(word)) = arg(0) else {
                     return Err(self.fail("no frame colour given"));
                 };
-                self.hold_here();
                 Task::Search {
                     word,
                     turned: 0.0,
@@ -351,16 +337,85 @@ impl Sim {
                 }
                 match self.bucket_below() {
                     Some(b) => self.centre_over(self.world.buckets[b].position.coords, Then::Drop),
-                    None => {
-                        self.hold_here();
-                        Task::Hold {
-                            end: self.tick + ticks(DROP_TIME),
-                            then: Then::Drop,
-                        }
-                    }
+                    None => Task::Hold {
+                        end: self.tick + ticks(DROP_TIME),
+                        then: Then::Drop,
+                    },
                 }
             }
         })
+    }
+
+    /// An airborne action requested while taking off or landing takes over, even if it then
+    /// fails or is refused: the vehicle is flying.
+    fn take_over(&mut self, kind: Kind) {
+        let taken = matches!(self.mode, FlightMode::TakingOff | FlightMode::Landing);
+        if airborne_only(kind) && kind != Kind::Land && taken {
+            self.mode = FlightMode::Flying;
+        }
+    }
+
+    /// Sets the vehicle going on a task `begin` worked out and the checks let through.
+    fn engage(&mut self, task: &Task) {
+        match *task {
+            Task::TakeOff { z, .. } => {
+                let est = self.estimate();
+                self.mode = FlightMode::TakingOff;
+                self.guide = crate::guidance::Guide::holding(V3::new(est.x, est.y, z), self.yaw);
+            }
+            Task::Land => {
+                self.mode = FlightMode::Landing;
+                self.hold_here();
+            }
+            Task::Rotate { yaw } => {
+                self.hold_here();
+                self.guide.yaw = yaw;
+            }
+            Task::Stabilize { .. } | Task::Hold { .. } | Task::Search { .. } => {
+                if self.mode.airborne() {
+                    self.hold_here();
+                }
+            }
+            Task::Instant | Task::Route(_) => {}
+        }
+    }
+
+    /// The checks in flight (`flight_checks`): the task's motions from the state now.
+    fn check_flight(&self, task: &Task) -> Result<(), Failure> {
+        let avoid = self.skill_on(self.names.skills.avoid);
+        let step = |motion| Step {
+            motion,
+            planned: avoid,
+        };
+        let steps = match task {
+            Task::Instant => Vec::new(),
+            Task::TakeOff { .. } => vec![step(Motion::TakeOff)],
+            Task::Land => vec![step(Motion::Land)],
+            Task::Stabilize { .. } => vec![step(Motion::Hover {
+                seconds: STABILIZE_MAX,
+            })],
+            Task::Hold {
+                then: Then::Drop | Then::PickUp(_),
+                ..
+            } => vec![step(Motion::Manipulate)],
+            Task::Hold { end, .. } => vec![step(Motion::Hover {
+                seconds: end.saturating_sub(self.tick) as f64 / Sim::HZ as f64,
+            })],
+            // Turning on the spot until a frame is seen; the way through it is checked then.
+            Task::Rotate { .. } | Task::Search { .. } => vec![step(Motion::Rotate)],
+            Task::Route(route) => route_steps(route),
+        };
+        self.refuse(&steps)
+    }
+
+    fn refuse(&self, steps: &[Step]) -> Result<(), Failure> {
+        match self.refusal(steps) {
+            Some(why) => Err(Failure {
+                reason: self.names.infeasible,
+                why,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// A unit vector for MOVE's direction, relative to the heading.
@@ -492,7 +547,7 @@ impl Sim {
                 self.finish(then);
                 return Ok(true);
             }
-            Task::Rotate => {
+            Task::Rotate { .. } => {
                 let arrived = self.guide.arrived(self.estimate(), self.vel + self.wind);
                 return Ok(arrived && (self.guide.yaw - self.yaw).abs() < ARRIVE_YAW);
             }
@@ -510,6 +565,7 @@ impl Sim {
                     return Ok(false);
                 };
                 let mut route = self.through(f);
+                self.refuse(&route_steps(&route))?;
                 if !self.fly_route(&mut route)? {
                     run.task = Task::Route(route);
                     return Ok(false);
@@ -682,6 +738,36 @@ impl Sim {
             }
         }
     }
+}
+
+/// MEMORIZE_POINT, WAIT and TAKE_OFF work on the ground; every other action needs the air.
+fn airborne_only(kind: Kind) -> bool {
+    !matches!(kind, Kind::TakeOff | Kind::Wait | Kind::Memorize)
+}
+
+/// The motions of a route: centring for a manipulation, each leg in turn for a translation.
+/// EXPLORE_SPACE's sweep is not checked: its runs are skipped as they prove unreachable.
+fn route_steps(route: &Route) -> Vec<Step> {
+    if route.then != Then::Done {
+        return vec![Step {
+            motion: Motion::Manipulate,
+            planned: false,
+        }];
+    }
+    if route.skip_unreachable {
+        return Vec::new();
+    }
+    route
+        .legs
+        .iter()
+        .map(|leg| Step {
+            motion: Motion::GoTo {
+                to: leg.to.into(),
+                arrive_by: None,
+            },
+            planned: leg.plan,
+        })
+        .collect()
 }
 
 fn point(p: V3) -> String {

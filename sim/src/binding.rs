@@ -125,6 +125,7 @@ pub(crate) struct Names {
     /// `ACTION_FAILURE`'s words, or [`NONE`].
     pub timeout: u32,
     pub general: u32,
+    pub infeasible: u32,
 }
 
 impl Names {
@@ -201,6 +202,7 @@ impl Names {
             color_words,
             timeout: reason(program, "timeout"),
             general: reason(program, "general"),
+            infeasible: reason(program, "infeasible"),
         }
     }
 }

@@ -9,6 +9,7 @@ mod actions;
 mod binding;
 mod explore;
 mod faults;
+mod flight_checks;
 mod geometry;
 mod guidance;
 mod noise;

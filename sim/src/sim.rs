@@ -7,6 +7,7 @@
 use crate::actions::Running;
 use crate::binding::Names;
 use crate::faults::{Applied, Faults, ticks};
+use crate::feasibility::Limits;
 use crate::geometry::{V3, solid_distance, wrap_deg};
 use crate::guidance::Guide;
 use crate::noise::Noise;
@@ -47,6 +48,10 @@ pub struct Sim {
     pub(crate) notes: Vec<Note>,
     /// Seeded from the run's seed, a stream per noise source.
     noise: Noise,
+    /// Whether requests are checked for feasibility before they start (`flight_checks`).
+    pub(crate) flight_checks: bool,
+    /// The checks' parameters: this world's vehicle.
+    pub(crate) limits: Limits,
 }
 
 /// The sensed values the parameters read, kept between ticks.
@@ -122,6 +127,8 @@ impl Sim {
                 world.items.len(),
                 world.buckets.len(),
             ),
+            flight_checks: true,
+            limits: Limits::of_world(world),
             world: world.clone(),
         };
         sim.noise.draw();

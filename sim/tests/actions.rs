@@ -5,7 +5,7 @@ mod support;
 use nalgebra::{Point2, Point3, Vector2};
 use support::test_world::{empty_room, room};
 use support::world::{Bucket, Fault, FaultKind, Frame, Item, Marker, Obstacle, Shape, Zone};
-use support::{compile, fly, mission, reason, tasks};
+use support::{compile, fly, fly_unchecked, mission, reason, tasks};
 use tml_runtime::program::{NONE, Outcome};
 use tml_runtime::vm::Status;
 use tml_sim::FlightMode;
@@ -173,7 +173,7 @@ fn a_long_flight_times_out() {
         &tasks(&[TAKE_OFF, &go(8.0, 12.0, 1.0), LAND]),
         ON_FAILURE,
     ));
-    let run = fly(&w, &v, 0, 60.0);
+    let run = fly_unchecked(&w, &v, 0, 60.0);
     assert_eq!(run.ends[1].1, Status::Failed(reason(&v, "timeout")));
     assert!(run.noted("GO_TO_POINT fails: timed out"));
 }

@@ -4,7 +4,7 @@
 mod support;
 
 use support::test_world::{empty_room, room};
-use support::{compile, fly, mission, tasks};
+use support::{compile, fly, fly_unchecked, mission, tasks};
 use tml_runtime::program::Outcome;
 use tml_sim::{FlightMode, SimFaultKind};
 
@@ -98,7 +98,7 @@ fn flying_straight_into_the_pole_crashes() {
         &tasks(&[TAKE_OFF, &go(4.0, 4.0, 1.0), &go(6.0, 4.0, 1.0), LAND]),
         "",
     ));
-    let run = fly(&room(), &v, 0, 60.0);
+    let run = fly_unchecked(&room(), &v, 0, 60.0);
     let fault = run.fault.clone().expect("a crash");
     assert_eq!(
         fault.kind,
@@ -148,14 +148,14 @@ fn with_avoid_obstacles_the_vehicle_keeps_radius_and_clearance_from_the_pole() {
 #[test]
 fn the_ceiling_and_the_walls_are_crashes_too() {
     let v = compile(&mission(&tasks(&[TAKE_OFF, &go(4.0, 4.0, 3.5)]), ""));
-    let run = fly(&empty_room(), &v, 0, 60.0);
+    let run = fly_unchecked(&empty_room(), &v, 0, 60.0);
     assert_eq!(
         run.fault.clone().unwrap().kind,
         SimFaultKind::Collision { obstacle: None }
     );
     assert!(run.noted("collision with the ceiling"));
     let v = compile(&mission(&tasks(&[TAKE_OFF, &go(-1.0, 4.0, 1.0)]), ""));
-    let run = fly(&empty_room(), &v, 0, 60.0);
+    let run = fly_unchecked(&empty_room(), &v, 0, 60.0);
     assert!(run.noted("collision with a wall"));
 }
 
@@ -164,7 +164,7 @@ fn an_empty_battery_is_a_fault() {
     let mut w = empty_room();
     w.battery.initial = 0.5;
     let v = compile(&mission(&tasks(&[TAKE_OFF, &wait(30.0), LAND]), ""));
-    let run = fly(&w, &v, 0, 60.0);
+    let run = fly_unchecked(&w, &v, 0, 60.0);
     let fault = run.fault.expect("empty");
     assert_eq!(fault.kind, SimFaultKind::BatteryEmpty);
     // 0.5 % at 0.1 %/s airborne plus the climb: about 4.8 s.

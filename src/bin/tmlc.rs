@@ -2,11 +2,12 @@
 //!
 //! By default it compiles the mission into the runtime's binary (`docs/bytecode.md`), written
 //! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
+//! `--world W` checks that the mission can be flown in the world W (`docs/feasibility.md`).
 
 #[path = "../common.rs"]
 mod common;
 
-use common::{same_file, write_file, write_stdout};
+use common::{read_text, same_file, write_file, write_stdout};
 
 use clap::{Parser, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
@@ -15,12 +16,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::codes;
-use tml_compiler::compile::{self, Options};
+use tml_compiler::compile::{self, Feasibility, Options};
 use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::feasibility;
 use tml_compiler::ir;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::render::{self, SourceFile};
+use tml_sim::world::{self, World};
 
 #[derive(Parser)]
 #[command(name = "tmlc", version, about = "The TML mission compiler", long_about = None)]
@@ -52,6 +55,11 @@ struct Cli {
     /// A vehicle profile (TOML) to use instead of the built-in one.
     #[arg(long, value_name = "FILE")]
     profile: Option<String>,
+    /// A world file (TOML, `docs/world.md`): check that the mission can be flown there, from its
+    /// start (clearance, battery, speed, geofence, paths; `docs/feasibility.md`). Without it only
+    /// the destinations given absolutely are checked, against the profile's geofence.
+    #[arg(long, value_name = "FILE")]
+    world: Option<String>,
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
@@ -158,6 +166,13 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         }
     };
     let limits = Limits::default();
+    let world = match &cli.world {
+        None => None,
+        Some(path) => match load_world(cli, path)? {
+            Some(w) => Some(w),
+            None => return Ok(ExitCode::from(1)),
+        },
+    };
     if cli.strip && matches!(cli.emit, Some(Emit::Ir | Emit::Dot)) {
         return Err("`--strip` applies to the binary and `--emit=asm` only".to_string());
     }
@@ -176,7 +191,10 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
     let options = Options {
         optimize: !cli.check && cli.opt_level.as_deref() != Some("0"),
     };
-    let compiled = compile::compile_bytes(&bytes, &profile, &limits, options);
+    let feasibility = world
+        .as_ref()
+        .map_or(Feasibility::WithoutWorld, Feasibility::In);
+    let compiled = compile::compile_bytes_in(&bytes, &profile, &limits, options, feasibility);
     let text = String::from_utf8_lossy(&bytes);
     emit(
         cli,
@@ -194,7 +212,16 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         .count();
     let verb = if cli.check { "check" } else { "compile" };
     if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
-        let _ = writeln!(std::io::stderr(), "{}", summary(verb, errors, warnings));
+        let mut err = std::io::stderr();
+        // Said beside other findings only, so that a clean mission stays silent.
+        let checked = !compiled
+            .diagnostics
+            .iter()
+            .any(|d| d.is_error() && d.code < codes::TOO_CLOSE);
+        if world.is_none() && checked {
+            let _ = writeln!(err, "{WITHOUT_WORLD}");
+        }
+        let _ = writeln!(err, "{}", summary(verb, errors, warnings));
     }
     if errors > 0 || (deny_warnings && warnings > 0) {
         return Ok(ExitCode::from(1));
@@ -227,6 +254,34 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         Destination::Stdout => write_stdout(&out)?,
     }
     Ok(ExitCode::SUCCESS)
+}
+
+const WITHOUT_WORLD: &str = "note: no `--world` given: of the feasibility checks only the \
+     geofence and ceiling were checked, at destinations given absolutely; `--world W` checks \
+     clearance, battery, speed and paths in the world W";
+
+/// The world of `--world`, or `None` once its errors are reported.
+fn load_world(cli: &Cli, path: &str) -> Result<Option<World>, String> {
+    let text = read_text(path, world::MAX_BYTES, "world")?;
+    match world::parse(&text) {
+        Ok(w) => Ok(Some(w)),
+        Err(errors) => {
+            let file = SourceFile {
+                name: path,
+                text: &text,
+            };
+            emit(cli, &file, &feasibility::world::diagnostics(&errors))?;
+            if matches!(cli.error_format, ErrorFormat::Human) {
+                let n = errors.len();
+                let plural = if n == 1 { "" } else { "s" };
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "error: could not read the world `{path}`: {n} error{plural}"
+                );
+            }
+            Ok(None)
+        }
+    }
 }
 
 /// Where the output goes, or None for `--check`: `-o`, else standard output for the readable

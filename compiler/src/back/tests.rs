@@ -118,7 +118,10 @@ fn constants_are_pooled_by_value() {
         .iter()
         .find(|p| p.source == rt::Source::ActionFailure)
         .expect("ACTION_FAILURE is used");
-    assert_eq!(names(&failure.values), hashes(["timeout", "general"]));
+    assert_eq!(
+        names(&failure.values),
+        hashes(["timeout", "general", "infeasible"])
+    );
     let ends: Vec<rt::Termination> = program.events.iter().map(|e| e.termination).collect();
     assert_eq!(
         ends,

@@ -72,7 +72,18 @@ impl Run {
 
 /// The driver loop: step, tick, stop at a fault, at the end or after `seconds`.
 pub fn fly(world: &World, verified: &Verified, seed: u64, seconds: f64) -> Run {
+    fly_checked(world, verified, seed, seconds, true)
+}
+
+/// [`fly`] without the feasibility checks in flight: to see what the physics does with a
+/// request the checks would refuse (a crash, an empty battery, a timeout).
+pub fn fly_unchecked(world: &World, verified: &Verified, seed: u64, seconds: f64) -> Run {
+    fly_checked(world, verified, seed, seconds, false)
+}
+
+fn fly_checked(world: &World, verified: &Verified, seed: u64, seconds: f64, checks: bool) -> Run {
     let mut sim = Sim::new(world, verified.program(), seed);
+    sim.set_flight_checks(checks);
     let mut machine = Machine::new(verified);
     let (mut ends, mut fired) = (Vec::new(), Vec::new());
     let mut samples = vec![sim.state()];

@@ -72,6 +72,9 @@ struct Cli {
     /// With `--sim` and `--trace`: simulated seconds between `sample` lines.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.1, requires = "sim")]
     sample_every: f64,
+    /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
+    #[arg(long, requires = "sim")]
+    no_flight_checks: bool,
 }
 
 fn main() -> ExitCode {
@@ -250,6 +253,7 @@ fn fly(cli: &Cli, verified: &tml_runtime::Verified) -> Result<ExitCode, Failure>
         realtime: cli.realtime,
         max_ticks: sim::ticks(cli.max_time, "`--max-time`")?,
         sample_ticks: sim::ticks(cli.sample_every, "`--sample-every`")?,
+        flight_checks: !cli.no_flight_checks,
     };
     sim::run(verified, &world, &opts).map(ExitCode::from)
 }

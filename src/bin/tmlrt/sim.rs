@@ -30,6 +30,8 @@ pub struct Options {
     pub max_ticks: u64,
     /// Ticks between `sample` lines (and points of the plotted path).
     pub sample_ticks: u64,
+    /// Whether the simulator refuses infeasible actions before they start.
+    pub flight_checks: bool,
 }
 
 /// Simulated seconds as whole ticks: `what` must be a positive, finite duration of at least
@@ -121,6 +123,7 @@ fn fly<'p>(
     tracer.progress = Some(String::new());
     let tracer = RefCell::new(tracer);
     let mut sim = Sim::new(world, program, opts.seed);
+    sim.set_flight_checks(opts.flight_checks);
     let mut machine = Machine::new(verified);
     let mut reasons = Reasons::of(verified);
     let (mut path, mut marks) = (Vec::new(), Vec::new());
@@ -240,11 +243,22 @@ fn note_mark(text: &str, at: [f64; 2]) -> Option<Mark> {
         return Some(mark(at, fault, MarkKind::Fault));
     }
     if text.contains(" fails: ") {
-        return Some(mark(at, text, MarkKind::Fault));
+        return Some(mark(at, short_refusal(text), MarkKind::Fault));
     }
     let noted =
         text.ends_with(" seen") || text.contains(" picked up") || text.contains(" delivered");
     noted.then(|| mark(at, text, MarkKind::Note))
+}
+
+/// A refusal by the checks in flight, up to its first constraint's name (the note has the
+/// numbers): `GO_TO_POINT fails: infeasible: c1 path clearance`.
+fn short_refusal(text: &str) -> &str {
+    const REFUSED: &str = " fails: infeasible: ";
+    let Some(i) = text.find(REFUSED) else {
+        return text;
+    };
+    let rest = i + REFUSED.len();
+    text[rest..].find(" (").map_or(text, |j| &text[..rest + j])
 }
 
 /// The trace's `reason` for a failure: its `ACTION_FAILURE` word, or when the program has none,
@@ -500,6 +514,11 @@ mod tests {
             Some(MarkKind::Fault)
         );
         assert_eq!(kind("TAKE_OFF fails: not landed"), Some(MarkKind::Fault));
+        let refused = "MOVE fails: infeasible: c2 battery (needs 9.00, has 1.00): needs 9.00 %";
+        assert_eq!(
+            note_mark(refused, [0.0, 0.0]).map(|m| m.label),
+            Some("MOVE fails: infeasible: c2 battery".to_string())
+        );
         assert_eq!(kind("marker 1 seen"), Some(MarkKind::Note));
         assert_eq!(kind("item A picked up"), Some(MarkKind::Note));
         assert_eq!(kind("landed at (4.00, 4.00)"), None);

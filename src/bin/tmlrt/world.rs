@@ -2,10 +2,10 @@
 //! file is reported like a broken mission (codespan-reporting's format: the code, the line and
 //! column, the labels and the help), so users fix both the same way.
 
-use codespan_reporting::diagnostic::{Diagnostic, Label};
-use codespan_reporting::files::SimpleFile;
-use codespan_reporting::term;
-use std::io::Read;
+use crate::common::read_text;
+use codespan_reporting::term::termcolor::NoColor;
+use tml_compiler::feasibility;
+use tml_compiler::render::{self, SourceFile};
 use tml_sim::world::{self, MAX_BYTES, World, WorldError};
 
 /// Why the world could not be had.
@@ -21,61 +21,25 @@ pub fn load(path: Option<&str>) -> Result<World, Refusal> {
     let Some(path) = path else {
         return Ok(world::default_world());
     };
-    let text = read(path).map_err(Refusal::Unreadable)?;
+    let text = read_text(path, MAX_BYTES, "world").map_err(Refusal::Unreadable)?;
     world::parse(&text).map_err(|errors| Refusal::Broken(render(path, &text, &errors)))
 }
 
-/// Reads a world file, refusing more than [`MAX_BYTES`] without reading it all.
-fn read(path: &str) -> Result<String, String> {
-    let fail = |e: std::io::Error| format!("cannot read world `{path}`: {e}");
-    let f = std::fs::File::open(path).map_err(fail)?;
-    let mut bytes = Vec::new();
-    f.take(MAX_BYTES as u64 + 1)
-        .read_to_end(&mut bytes)
-        .map_err(fail)?;
-    if bytes.len() > MAX_BYTES {
-        return Err(format!(
-            "world `{path}` is larger than {} KiB",
-            MAX_BYTES >> 10
-        ));
-    }
-    String::from_utf8(bytes).map_err(|e| format!("cannot read world `{path}`: not UTF-8: {e}"))
-}
-
-/// The diagnostics as text, then a line counting them.
+/// The diagnostics as text, as `tmlc` renders a mission's, then a line counting them.
 pub fn render(name: &str, text: &str, errors: &[WorldError]) -> String {
-    let files = SimpleFile::new(name, text);
-    let config = term::Config::default();
-    let mut out = String::new();
-    for e in errors {
-        if let Err(err) = term::emit_to_string(&mut out, &config, &files, &diagnostic(e, text)) {
-            out.push_str(&format!("error[{}]: {} ({err})\n", e.code, e.message));
-        }
+    let mut out = NoColor::new(Vec::new());
+    let file = SourceFile { name, text };
+    let diagnostics = feasibility::world::diagnostics(errors);
+    if let Err(e) = render::write_human(&mut out, &file, &diagnostics) {
+        return format!("error: could not render the world's errors: {e}\n");
     }
+    let mut out = String::from_utf8_lossy(&out.into_inner()).into_owned();
     let n = errors.len();
     let plural = if n == 1 { "" } else { "s" };
     out.push_str(&format!(
         "error: could not read the world `{name}`: {n} error{plural}\n"
     ));
     out
-}
-
-fn diagnostic(e: &WorldError, text: &str) -> Diagnostic<()> {
-    let clamp = |r: &std::ops::Range<usize>| {
-        let end = r.end.min(text.len());
-        r.start.min(end)..end
-    };
-    let mut labels = vec![Label::primary((), clamp(&e.span))];
-    labels.extend(
-        e.labels
-            .iter()
-            .map(|(span, message)| Label::secondary((), clamp(span)).with_message(message)),
-    );
-    Diagnostic::error()
-        .with_code(e.code)
-        .with_message(&e.message)
-        .with_labels(labels)
-        .with_notes(e.help.iter().map(|h| format!("help: {h}")).collect())
 }
 
 #[cfg(test)]

@@ -1,0 +1,104 @@
+//! The parameters k_i of the checks: the profile's `[vehicle]`, narrowed by the world when there
+//! is one. The profile describes the vehicle; a world describes the room it flies in and the
+//! simulator's vehicle, so each limit is the stricter of the two: the fence within the room's
+//! walls, the ceiling below the room's, the slower speed and rate, the larger body and
+//! clearance, the higher drain and reserve, the shorter timeout.
+
+use crate::profile::Vehicle;
+use tml_sim::feasibility::Limits;
+use tml_sim::world::World;
+
+/// The limits the checks weigh actions against: the profile's alone without a world.
+pub fn limits(vehicle: &Vehicle, world: Option<&World>) -> Limits {
+    let own = of_profile(vehicle);
+    match world {
+        None => own,
+        Some(w) => stricter(&own, &Limits::of_world(w)),
+    }
+}
+
+fn of_profile(v: &Vehicle) -> Limits {
+    Limits {
+        max_speed: v.max_speed,
+        climb_rate: v.climb_rate,
+        descent_rate: v.descent_rate,
+        max_acceleration: v.max_acceleration,
+        radius: v.radius,
+        clearance: v.clearance,
+        takeoff_altitude: v.takeoff_altitude,
+        drain_per_metre: v.drain_per_metre,
+        drain_per_second: v.drain_per_second,
+        drain_per_skill_second: v.drain_per_skill_second,
+        drain_per_item_second: v.drain_per_item_second,
+        reserve: v.reserve,
+        max_altitude: v.max_altitude,
+        fence: v.geofence.map(|g| (g.x, g.y)),
+        action_timeout: v.action_timeout,
+    }
+}
+
+/// The take-off altitude stays the profile's: it is where the vehicle goes, not a bound.
+fn stricter(own: &Limits, room: &Limits) -> Limits {
+    Limits {
+        max_speed: own.max_speed.min(room.max_speed),
+        climb_rate: own.climb_rate.min(room.climb_rate),
+        descent_rate: own.descent_rate.min(room.descent_rate),
+        max_acceleration: own.max_acceleration.min(room.max_acceleration),
+        radius: own.radius.max(room.radius),
+        clearance: own.clearance.max(room.clearance),
+        takeoff_altitude: own.takeoff_altitude,
+        drain_per_metre: own.drain_per_metre.max(room.drain_per_metre),
+        drain_per_second: own.drain_per_second.max(room.drain_per_second),
+        drain_per_skill_second: own.drain_per_skill_second.max(room.drain_per_skill_second),
+        drain_per_item_second: own.drain_per_item_second.max(room.drain_per_item_second),
+        reserve: own.reserve.max(room.reserve),
+        max_altitude: own.max_altitude.min(room.max_altitude),
+        fence: match (own.fence, room.fence) {
+            (Some((ax, ay)), Some((bx, by))) => Some((within(ax, bx), within(ay, by))),
+            (a, b) => a.or(b),
+        },
+        action_timeout: own.action_timeout.min(room.action_timeout),
+    }
+}
+
+fn within(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0].max(b[0]), a[1].min(b[1])]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::profile::Geofence;
+    use tml_sim::world::default_world;
+
+    #[test]
+    fn without_a_world_the_profile_alone() {
+        let v = Vehicle::default();
+        let l = limits(&v, None);
+        assert_eq!((l.max_speed, l.reserve, l.fence), (1.0, 10.0, None));
+        assert_eq!(l.climb_rate, 0.5);
+    }
+
+    #[test]
+    fn a_world_narrows_the_fence_the_ceiling_and_the_rates() {
+        let v = Vehicle {
+            geofence: Some(Geofence {
+                x: [2.0, 20.0],
+                y: [-5.0, 5.0],
+            }),
+            max_speed: 3.0,
+            ..Vehicle::default()
+        };
+        let l = limits(&v, Some(&default_world()));
+        let ([x0, x1], [y0, y1]) = l.fence.unwrap();
+        assert_eq!((x0, y1), (2.0, 5.0));
+        assert!((x1 - 8.65).abs() < 1e-12 && (y0 + 0.65).abs() < 1e-12);
+        assert_eq!(l.max_speed, 1.0);
+        assert!((l.climb_rate - 0.7 / 3.0).abs() < 1e-12);
+        assert!((l.max_altitude - 2.95).abs() < 1e-12);
+        assert_eq!(
+            l.reserve, 10.0,
+            "the profile's reserve, not the simulator's 0"
+        );
+    }
+}

@@ -1,0 +1,253 @@
+//! What an action asks of the vehicle, from its category and arguments: the `Motion` the
+//! section 3 model checks, and what the action does to what the walk knows (the heading, the
+//! memorized points, the carried item). Translations are told apart by name, as the simulator
+//! does (`sim/src/binding.rs`): GO_TO_POINT's `coordinates` are absolute, MOVE's a displacement.
+
+use crate::ir::ActionCall;
+use crate::mission::{ArgValue, LabelId};
+use crate::profile::{Category, Flight as FlightUse, Profile};
+use tml_sim::feasibility::{Motion, State};
+use tml_sim::world::World;
+
+/// Seconds STABILIZE holds at most (the simulator's `STABILIZE_MAX`) and FLIP takes.
+const STABILIZE_SECONDS: f64 = 3.0;
+const FLIP_SECONDS: f64 = 1.0;
+/// GO_TO_RECTANGLE flies through the frame from this far before its centre to this far beyond
+/// (the simulator's `THROUGH`).
+const THROUGH: f64 = 1.0;
+
+/// What the walk knows of the vehicle at a point of the mission.
+#[derive(Debug, Clone)]
+pub struct Flight {
+    pub state: State,
+    /// Degrees, counter-clockwise from +x.
+    pub heading: f64,
+    /// The point each label holds on this path, by [`LabelId`].
+    pub labels: Vec<Option<[f64; 3]>>,
+    /// Where the last take-off ended: "return and land" goes there.
+    pub home: Option<[f64; 3]>,
+    /// The position, and so the battery, is no longer known (after EXPLORE_SPACE, a label not
+    /// memorized on this path, a frame the world does not have): only the destinations given
+    /// absolutely are checked from here on.
+    pub lost: bool,
+}
+
+/// One action as the walk sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Step {
+    /// A motion; `face`: the heading turns along the flight (GO_TO_POINT); `carry`: the item is
+    /// picked up or dropped; `absolute`: the destination does not depend on where the vehicle
+    /// is (checked even when that is not known).
+    Move {
+        motion: Motion,
+        face: bool,
+        carry: Option<bool>,
+        absolute: bool,
+    },
+    Rotate {
+        heading: f64,
+    },
+    /// GO_TO_RECTANGLE: to a point in line before the frame (planned when AVOID_OBSTACLES is
+    /// on), then straight through its centre to the point beyond.
+    Through {
+        before: [f64; 3],
+        beyond: [f64; 3],
+    },
+    Memorize(Vec<LabelId>),
+    /// Where the action ends is not known.
+    Lose,
+    Nothing,
+}
+
+/// The step `call` is, from `flight`.
+pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight) -> Step {
+    let Some(def) = profile.actions.get(call.action.0 as usize) else {
+        return Step::Nothing;
+    };
+    let args = Args {
+        profile,
+        call,
+        names: def.arguments.iter().map(|a| a.name.as_str()).collect(),
+    };
+    let at = flight.state.position;
+    let hover = |seconds| plain(Motion::Hover { seconds });
+    // GO_TO_POINT faces along its flight; MOVE and MOVE_FORWARDS keep the heading.
+    let go = |to: [f64; 3], absolute: bool| Step::Move {
+        motion: Motion::GoTo {
+            to,
+            arrive_by: None,
+        },
+        face: true,
+        carry: None,
+        absolute,
+    };
+    let by = |d: [f64; 3]| Step::Move {
+        motion: Motion::GoTo {
+            to: add(at, d),
+            arrive_by: None,
+        },
+        face: false,
+        carry: None,
+        absolute: false,
+    };
+    match (def.category, def.name.as_str()) {
+        (Category::TakeoffLanding, _) => match def.flight {
+            FlightUse::TakeOff => plain(Motion::TakeOff),
+            FlightUse::Land => plain(Motion::Land),
+            _ => Step::Nothing,
+        },
+        (Category::Hover, "STABILIZE") => hover(STABILIZE_SECONDS),
+        (Category::Hover, _) => hover(args.number("duration").unwrap_or(0.0)),
+        (Category::Rotation, "FLIP") => hover(FLIP_SECONDS),
+        (Category::Rotation, _) => Step::Rotate {
+            heading: match (
+                args.number("orientation angle"),
+                args.number("rotation angle"),
+            ) {
+                (Some(a), _) => a,
+                (_, Some(a)) => flight.heading + a,
+                _ => flight.heading,
+            },
+        },
+        (Category::Manipulation, name) => Step::Move {
+            motion: Motion::Manipulate,
+            face: false,
+            absolute: false,
+            carry: match name {
+                "PICK_UP_ITEM" => Some(true),
+                "DROP_ITEM" => Some(false),
+                _ => None,
+            },
+        },
+        (Category::Memory, _) => Step::Memorize(call.written_labels(profile).collect()),
+        (Category::Translation, "GO_TO_POINT") => {
+            match (args.get("coordinates"), args.point("relative coordinates")) {
+                (Some(ArgValue::Point(p)), _) => go(*p, true),
+                (Some(ArgValue::Label(l)), _) => match flight.labels.get(l.0 as usize) {
+                    Some(Some(p)) => go(*p, true),
+                    _ => Step::Lose,
+                },
+                (_, Some(d)) => go(add(at, d), false),
+                _ => Step::Lose,
+            }
+        }
+        (Category::Translation, "MOVE") => {
+            let offset = match (args.point("coordinates"), args.word("direction")) {
+                (Some(d), _) => Some(d),
+                (_, Some(word)) => direction(word, flight.heading)
+                    .map(|u| u.map(|c| c * args.number("distance").unwrap_or(0.0))),
+                _ => None,
+            };
+            offset.map_or(Step::Lose, by)
+        }
+        (Category::Translation, "MOVE_FORWARDS") => {
+            let d = args.number("distance").unwrap_or(0.0);
+            let u = direction("forward", flight.heading).unwrap_or_default();
+            by(u.map(|c| c * d))
+        }
+        (Category::Translation, "GO_TO_RECTANGLE") => args
+            .word("frame color")
+            .and_then(|colour| through(world, colour, at))
+            .unwrap_or(Step::Lose),
+        // EXPLORE_SPACE and translations the simulator does not know: where they end is not
+        // known before flying.
+        (Category::Translation, _) => Step::Lose,
+    }
+}
+
+fn plain(motion: Motion) -> Step {
+    Step::Move {
+        motion,
+        face: false,
+        carry: None,
+        absolute: false,
+    }
+}
+
+/// The nearest frame of `colour`, flown through from the side the vehicle is on.
+fn through(world: &World, colour: &str, at: [f64; 3]) -> Option<Step> {
+    let d2 = |c: [f64; 3]| (c[0] - at[0]).powi(2) + (c[1] - at[1]).powi(2) + (c[2] - at[2]).powi(2);
+    let frame = world
+        .frames
+        .iter()
+        .filter(|f| f.color == colour)
+        .min_by(|a, b| d2(a.center.into()).total_cmp(&d2(b.center.into())))?;
+    let centre: [f64; 3] = frame.center.into();
+    let (s, c) = frame.facing_deg.to_radians().sin_cos();
+    let ahead = (at[0] - centre[0]) * c + (at[1] - centre[1]) * s > 0.0;
+    let sign = if ahead { -1.0 } else { 1.0 };
+    let off = [sign * c * THROUGH, sign * s * THROUGH, 0.0];
+    Some(Step::Through {
+        before: [centre[0] - off[0], centre[1] - off[1], centre[2]],
+        beyond: add(centre, off),
+    })
+}
+
+/// MOVE's directions as unit vectors, relative to the heading.
+fn direction(word: &str, heading: f64) -> Option<[f64; 3]> {
+    let (s, c) = heading.to_radians().sin_cos();
+    Some(match word {
+        "forward" => [c, s, 0.0],
+        "backward" => [-c, -s, 0.0],
+        "left" => [-s, c, 0.0],
+        "right" => [s, -c, 0.0],
+        "up" => [0.0, 0.0, 1.0],
+        "down" => [0.0, 0.0, -1.0],
+        _ => return None,
+    })
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// The heading after flying `trajectory` facing along it: its last segment long enough to
+/// turn to (the simulator's `TURN_MIN`), else `heading`.
+pub fn facing(trajectory: &[[f64; 3]], heading: f64) -> f64 {
+    trajectory
+        .windows(2)
+        .rev()
+        .map(|w| (w[1][0] - w[0][0], w[1][1] - w[0][1]))
+        .find(|(dx, dy)| dx.hypot(*dy) > 0.3)
+        .map_or(heading, |(dx, dy)| dy.atan2(dx).to_degrees())
+}
+
+/// An action's arguments by profile name.
+struct Args<'a> {
+    profile: &'a Profile,
+    call: &'a ActionCall,
+    names: Vec<&'a str>,
+}
+
+impl<'a> Args<'a> {
+    fn get(&self, name: &str) -> Option<&'a ArgValue> {
+        self.call
+            .arguments
+            .iter()
+            .find(|a| self.names.get(a.index) == Some(&name))
+            .map(|a| &a.value)
+    }
+
+    fn number(&self, name: &str) -> Option<f64> {
+        match self.get(name)? {
+            ArgValue::Number(x) => Some(*x),
+            _ => None,
+        }
+    }
+
+    fn point(&self, name: &str) -> Option<[f64; 3]> {
+        match self.get(name)? {
+            ArgValue::Point(p) => Some(*p),
+            _ => None,
+        }
+    }
+
+    fn word(&self, name: &str) -> Option<&'a str> {
+        let ArgValue::Enum(i) = self.get(name)? else {
+            return None;
+        };
+        let def = &self.profile.actions[self.call.action.0 as usize];
+        let arg = def.arguments.iter().find(|a| a.name == name)?;
+        arg.values.get(*i).map(String::as_str)
+    }
+}
