@@ -2,8 +2,8 @@
 //! missions with one infeasible action each, checked in the default world
 //! (`tml_sim::world::DEFAULT_WORLD`) with the built-in profile.
 //!
-//! A file's first line is `<!-- expect: TML10nn "text" -->`: the mission draws that code, and no
-//! other diagnostic at all, with its primary span covering exactly the text and the numbers in
+//! A file's first line is `<!-- expect: TML10nn "text" line N -->`: the mission draws that code,
+//! and no other diagnostic at all, with its primary span covering exactly the text on line N and the numbers in
 //! its message. A `<!-- vehicle: KEY = VALUE -->` line changes one of the profile's `[vehicle]`
 //! values (the default room has no leg long enough to outlast the 120 s timeout).
 
@@ -55,14 +55,27 @@ fn profile_of(text: &str) -> Profile {
     profile
 }
 
-/// `expect: TML10nn "text"` in the first line.
-fn expected(text: &str) -> Option<(String, String)> {
+/// `expect: TML10nn "text" line N` in the first line: the code, the primary span's text and
+/// the line it is on (a mission names the same action more than once).
+fn expected(text: &str) -> Option<(String, String, usize)> {
     let line = text.lines().next()?;
     let rest = line[line.find("expect:")? + 7..].trim_start();
     let code = rest.get(..7)?.to_string();
     let quoted = &rest[7..];
     let (open, close) = (quoted.find('"')?, quoted.rfind('"')?);
-    (close > open).then(|| (code, quoted[open + 1..close].to_string()))
+    let at_line = quoted[close + 1..]
+        .trim_start()
+        .strip_prefix("line ")?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?;
+    (close > open).then(|| (code, quoted[open + 1..close].to_string(), at_line))
+}
+
+/// The 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset].matches('\n').count() + 1
 }
 
 fn infeasible() -> Vec<PathBuf> {
@@ -93,31 +106,32 @@ fn every_infeasible_mission_draws_exactly_its_finding() {
     for path in &all {
         let text = std::fs::read_to_string(path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let Some((code, span)) = expected(&text) else {
+        let Some((code, span, at_line)) = expected(&text) else {
             failures.push(format!(
-                "{name}: no `<!-- expect: TML10nn \"text\" -->` first line"
+                "{name}: no `<!-- expect: TML10nn \"text\" line N -->` first line"
             ));
             continue;
         };
         assert!(name.starts_with(&code), "{name} is named after its code");
         codes.push(code.clone());
         let compiled = compile(&text, &profile_of(&text));
-        let found: Vec<(String, &str, &str)> = compiled
+        let found: Vec<(String, &str, usize, &str)> = compiled
             .diagnostics
             .iter()
             .map(|d| {
                 let at = &text[d.primary.span.range()];
-                (d.code.to_string(), at, d.message.as_str())
+                let line = line_of(&text, d.primary.span.start as usize);
+                (d.code.to_string(), at, line, d.message.as_str())
             })
             .collect();
         match found.as_slice() {
-            [(c, at, message)] if *c == code && *at == span => {
+            [(c, at, line, message)] if *c == code && *at == span && *line == at_line => {
                 if !has_numbers(message) {
                     failures.push(format!("{name}: no numbers in {message:?}"));
                 }
             }
             _ => failures.push(format!(
-                "{name}: expected only {code} on {span:?}, got {found:?}"
+                "{name}: expected only {code} on {span:?} at line {at_line}, got {found:?}"
             )),
         }
     }

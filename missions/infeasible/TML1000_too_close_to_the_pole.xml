@@ -1,4 +1,4 @@
-<!-- expect: TML1000 "GO_TO_POINT" -->
+<!-- expect: TML1000 "GO_TO_POINT" line 10 -->
 <!-- A look at the pole from 0.05 m: the body keeps less than the 0.2 m clearance. -->
 <mission name="Close look at the pole">
   <task name="Take off">

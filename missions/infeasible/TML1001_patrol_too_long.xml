@@ -1,4 +1,4 @@
-<!-- expect: TML1001 "GO_TO_POINT" -->
+<!-- expect: TML1001 "GO_TO_POINT" line 10 -->
 <!-- Eighty rounds of the room's length: about sixty fit in the battery. -->
 <mission name="Endless patrol">
   <task name="Take off">

@@ -1,4 +1,4 @@
-<!-- expect: TML1002 "GO_TO_POINT" -->
+<!-- expect: TML1002 "GO_TO_POINT" line 9 -->
 <!-- vehicle: action_timeout = 5 -->
 <!-- With a 5 s action timeout (a profile's), an 8 m leg cannot arrive in time. -->
 <mission name="In a hurry">

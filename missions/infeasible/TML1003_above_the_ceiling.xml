@@ -1,4 +1,4 @@
-<!-- expect: TML1003 "GO_TO_POINT" -->
+<!-- expect: TML1003 "GO_TO_POINT" line 8 -->
 <!-- 2.9 m up in a 3 m room: the body's top would be at 3.2 m. -->
 <mission name="Up to the ceiling">
   <task name="Take off">

@@ -1,4 +1,4 @@
-<!-- expect: TML1004 "GO_TO_POINT" -->
+<!-- expect: TML1004 "GO_TO_POINT" line 10 -->
 <!-- Above the pole's top, but planned from 0.7 m, where the pole stands in the way. -->
 <mission name="On top of the pole">
   <task name="Take off">

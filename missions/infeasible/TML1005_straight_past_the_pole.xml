@@ -1,4 +1,4 @@
-<!-- expect: TML1005 "GO_TO_POINT" -->
+<!-- expect: TML1005 "GO_TO_POINT" line 8 -->
 <!-- The section 5.1 square's first leg without AVOID_OBSTACLES: 0.1 m from the pole. -->
 <mission name="Straight past the pole">
   <task name="Take off">

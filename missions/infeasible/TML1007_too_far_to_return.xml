@@ -1,4 +1,4 @@
-<!-- expect: TML1007 "WAIT" -->
+<!-- expect: TML1007 "WAIT" line 11 -->
 <!-- A long watch in the far corner: landing there is still possible, flying home is not. -->
 <mission name="Watch from the corner">
   <task name="Take off">
