@@ -548,7 +548,9 @@ impl Sim {
                 return Ok(true);
             }
             Task::Rotate { .. } => {
-                let arrived = self.guide.arrived(self.estimate(), self.vel + self.wind);
+                let arrived = self
+                    .guide
+                    .arrived(self.estimate(), self.vel + self.wind, self.yaw);
                 return Ok(arrived && (self.guide.yaw - self.yaw).abs() < ARRIVE_YAW);
             }
             Task::Search { word, turned, last } => {
@@ -595,7 +597,10 @@ impl Sim {
     fn fly_route(&mut self, route: &mut Route) -> Result<bool, Failure> {
         loop {
             if route.begun {
-                if !self.guide.arrived(self.estimate(), self.vel + self.wind) {
+                if !self
+                    .guide
+                    .arrived(self.estimate(), self.vel + self.wind, self.yaw)
+                {
                     return Ok(false);
                 }
                 route.next += 1;
@@ -607,7 +612,8 @@ impl Sim {
             match self.path_to(leg) {
                 Some(path) => {
                     let (est, yaw) = (self.estimate(), self.guide.yaw);
-                    self.guide.follow(est, path, route.face, yaw);
+                    self.guide
+                        .follow(est, path, route.face, yaw, &self.world.vehicle);
                     route.begun = true;
                     return Ok(false);
                 }
@@ -642,7 +648,8 @@ impl Sim {
                 Some(path) => {
                     self.note(format!("replanned around obstacle {obstacle}"));
                     let (est, yaw) = (self.estimate(), self.guide.yaw);
-                    self.guide.follow(est, path, route.face, yaw);
+                    self.guide
+                        .follow(est, path, route.face, yaw, &self.world.vehicle);
                 }
                 None if route.skip_unreachable => {
                     self.note(format!("no path to ({}) any more, skipped", point(leg.to)));

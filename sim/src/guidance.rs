@@ -1,7 +1,10 @@
 //! How the vehicle follows a path or holds a point: the velocity it commands, from where it
 //! believes it is. Along a segment it flies at the speed that still lets it slow to the next
-//! corner's speed at `BRAKE` of its acceleration, steering back onto the segment; at the last
-//! waypoint it closes in proportionally. Limits are applied by scaling the whole vector, so that
+//! corner's speed at `BRAKE` of its acceleration, steering back onto the segment; a corner's
+//! speed is low enough for its turn and for braking to every later corner and to a stop at the
+//! last waypoint, so a short last segment is not overshot; at the last waypoint it closes in
+//! proportionally. It has arrived when it is there, slow, and (when it turns to face its legs)
+//! facing the way it was going. Limits are applied by scaling the whole vector, so that
 //! straight legs stay straight.
 
 use crate::geometry::{V3, wrap_deg};
@@ -37,6 +40,8 @@ pub(crate) struct Guide {
     pub yaw: f64,
     /// Turn to face each segment.
     face: bool,
+    /// By waypoint: the speed to pass it at (0 at the last).
+    corners: Vec<f64>,
 }
 
 impl Guide {
@@ -48,6 +53,7 @@ impl Guide {
             hold: at,
             yaw,
             face: false,
+            corners: Vec::new(),
         }
     }
 
@@ -58,8 +64,16 @@ impl Guide {
     }
 
     /// Follows `path` (non-empty) from `est`.
-    pub(crate) fn follow(&mut self, est: V3, path: Vec<V3>, face: bool, yaw: f64) {
+    pub(crate) fn follow(
+        &mut self,
+        est: V3,
+        path: Vec<V3>,
+        face: bool,
+        yaw: f64,
+        spec: &VehicleSpec,
+    ) {
         self.hold = *path.last().expect("a path");
+        self.corners = corner_speeds(est, &path, spec);
         self.path = path;
         self.next = 0;
         self.from = est;
@@ -68,10 +82,11 @@ impl Guide {
         self.turn_to_segment();
     }
 
-    pub(crate) fn arrived(&self, est: V3, vel: V3) -> bool {
+    pub(crate) fn arrived(&self, est: V3, vel: V3, yaw: f64) -> bool {
         self.next >= self.path.len()
             && (self.hold - est).norm() < ARRIVE_DIST
             && vel.norm() < ARRIVE_SPEED
+            && (!self.face || wrap_deg(self.yaw - yaw).abs() < ARRIVE_YAW)
     }
 
     /// Moves on past the waypoints reached, then gives the velocity to command.
@@ -87,7 +102,7 @@ impl Guide {
                 (to - est).dot(&seg) / len
             };
             if left > if last { CLOSE } else { PASS } {
-                return limit(self.along(est, to, seg / len, left, spec), spec);
+                return limit(self.along(est, seg / len, left, spec), spec);
             }
             self.from = to;
             self.next += 1;
@@ -105,19 +120,8 @@ impl Guide {
         limit(d * (speed / dist), spec)
     }
 
-    fn along(&self, est: V3, to: V3, dir: V3, left: f64, spec: &VehicleSpec) -> V3 {
-        let corner = match self.path.get(self.next + 1) {
-            Some(after) => {
-                let out = after - to;
-                let n = out.norm();
-                if n < 1e-9 {
-                    0.0
-                } else {
-                    spec.max_speed * dir.dot(&(out / n)).max(0.0).powi(2)
-                }
-            }
-            None => 0.0,
-        };
+    fn along(&self, est: V3, dir: V3, left: f64, spec: &VehicleSpec) -> V3 {
+        let corner = self.corners.get(self.next).copied().unwrap_or(0.0);
         let speed = (corner * corner + 2.0 * spec.max_acceleration * BRAKE * left)
             .sqrt()
             .min(top_speed(dir, spec));
@@ -139,6 +143,30 @@ impl Guide {
 }
 
 /// The fastest speed along the unit vector `dir` within the limits.
+/// By waypoint of `path` flown from `from`: the speed to pass it at. A turn from one segment to
+/// the next allows `max_speed * cos^2` of the angle; and from the last waypoint (a stop) back,
+/// each is no faster than braking at `BRAKE` over the segment after it allows.
+fn corner_speeds(from: V3, path: &[V3], spec: &VehicleSpec) -> Vec<f64> {
+    let mut speeds = vec![0.0_f64; path.len()];
+    for i in (0..path.len().saturating_sub(1)).rev() {
+        let before = if i == 0 { from } else { path[i - 1] };
+        let (into, out) = (path[i] - before, path[i + 1] - path[i]);
+        let turn = if into.norm() < 1e-9 || out.norm() < 1e-9 {
+            0.0
+        } else {
+            spec.max_speed
+                * (into / into.norm())
+                    .dot(&(out / out.norm()))
+                    .max(0.0)
+                    .powi(2)
+        };
+        let brake =
+            (speeds[i + 1].powi(2) + 2.0 * spec.max_acceleration * BRAKE * out.norm()).sqrt();
+        speeds[i] = turn.min(brake);
+    }
+    speeds
+}
+
 fn top_speed(dir: V3, spec: &VehicleSpec) -> f64 {
     limit(dir * 1e6, spec).norm()
 }
@@ -168,7 +196,13 @@ mod tests {
     fn commands_respect_the_limits() {
         let spec = room().vehicle;
         let mut g = Guide::holding(V3::zeros(), 0.0);
-        g.follow(V3::zeros(), vec![V3::new(10.0, 0.0, 10.0)], true, 0.0);
+        g.follow(
+            V3::zeros(),
+            vec![V3::new(10.0, 0.0, 10.0)],
+            true,
+            0.0,
+            &spec,
+        );
         let v = g.command(V3::zeros(), &spec);
         assert!(v.xy().norm() <= spec.max_speed + 1e-12);
         assert!(v.z <= spec.max_climb_rate + 1e-12);
@@ -178,8 +212,26 @@ mod tests {
     #[test]
     fn facing_the_travel_takes_the_short_way_round() {
         let mut g = Guide::holding(V3::zeros(), 170.0);
-        g.follow(V3::zeros(), vec![V3::new(0.0, -2.0, 0.0)], true, 170.0);
+        g.follow(
+            V3::zeros(),
+            vec![V3::new(0.0, -2.0, 0.0)],
+            true,
+            170.0,
+            &room().vehicle,
+        );
         assert_eq!(g.yaw, 270.0);
+    }
+
+    #[test]
+    fn a_corner_before_a_short_last_segment_is_taken_slowly_enough_to_stop() {
+        let spec = room().vehicle;
+        // Straight on, then 0.2 m more: no turn, but only 0.2 m to brake in.
+        let path = [V3::new(3.0, 0.0, 0.0), V3::new(3.2, 0.0, 0.0)];
+        let speeds = corner_speeds(V3::zeros(), &path, &spec);
+        let brake = (2.0 * spec.max_acceleration * BRAKE * 0.2_f64).sqrt();
+        assert_eq!(speeds[1], 0.0);
+        assert!((speeds[0] - brake).abs() < 1e-12, "{speeds:?}");
+        assert!(speeds[0] < spec.max_speed);
     }
 
     #[test]

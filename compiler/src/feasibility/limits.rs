@@ -92,7 +92,7 @@ mod tests {
         let l = limits(&v, Some(&default_world()));
         let ([x0, x1], [y0, y1]) = l.fence.unwrap();
         assert_eq!((x0, y1), (2.0, 5.0));
-        assert!((x1 - 8.65).abs() < 1e-12 && (y0 + 0.65).abs() < 1e-12);
+        assert!((x1 - 8.5).abs() < 1e-12 && (y0 + 0.5).abs() < 1e-12);
         assert_eq!(l.max_speed, 1.0);
         assert!((l.climb_rate - 0.7 / 3.0).abs() < 1e-12);
         assert!((l.max_altitude - 2.95).abs() < 1e-12);

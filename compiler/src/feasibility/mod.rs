@@ -1,7 +1,8 @@
 //! Physical feasibility at compile time (`tmlc --world W`, issue 6): can the mission be flown
 //! at all, in this world, by the vehicle of the profile? The mission is walked as it flies
 //! ([`walk`]: the main line from the world's start, repeats multiplied; then every event handler
-//! from the worst state in its scope, [`handlers`]), each action asked of the section 3 model
+//! from the worst state in its scope, and the flight on from where each handler's termination
+//! leads, [`handlers`]), each action asked of the section 3 model
 //! that the runtime asks in flight (`tml_sim::feasibility`), and every violation reported on
 //! the action with the numbers. `docs/feasibility.md` ("At compile time") describes the checks.
 //!
@@ -82,7 +83,17 @@ fn run(cx: &Checker<'_>, start: Flight) -> Vec<Diagnostic> {
     let mut walk = walk::Walk::new(cx, start);
     walk.run();
     handlers::check(cx, &walk.records, &mut walk.report);
+    let skipped = handlers::follow(cx, &walk.records, &mut walk.report);
     let mut out = walk.report.out;
     diagnostic::sort(&mut out);
+    if skipped > 0
+        && let Some(first) = out.first_mut()
+    {
+        first.notes.push(format!(
+            "the checks followed the flight after the handlers for {} actions; {skipped} of \
+             the paths after them were not followed to the end",
+            handlers::BUDGET
+        ));
+    }
     out
 }

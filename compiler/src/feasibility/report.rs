@@ -9,13 +9,19 @@ use std::collections::BTreeSet;
 use tml_sim::feasibility::{Constraint, Violation, functions};
 use tml_sim::world::World;
 
-/// Where an action runs: in a task of the main line, or in a handler firing during one.
+/// Where an action runs: in a task of the main line, in a handler firing during one, or in a
+/// task reached after a handler (on the path its termination takes).
 #[derive(Debug, Clone, Copy)]
 pub enum Place {
     Task(Handle<IrState>),
     Handler {
         event: Handle<EventTransition>,
         during: Handle<IrState>,
+    },
+    After {
+        event: Handle<EventTransition>,
+        during: Handle<IrState>,
+        task: Handle<IrState>,
     },
 }
 
@@ -159,6 +165,23 @@ fn finish(module: &Module, site: &Site<'_>, d: Diagnostic, help: Option<String>)
                 module.state_path(during)
             ),
         ),
+        Place::After {
+            event,
+            during,
+            task,
+        } => d
+            .with_label(
+                module.events.span(event),
+                format!(
+                    "after event `{}` fires during `{}`",
+                    module.events[event].name,
+                    module.state_path(during)
+                ),
+            )
+            .with_label(
+                module.states.span(task),
+                format!("in task `{}`", module.state_path(task)),
+            ),
     };
     let d = d.with_note(site.state.clone());
     match help {
@@ -203,7 +226,7 @@ fn away(cx: &Context<'_>, v: &Violation) -> Option<String> {
 
 fn place_name(module: &Module, place: Place) -> String {
     match place {
-        Place::Task(task) | Place::Handler { during: task, .. } => {
+        Place::Task(task) | Place::Handler { during: task, .. } | Place::After { task, .. } => {
             format!("task `{}` or a task around it", module.state_path(task))
         }
     }

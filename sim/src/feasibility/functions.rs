@@ -5,8 +5,10 @@
 use super::Limits;
 use crate::geometry::{V3, solid_distance};
 use crate::planner;
-use crate::world::World;
+use crate::world::{Bounds, Obstacle, World};
 use std::borrow::Cow;
+use std::cell::RefCell;
+use std::collections::BTreeMap;
 
 /// Distance(x1, x2): the straight-line distance from `a` to `b`, m.
 pub fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -96,6 +98,9 @@ pub fn speed(from: [f64; 3], to: [f64; 3], time_left: f64) -> f64 {
 /// Trajectory(x1, x2): the way the simulator flies from `from` to `to`: with AVOID_OBSTACLES
 /// (`avoid`) its planner's path (keeping the limits' radius and clearance), `None` when there is
 /// none; without, the straight segment.
+///
+/// Planned paths are remembered, one cache per thread: a long mission flies the same legs again
+/// and again, and planning is most of a check's cost.
 pub fn trajectory(
     world: &World,
     present: &[bool],
@@ -107,6 +112,30 @@ pub fn trajectory(
     if !avoid {
         return Some(vec![from, to]);
     }
+    let key = leg_key(from, to);
+    PLANS.with(|p| {
+        let mut plans = p.borrow_mut();
+        let paths = plans.scene(world, present, limits);
+        if let Some(path) = paths.get(&key) {
+            return path.clone();
+        }
+        let path = planned(world, present, limits, from, to);
+        if paths.len() >= MAX_PLANS {
+            paths.clear();
+        }
+        paths.insert(key, path.clone());
+        path
+    })
+}
+
+/// The planner's path, computed.
+fn planned(
+    world: &World,
+    present: &[bool],
+    limits: &Limits,
+    from: [f64; 3],
+    to: [f64; 3],
+) -> Option<Vec<[f64; 3]>> {
     let world = planning_world(world, limits);
     let present: Vec<bool> = (0..world.obstacles.len())
         .map(|i| present.get(i).copied().unwrap_or(true))
@@ -117,6 +146,88 @@ pub fn trajectory(
             .chain(path.into_iter().map(Into::into))
             .collect(),
     )
+}
+
+/// Planned paths kept per scene at most, and scenes kept at most (the compiler asks in two:
+/// the world's obstacles, and none when it steps past an infeasible action).
+const MAX_PLANS: usize = 4096;
+const MAX_SCENES: usize = 4;
+
+thread_local! {
+    static PLANS: RefCell<Plans> = const { RefCell::new(Plans(Vec::new())) };
+}
+
+/// Planned paths by scene, then by the leg's exact endpoints (their bits: the planner's path
+/// starts and ends at them, and its shortcuts and margins depend on them, so a key rounded to
+/// the grid would return another leg's path). What it gives is what planning anew gives.
+struct Plans(Vec<(Scene, BTreeMap<[u64; 6], Path>)>);
+
+type Path = Option<Vec<[f64; 3]>>;
+
+/// All that the planner reads: the walls, the grid, the margins, the obstacles present.
+struct Scene {
+    bounds: Bounds,
+    cell: f64,
+    radius: f64,
+    clearance: f64,
+    obstacles: Vec<Obstacle>,
+}
+
+impl Scene {
+    fn of(world: &World, present: &[bool], limits: &Limits) -> Scene {
+        Scene {
+            bounds: world.bounds,
+            cell: world.vehicle.grid_cell,
+            radius: limits.radius,
+            clearance: limits.clearance,
+            obstacles: obstacles_present(world, present)
+                .map(|i| world.obstacles[i].clone())
+                .collect(),
+        }
+    }
+
+    fn is(&self, world: &World, present: &[bool], limits: &Limits) -> bool {
+        self.bounds == world.bounds
+            && self.cell == world.vehicle.grid_cell
+            && self.radius == limits.radius
+            && self.clearance == limits.clearance
+            && self
+                .obstacles
+                .iter()
+                .eq(obstacles_present(world, present).map(|i| &world.obstacles[i]))
+    }
+}
+
+impl Plans {
+    /// The paths of this scene, made the most recent; a new scene forgets the oldest.
+    fn scene(
+        &mut self,
+        world: &World,
+        present: &[bool],
+        limits: &Limits,
+    ) -> &mut BTreeMap<[u64; 6], Path> {
+        let found = self
+            .0
+            .iter()
+            .position(|(s, _)| s.is(world, present, limits));
+        let entry = match found {
+            Some(i) => self.0.remove(i),
+            None => {
+                if self.0.len() >= MAX_SCENES {
+                    self.0.remove(0);
+                }
+                (Scene::of(world, present, limits), BTreeMap::new())
+            }
+        };
+        self.0.push(entry);
+        &mut self.0.last_mut().expect("just pushed").1
+    }
+}
+
+fn leg_key(from: [f64; 3], to: [f64; 3]) -> [u64; 6] {
+    let [a, b, c] = from.map(f64::to_bits);
+    let [d, e, f] = to.map(f64::to_bits);
+    [a, b, c, d, e, f]
 }
 
 /// The world as the planner should see it: with the limits' radius and clearance.
@@ -240,5 +351,57 @@ mod tests {
         let detour = trajectory(&w, &all(&w), &wide, a, b, true).unwrap();
         assert!(length(&detour) > length(&planned));
         assert_eq!(trajectory(&w, &all(&w), &l, a, [5.0, 3.8, 1.0], true), None);
+    }
+
+    fn remembered(from: [f64; 3], to: [f64; 3]) -> bool {
+        PLANS.with(|p| {
+            p.borrow()
+                .0
+                .last()
+                .is_some_and(|(_, paths)| paths.contains_key(&leg_key(from, to)))
+        })
+    }
+
+    #[test]
+    fn remembered_paths_are_the_planners_own() {
+        let mut w = default_world();
+        let l = Limits::of_world(&w);
+        let legs = [
+            ([4.0, 4.0, 1.0], [6.0, 4.0, 1.0]),
+            ([6.0, 4.0, 1.0], [4.0, 4.0, 1.0]),
+            ([3.5, 3.6, 1.5], [6.0, 3.5, 1.0]),
+            ([4.0, 4.0, 1.0], [5.0, 3.8, 1.0]),
+            ([1.5, 6.0, 2.0], [7.5, 6.0, 1.0]),
+        ];
+        let p = all(&w);
+        for _ in 0..2 {
+            for (a, b) in legs {
+                assert_eq!(
+                    trajectory(&w, &p, &l, a, b, true),
+                    planned(&w, &p, &l, a, b)
+                );
+                assert!(remembered(a, b));
+            }
+        }
+        // Another scene is planned anew: the pole gone, moved, or a wider clearance.
+        let (a, b) = legs[0];
+        let around = trajectory(&w, &p, &l, a, b, true);
+        assert_eq!(trajectory(&w, &[false], &l, a, b, true), Some(vec![a, b]));
+        let wide = Limits {
+            clearance: 0.5,
+            ..l
+        };
+        assert_eq!(
+            trajectory(&w, &p, &wide, a, b, true),
+            planned(&w, &p, &wide, a, b)
+        );
+        assert_eq!(trajectory(&w, &p, &l, a, b, true), around);
+        let crate::world::Shape::Box { center, .. } = &mut w.obstacles[0].shape else {
+            panic!("the pole is a box");
+        };
+        center.y += 3.0;
+        let moved = trajectory(&w, &p, &l, a, b, true);
+        assert_eq!(moved, Some(vec![a, b]));
+        assert_ne!(moved, around);
     }
 }

@@ -60,13 +60,14 @@ impl Limits {
     ///   (`takeoff_altitude / takeoff_time`), the descent rate the slower of
     ///   `max_descent_rate` and `landing_speed`, so that take-off and landing times are not
     ///   under-estimated;
-    /// - the walls are brought in by the radius (the fence is for the centre) and, like the
-    ///   ceiling, by the arrival tolerance (the vehicle settles within it of its point);
+    /// - the walls are brought in by the radius (the fence is for the centre) and by the
+    ///   clearance k2, as obstacles are (a corner near a wall is flown a little wide), the
+    ///   ceiling by the arrival tolerance (the vehicle settles within it of its point);
     /// - no reserve: the simulator's battery is empty at 0 %.
     pub fn of_world(world: &World) -> Limits {
         let v = &world.vehicle;
         let b = &world.battery;
-        let inset = v.radius + ARRIVE_DIST;
+        let inset = v.radius + v.clearance.max(ARRIVE_DIST);
         let (lo, hi) = (world.bounds.min, world.bounds.max);
         Limits {
             max_speed: v.max_speed,
@@ -131,8 +132,8 @@ mod tests {
         assert_eq!(l.descent_rate, 0.5);
         assert!((l.max_altitude - 2.95).abs() < 1e-12);
         let ([x0, x1], [y0, y1]) = l.fence.unwrap();
-        assert!((x0 - 0.35).abs() < 1e-12 && (x1 - 8.65).abs() < 1e-12);
-        assert!((y0 + 0.65).abs() < 1e-12 && (y1 - 12.65).abs() < 1e-12);
+        assert!((x0 - 0.5).abs() < 1e-12 && (x1 - 8.5).abs() < 1e-12);
+        assert!((y0 + 0.5).abs() < 1e-12 && (y1 - 12.5).abs() < 1e-12);
         assert_eq!((l.radius, l.clearance, l.reserve), (0.3, 0.2, 0.0));
     }
 

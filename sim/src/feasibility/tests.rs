@@ -165,9 +165,9 @@ fn an_arrival_too_soon_breaks_the_speed_constraint() {
 fn outside_the_fence_or_above_the_ceiling_breaks_the_geofence() {
     let s = at(4.0, 6.0, 1.0);
     let x = only(&s, go(9.5, 6.0, 1.0), Constraint::Geofence);
-    assert_eq!((x.needed, x.available), (9.5, 8.65));
+    assert_eq!((x.needed, x.available), (9.5, 8.5));
     let y = only(&s, go(4.0, -0.8, 1.0), Constraint::Geofence);
-    assert_eq!((y.needed, y.available), (-0.8, -0.65));
+    assert_eq!((y.needed, y.available), (-0.8, -0.5));
     let high = only(&s, go(4.0, 6.0, 2.8), Constraint::Geofence);
     assert!((high.needed - 3.1).abs() < 1e-12 && (high.available - 2.95).abs() < 1e-12);
     assert!(
@@ -177,7 +177,7 @@ fn outside_the_fence_or_above_the_ceiling_breaks_the_geofence() {
     );
     let low = only(&s, go(4.0, 6.0, 0.05), Constraint::Geofence);
     assert_eq!(low.available, GROUND_MARGIN);
-    feasible(&s, go(8.6, 12.6, 2.6));
+    feasible(&s, go(8.45, 12.45, 2.6));
     let (w, p, l) = room();
     let open = Limits { fence: None, ..l };
     assert!(check(&w, &p, &open, &s, &go(8.9, 6.0, 1.0)).is_ok());
