@@ -40,7 +40,7 @@ impl<'a> Checker<'a> {
             .map(|o| o.appears_at.is_none())
             .collect();
         let relaxed = Limits {
-            fence: None,
+            geofence: None,
             max_altitude: f64::INFINITY,
             action_timeout: f64::INFINITY,
             ..limits

@@ -5,35 +5,15 @@
 //! clearance, the higher drain and reserve, the shorter timeout.
 
 use crate::profile::Vehicle;
-use tml_sim::feasibility::Limits;
+use tml_sim::feasibility::{Geofence, Limits};
 use tml_sim::world::World;
 
 /// The limits the checks weigh actions against: the profile's alone without a world.
 pub fn limits(vehicle: &Vehicle, world: Option<&World>) -> Limits {
-    let own = of_profile(vehicle);
+    let own = *vehicle;
     match world {
         None => own,
         Some(w) => stricter(&own, &Limits::of_world(w)),
-    }
-}
-
-fn of_profile(v: &Vehicle) -> Limits {
-    Limits {
-        max_speed: v.max_speed,
-        climb_rate: v.climb_rate,
-        descent_rate: v.descent_rate,
-        max_acceleration: v.max_acceleration,
-        radius: v.radius,
-        clearance: v.clearance,
-        takeoff_altitude: v.takeoff_altitude,
-        drain_per_metre: v.drain_per_metre,
-        drain_per_second: v.drain_per_second,
-        drain_per_skill_second: v.drain_per_skill_second,
-        drain_per_item_second: v.drain_per_item_second,
-        reserve: v.reserve,
-        max_altitude: v.max_altitude,
-        fence: v.geofence.map(|g| (g.x, g.y)),
-        action_timeout: v.action_timeout,
     }
 }
 
@@ -53,8 +33,11 @@ fn stricter(own: &Limits, room: &Limits) -> Limits {
         drain_per_item_second: own.drain_per_item_second.max(room.drain_per_item_second),
         reserve: own.reserve.max(room.reserve),
         max_altitude: own.max_altitude.min(room.max_altitude),
-        fence: match (own.fence, room.fence) {
-            (Some((ax, ay)), Some((bx, by))) => Some((within(ax, bx), within(ay, by))),
+        geofence: match (own.geofence, room.geofence) {
+            (Some(a), Some(b)) => Some(Geofence {
+                x: within(a.x, b.x),
+                y: within(a.y, b.y),
+            }),
             (a, b) => a.or(b),
         },
         action_timeout: own.action_timeout.min(room.action_timeout),
@@ -68,14 +51,13 @@ fn within(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::profile::Geofence;
     use tml_sim::world::default_world;
 
     #[test]
     fn without_a_world_the_profile_alone() {
         let v = Vehicle::default();
         let l = limits(&v, None);
-        assert_eq!((l.max_speed, l.reserve, l.fence), (1.0, 10.0, None));
+        assert_eq!((l.max_speed, l.reserve, l.geofence), (1.0, 10.0, None));
         assert_eq!(l.climb_rate, 0.5);
     }
 
@@ -90,7 +72,10 @@ mod tests {
             ..Vehicle::default()
         };
         let l = limits(&v, Some(&default_world()));
-        let ([x0, x1], [y0, y1]) = l.fence.unwrap();
+        let Geofence {
+            x: [x0, x1],
+            y: [y0, y1],
+        } = l.geofence.unwrap();
         assert_eq!((x0, y1), (2.0, 5.0));
         assert!((x1 - 8.5).abs() < 1e-12 && (y0 + 0.5).abs() < 1e-12);
         assert_eq!(l.max_speed, 1.0);

@@ -2,7 +2,7 @@
 //! numbers (what the action needs against what there is) and a sentence saying so.
 
 use super::functions::{distance_battery, nearest_obstacle, segment_distance_obstacle};
-use super::{Limits, State};
+use super::{Geofence, Limits, State};
 use crate::world::World;
 
 /// Which constraint an action breaks.
@@ -204,7 +204,7 @@ fn outside(limits: &Limits, p: [f64; 3], floor: bool) -> Option<Violation> {
             format!("below {GROUND_MARGIN:.2} m, the ground"),
         ));
     }
-    let (xs, ys) = limits.fence?;
+    let Geofence { x: xs, y: ys } = limits.geofence?;
     [(p[0], xs, "x"), (p[1], ys, "y")]
         .into_iter()
         .find_map(|(v, [lo, hi], axis)| {

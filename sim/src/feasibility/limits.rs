@@ -5,38 +5,83 @@
 use crate::guidance::ARRIVE_DIST;
 use crate::world::World;
 
-/// The parameters k_i.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The parameters k_i: the vehicle's physical limits, as the vehicle profile's optional
+/// `[vehicle]` table gives them (the compiler reads it into this type).
+///
+/// There is no battery capacity: the charge is a percentage of a full battery, so the capacity
+/// is 100 % by definition, and a bigger battery shows as smaller drains.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
-    /// k3, m/s, horizontal.
+    /// k3: the top horizontal speed, m/s.
     pub max_speed: f64,
-    /// m/s.
-    pub climb_rate: f64,
-    pub descent_rate: f64,
-    /// m/s^2: the acceleration phases of each leg (docs/feasibility.md, "Time").
+    /// The top acceleration, m/s^2: speeding up and braking take time.
     pub max_acceleration: f64,
-    /// m, the body.
+    /// The top climbing speed, m/s.
+    pub climb_rate: f64,
+    /// The top descending speed, m/s.
+    pub descent_rate: f64,
+    /// The radius of the vehicle's body, m: its centre stays this far from anything solid.
     pub radius: f64,
-    /// k2, m: free space kept between body and obstacle.
+    /// k2: the free space kept between the vehicle's body (not its centre) and an obstacle, m.
     pub clearance: f64,
-    /// m, above the point taken off from.
+    /// The altitude a take-off climbs to, m above the ground.
     pub takeoff_altitude: f64,
-    /// k1, % per metre flown.
+    /// k1: battery drained per metre flown, horizontally or vertically, % of a full charge.
     pub drain_per_metre: f64,
-    /// % per second airborne.
+    /// Battery drained per second airborne, moving or not, %.
     pub drain_per_second: f64,
-    /// % per second per active skill (also on the ground).
+    /// Battery drained per second for each active skill, %.
     pub drain_per_skill_second: f64,
-    /// % per second per carried item.
+    /// Battery drained per second for each carried item, %.
     pub drain_per_item_second: f64,
-    /// % to be left on landing.
+    /// The charge that must be left on landing, %, at least 0 and below 100.
     pub reserve: f64,
-    /// m, the ceiling the body (its top, `z + radius`) stays below.
+    /// The geofence's ceiling, m above the ground: the vehicle's body stays below it.
     pub max_altitude: f64,
-    /// The x and y ranges the vehicle's centre must stay in.
-    pub fence: Option<([f64; 2], [f64; 2])>,
-    /// s: the latest arrival when none is planned.
+    /// The horizontal geofence; `None` for no fence.
+    pub geofence: Option<Geofence>,
+    /// An action the vehicle has not finished after this long fails, s; the feasibility checks
+    /// take it as the latest arrival when a mission plans none.
     pub action_timeout: f64,
+}
+
+/// A horizontal fence: the vehicle's centre stays within `x` and `y`, each `[min, max]` in
+/// metres in the world frame, `min < max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geofence {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+}
+
+impl Geofence {
+    /// Whether the point (`x`, `y`) is inside the fence, its edges included.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        (self.x[0]..=self.x[1]).contains(&x) && (self.y[0]..=self.y[1]).contains(&y)
+    }
+}
+
+impl Default for Limits {
+    /// A Parrot AR.Drone 2.0 indoors, as the simulator's default world flies it; the ceiling is
+    /// the default room's.
+    fn default() -> Self {
+        Limits {
+            max_speed: 1.0,
+            max_acceleration: 1.0,
+            climb_rate: 0.5,
+            descent_rate: 0.5,
+            radius: 0.3,
+            clearance: 0.2,
+            takeoff_altitude: 0.7,
+            drain_per_metre: 0.05,
+            drain_per_second: 0.03,
+            drain_per_skill_second: 0.005,
+            drain_per_item_second: 0.01,
+            reserve: 10.0,
+            max_altitude: 3.0,
+            geofence: None,
+            action_timeout: 120.0,
+        }
+    }
 }
 
 /// The variables x_i.
@@ -83,7 +128,10 @@ impl Limits {
             drain_per_item_second: b.per_second_per_item,
             reserve: 0.0,
             max_altitude: world.bounds.ceiling - ARRIVE_DIST,
-            fence: Some(([lo.x + inset, hi.x - inset], [lo.y + inset, hi.y - inset])),
+            geofence: Some(Geofence {
+                x: [lo.x + inset, hi.x - inset],
+                y: [lo.y + inset, hi.y - inset],
+            }),
             action_timeout: v.action_timeout,
         }
     }
@@ -131,7 +179,10 @@ mod tests {
         assert!((l.climb_rate - 0.7 / 3.0).abs() < 1e-12, "{}", l.climb_rate);
         assert_eq!(l.descent_rate, 0.5);
         assert!((l.max_altitude - 2.95).abs() < 1e-12);
-        let ([x0, x1], [y0, y1]) = l.fence.unwrap();
+        let Geofence {
+            x: [x0, x1],
+            y: [y0, y1],
+        } = l.geofence.unwrap();
         assert!((x0 - 0.5).abs() < 1e-12 && (x1 - 8.5).abs() < 1e-12);
         assert!((y0 + 0.5).abs() < 1e-12 && (y1 - 12.5).abs() < 1e-12);
         assert_eq!((l.radius, l.clearance, l.reserve), (0.3, 0.2, 0.0));

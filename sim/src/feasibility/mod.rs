@@ -22,7 +22,7 @@ mod tests;
 pub use categories::MANIPULATION_SECONDS;
 pub use constraints::{Constraint, GROUND_MARGIN, Violation};
 pub use functions::{distance, distance_battery, distance_obstacle, length, speed, trajectory};
-pub use limits::{Limits, State};
+pub use limits::{Geofence, Limits, State};
 
 use crate::world::World;
 use categories::Ask;

@@ -179,7 +179,10 @@ fn outside_the_fence_or_above_the_ceiling_breaks_the_geofence() {
     assert_eq!(low.available, GROUND_MARGIN);
     feasible(&s, go(8.45, 12.45, 2.6));
     let (w, p, l) = room();
-    let open = Limits { fence: None, ..l };
+    let open = Limits {
+        geofence: None,
+        ..l
+    };
     assert!(check(&w, &p, &open, &s, &go(8.9, 6.0, 1.0)).is_ok());
 }
 
