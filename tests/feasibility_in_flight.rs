@@ -8,23 +8,15 @@ mod support;
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-use support::root;
+use std::process::Output;
+use support::text;
 
 const MISSION: &str = "missions/feasibility_in_flight.xml";
 const WORLD: &str = "missions/worlds/obstacle_appears.toml";
 
+/// Runs a built binary with nothing on its standard input.
 fn run(program: &str, args: &[&str]) -> Output {
-    Command::new(program)
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    support::run(program, args, None)
 }
 
 fn compile(dir: &Path) -> String {

@@ -10,8 +10,8 @@ mod support;
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use support::root;
+use std::process::Output;
+use support::{root, text};
 use tml_sim::world::{self, Shape, World};
 
 /// A fresh directory for one test's files.
@@ -19,17 +19,9 @@ fn temp_dir(test: &str) -> PathBuf {
     support::temp_dir("tml-sim-test", test)
 }
 
+/// Runs a built binary with nothing on its standard input.
 fn run(program: &str, args: &[&str]) -> Output {
-    Command::new(program)
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    support::run(program, args, None)
 }
 
 /// A file of `../shared/`, or None with a notice.

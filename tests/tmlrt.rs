@@ -7,36 +7,15 @@ mod support;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use support::root;
+use support::{root, run, text};
 
 /// A fresh directory for one test's files.
 fn temp_dir(test: &str) -> PathBuf {
     support::temp_dir("tmlrt-test", test)
 }
 
-fn run(program: &str, args: &[&str], stdin: Option<&[u8]>) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(program)
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    if let Some(input) = stdin {
-        let _ = child.stdin.take().unwrap().write_all(input);
-    }
-    drop(child.stdin.take());
-    child.wait_with_output().unwrap()
-}
-
 fn tmlrt(args: &[&str]) -> Output {
     run(env!("CARGO_BIN_EXE_tmlrt"), args, None)
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// Compiles a mission (a path, or XML text through standard input) into `dir/name.bin`.

@@ -19,7 +19,7 @@ use tml_runtime::vm::{ArgRef, CallRef, Status};
 /// FLIP needs this altitude, m (below the take-off altitude, so a flip right after take-off
 /// works), and takes this long, s.
 pub(crate) const FLIP_MIN_ALTITUDE: f64 = 0.5;
-const FLIP_TIME: f64 = 1.0;
+pub const FLIP_TIME: f64 = 1.0;
 /// PICK_UP_ITEM reaches this far beyond the recognition footprint, m: a point memorized when an
 /// item came into the footprint is reached only to within the arrival tolerance.
 const PICK_REACH: f64 = 0.1;
@@ -29,9 +29,9 @@ const PICK_TIME: f64 = 1.0;
 const DROP_TIME: f64 = 0.5;
 /// STABILIZE: steady below `ARRIVE_SPEED` for this long, s, or done anyway after `STABILIZE_MAX`.
 const STEADY_TIME: f64 = 0.5;
-const STABILIZE_MAX: f64 = 3.0;
+pub const STABILIZE_MAX: f64 = 3.0;
 /// GO_TO_RECTANGLE flies through the frame: from this far before its centre to this far beyond.
-pub(crate) const THROUGH: f64 = 1.0;
+pub const THROUGH: f64 = 1.0;
 
 /// The action the vehicle is running.
 #[derive(Debug, Clone)]

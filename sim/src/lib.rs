@@ -21,6 +21,9 @@ mod state;
 mod test_world;
 mod vehicle;
 
+/// How long FLIP and (at most) STABILIZE take, and how far GO_TO_RECTANGLE flies on each side of
+/// a frame: what the compile-time feasibility walk predicts with.
+pub use actions::{FLIP_TIME, STABILIZE_MAX, THROUGH};
 pub use sim::Sim;
 pub use state::{FlightMode, ItemState, Note, Sample, SimFault, SimFaultKind};
 pub mod plot;

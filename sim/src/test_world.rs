@@ -37,18 +37,7 @@ pub fn room() -> World {
             per_second_per_skill: 0.01,
             per_second_per_item: 0.02,
         },
-        sensors: SensorSpec {
-            camera_h_fov_deg: 70.0,
-            camera_v_fov_deg: 38.0,
-            marker_min_range: 0.8,
-            marker_max_range: 5.5,
-            marker_max_incidence_deg: 60.0,
-            footprint_radius: 0.5,
-            frame_max_range: 8.0,
-            position_noise: 0.0,
-            marker_miss: 0.0,
-            item_miss: 0.0,
-        },
+        sensors: SensorSpec::default(),
         obstacles: vec![Obstacle {
             name: "pole".into(),
             shape: Shape::Box {

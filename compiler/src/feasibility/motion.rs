@@ -9,12 +9,9 @@ use crate::profile::{Category, Flight as FlightUse, Profile};
 use tml_sim::feasibility::{Motion, State};
 use tml_sim::world::World;
 
-/// Seconds STABILIZE holds at most (the simulator's `STABILIZE_MAX`) and FLIP takes.
-const STABILIZE_SECONDS: f64 = 3.0;
-const FLIP_SECONDS: f64 = 1.0;
-/// GO_TO_RECTANGLE flies through the frame from this far before its centre to this far beyond
-/// (the simulator's `THROUGH`).
-const THROUGH: f64 = 1.0;
+// How long STABILIZE holds at most and FLIP takes, and how far GO_TO_RECTANGLE flies through its
+// frame: the simulator's own figures.
+use tml_sim::{FLIP_TIME as FLIP_SECONDS, STABILIZE_MAX as STABILIZE_SECONDS, THROUGH};
 
 /// What the walk knows of the vehicle at a point of the mission.
 #[derive(Debug, Clone)]

@@ -714,13 +714,7 @@ fn condition(c: &mut Cursor) -> Result<Condition, LoadError> {
             let value = match head >> 5 & 3 {
                 0 => Value::Number(payload),
                 1 => Value::Enum(payload),
-                2 if payload <= 1 => Value::Bool(payload == 1),
-                2 => {
-                    return Err(c.error_at(
-                        value_at,
-                        format!("boolean value {payload} is neither 0 nor 1"),
-                    ));
-                }
+                2 => Value::Bool(boolean(c, value_at, payload)?),
                 k => return bad(format!("unknown value kind {k}")),
             };
             Condition::Compare {
@@ -751,18 +745,20 @@ fn argument(c: &mut Cursor) -> Result<Argument, LoadError> {
         0 => ArgValue::Number(payload),
         1 => ArgValue::Point(payload),
         2 => ArgValue::Enum(payload),
-        3 if payload <= 1 => ArgValue::Bool(payload == 1),
-        3 => {
-            return Err(c.error_at(
-                payload_at,
-                format!("boolean value {payload} is neither 0 nor 1"),
-            ));
-        }
+        3 => ArgValue::Bool(boolean(c, payload_at, payload)?),
         4 => ArgValue::Text(payload),
         5 => ArgValue::Label(payload),
         k => return Err(c.error_at(at, format!("unknown argument kind {k}"))),
     };
     Ok(Argument { index, value })
+}
+
+/// A yes/no stored as a varint, read at `at`: 0 or 1.
+fn boolean(c: &Cursor, at: usize, payload: u32) -> Result<bool, LoadError> {
+    match payload {
+        0 | 1 => Ok(payload == 1),
+        _ => Err(c.error_at(at, format!("boolean value {payload} is neither 0 nor 1"))),
+    }
 }
 
 /// A position in one section.

@@ -9,6 +9,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod observed;
 
 use common::{same_file, write_file, write_stdout};
 mod sim;
@@ -16,13 +17,14 @@ mod trace;
 mod world;
 
 use clap::Parser;
+use observed::Observed;
 use std::cell::RefCell;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tml_runtime::program::Outcome;
 use tml_runtime::script::{Script, ScriptedVehicle};
-use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
+use tml_runtime::vm::{Machine, StepResult, VmEvent};
 use trace::{Finish, Here, Tracer, round};
 
 /// The largest mission binary or script read.
@@ -166,6 +168,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
         let mut vehicle = Observed {
             inner: &mut inner,
             tracer: &tracer,
+            reason: &|v: &ScriptedVehicle<'_>, _| v.failure_reason().to_string(),
         };
         let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
         let result = machine.step(&mut vehicle, &mut sink);
@@ -256,44 +259,6 @@ fn fly(cli: &Cli, verified: &tml_runtime::Verified) -> Result<ExitCode, Failure>
         flight_checks: !cli.no_flight_checks,
     };
     sim::run(verified, &world, &opts).map(ExitCode::from)
-}
-
-/// The scripted vehicle, with its cancellations and failure reasons reported to the trace.
-struct Observed<'a, 's> {
-    inner: &'a mut ScriptedVehicle<'s>,
-    tracer: &'a RefCell<Tracer<'s>>,
-}
-
-impl Vehicle for Observed<'_, '_> {
-    fn request(&mut self, call: CallRef<'_>) {
-        self.tracer.borrow_mut().requested(call.call());
-        self.inner.request(call);
-    }
-
-    fn cancel(&mut self) {
-        self.tracer.borrow_mut().cancelled();
-        self.inner.cancel();
-    }
-
-    fn status(&mut self) -> Status {
-        let status = self.inner.status();
-        if let Status::Failed(_) = status {
-            self.tracer.borrow_mut().reason = self.inner.failure_reason().to_string();
-        }
-        status
-    }
-
-    fn set_skill(&mut self, skill: u32, on: bool) {
-        self.inner.set_skill(skill, on);
-    }
-
-    fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
-        self.inner.parameter(parameter)
-    }
-
-    fn position(&mut self) -> [f64; 3] {
-        self.inner.position()
-    }
 }
 
 /// A number as people read it: at most three decimals, no trailing zeros.

@@ -7,6 +7,7 @@
 
 use super::{Failure, num};
 use crate::common::{write_file, write_stdout};
+use crate::observed::Observed;
 use crate::trace::{Finish, Here, SampleState, Tracer, VehicleFault};
 use std::cell::RefCell;
 use std::io::Write;
@@ -14,7 +15,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
-use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
+use tml_runtime::vm::{Machine, StepResult, VmEvent};
 use tml_sim::plot::{self, Mark, MarkKind, Scene};
 use tml_sim::world::World;
 use tml_sim::{Sim, SimFaultKind};
@@ -181,7 +182,7 @@ fn fly<'p>(
             let mut vehicle = Observed {
                 inner: &mut sim,
                 tracer: &tracer,
-                reasons: &reasons,
+                reason: &|_: &Sim, reason| reasons.word(reason),
             };
             let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
             machine.step(&mut vehicle, &mut sink)
@@ -293,45 +294,6 @@ impl Reasons {
             None if self.why.is_empty() => "general".to_string(),
             None => self.why.clone(),
         }
-    }
-}
-
-/// The simulator, with its requests, cancellations and failure reasons reported to the trace.
-struct Observed<'a, 's> {
-    inner: &'a mut Sim,
-    tracer: &'a RefCell<Tracer<'s>>,
-    reasons: &'a Reasons,
-}
-
-impl Vehicle for Observed<'_, '_> {
-    fn request(&mut self, call: CallRef<'_>) {
-        self.tracer.borrow_mut().requested(call.call());
-        self.inner.request(call);
-    }
-
-    fn cancel(&mut self) {
-        self.tracer.borrow_mut().cancelled();
-        self.inner.cancel();
-    }
-
-    fn status(&mut self) -> Status {
-        let status = self.inner.status();
-        if let Status::Failed(reason) = status {
-            self.tracer.borrow_mut().reason = self.reasons.word(reason);
-        }
-        status
-    }
-
-    fn set_skill(&mut self, skill: u32, on: bool) {
-        self.inner.set_skill(skill, on);
-    }
-
-    fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
-        self.inner.parameter(parameter)
-    }
-
-    fn position(&mut self) -> [f64; 3] {
-        self.inner.position()
     }
 }
 
