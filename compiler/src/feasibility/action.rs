@@ -4,7 +4,7 @@
 //! not cascade into the actions after it).
 
 use super::motion::{Flight, Step, facing, step};
-use super::report::{self, Context, Place, Reporter, Site};
+use super::report::{self, Context, Place, Reporter, Site, Start};
 use crate::ir::{ActionCall, Handle, Module};
 use crate::profile::{Profile, SkillId};
 use tml_sim::feasibility::{self as model, Constraint, Limits, Motion, Prediction, State};
@@ -79,7 +79,14 @@ impl<'a> Checker<'a> {
             name,
             span: self.module.actions.span(call),
             place,
-            state: describe(flight, matches!(place, Place::Handler { .. })),
+            state: if flight.lost {
+                Start::Unknown
+            } else {
+                Start::Before {
+                    state: flight.state,
+                    lowest: matches!(place, Place::Handler { .. }),
+                }
+            },
         };
         match step(self.profile, self.world, action, flight) {
             Step::Nothing => false,
@@ -268,33 +275,4 @@ fn c1_point(state: &State, motion: &Motion) -> [f64; 3] {
         Motion::Land => [x, y, 0.0],
         _ => state.position,
     }
-}
-
-/// The state an action starts from, for the diagnostic's note.
-fn describe(flight: &Flight, handler: bool) -> String {
-    if flight.lost {
-        return "where the vehicle is before this action is not known (after an EXPLORE_SPACE, \
-                a label not memorized on this path or a frame the world does not have): only \
-                its destination was checked"
-            .to_string();
-    }
-    let s = &flight.state;
-    let lowest = if handler {
-        " (the lowest while the event watches)"
-    } else {
-        ""
-    };
-    format!(
-        "the action starts with the vehicle {} at {}, {:.2} % of battery{lowest}, {:.2} s into \
-         the mission at the latest, AVOID_OBSTACLES {}",
-        if s.airborne {
-            "flying"
-        } else {
-            "on the ground"
-        },
-        report::show(s.position),
-        s.battery,
-        s.time,
-        if s.avoid_obstacles { "on" } else { "off" }
-    )
 }

@@ -6,7 +6,7 @@ use crate::diagnostic::Diagnostic;
 use crate::ir::{EventTransition, Handle, Module, State as IrState};
 use crate::span::Span;
 use std::collections::BTreeSet;
-use tml_sim::feasibility::{Constraint, Violation, functions};
+use tml_sim::feasibility::{Constraint, State as ModelState, Violation, functions};
 use tml_sim::world::World;
 
 /// Where an action runs: in a task of the main line, in a handler firing during one, or in a
@@ -30,8 +30,56 @@ pub struct Site<'a> {
     pub name: &'a str,
     pub span: Span,
     pub place: Place,
-    /// The state it starts from, in words.
-    pub state: String,
+    /// The state it starts from, put in words only when a finding is reported.
+    pub state: Start,
+}
+
+/// The vehicle's state a finding's note describes.
+#[derive(Debug, Clone, Copy)]
+pub enum Start {
+    /// Where the vehicle is before the action is not known.
+    Unknown,
+    /// The state the action starts from; `lowest` when it is the lowest battery while an event
+    /// watches (a handler's action).
+    Before { state: ModelState, lowest: bool },
+    /// The state right after the action (TML1007).
+    After(ModelState),
+}
+
+impl Start {
+    fn describe(&self) -> String {
+        let on = |b: bool| if b { "on" } else { "off" };
+        match *self {
+            Start::Unknown => "where the vehicle is before this action is not known (after an \
+                               EXPLORE_SPACE, a label not memorized on this path or a frame the \
+                               world does not have): only its destination was checked"
+                .to_string(),
+            Start::Before { state: s, lowest } => format!(
+                "the action starts with the vehicle {} at {}, {:.2} % of battery{}, {:.2} s into \
+                 the mission at the latest, AVOID_OBSTACLES {}",
+                if s.airborne {
+                    "flying"
+                } else {
+                    "on the ground"
+                },
+                show(s.position),
+                s.battery,
+                if lowest {
+                    " (the lowest while the event watches)"
+                } else {
+                    ""
+                },
+                s.time,
+                on(s.avoid_obstacles)
+            ),
+            Start::After(s) => format!(
+                "after it the vehicle is at {} with {:.2} % of battery, AVOID_OBSTACLES {}",
+                show(s.position),
+                s.battery,
+                on(s.avoid_obstacles)
+            ),
+        }
+    }
 }
 
 /// Collects the findings, each (code, action) once.
@@ -183,7 +231,7 @@ fn finish(module: &Module, site: &Site<'_>, d: Diagnostic, help: Option<String>)
                 format!("in task `{}`", module.state_path(task)),
             ),
     };
-    let d = d.with_note(site.state.clone());
+    let d = d.with_note(site.state.describe());
     match help {
         Some(h) => d.with_help(h),
         None => d,

@@ -11,7 +11,7 @@
 
 use super::action::{Checker, Checks};
 use super::motion::Flight;
-use super::report::{self, Place, Reporter, Site};
+use super::report::{self, Place, Reporter, Site, Start};
 use crate::ir::{
     ActionCall, Effect, EventTransition, Handle, State as IrState, StateKind, Termination,
 };
@@ -365,12 +365,7 @@ impl<'c> Walk<'c> {
             name,
             span: module.actions.span(call),
             place: self.place(leaf),
-            state: format!(
-                "after it the vehicle is at {} with {:.2} % of battery, AVOID_OBSTACLES {}",
-                report::show(s.position),
-                s.battery,
-                if s.avoid_obstacles { "on" } else { "off" }
-            ),
+            state: Start::After(s),
         };
         let reserve = cx.limits.reserve;
         self.report.push(report::no_return(
