@@ -196,7 +196,9 @@ fn every_broken_profile_draws_its_diagnostic() {
 /// shipped file: `file_too_large` below draws it with a lowered limit. The graph checks'
 /// codes (TML08xx) are drawn by `missions/defects/` instead (`tests/graph_checks.rs`), the
 /// world file codes (TML09xx) by `missions/broken/worlds/` (`sim/tests/world_errors.rs`), the
-/// feasibility codes (TML10xx) by `missions/infeasible/` (`tests/feasibility_checks.rs`).
+/// feasibility codes (TML10xx) by `missions/infeasible/` (`tests/feasibility_checks.rs`), the
+/// project file codes (TML11xx), which need a folder around the mission, by
+/// `tests/cli.rs` (`a_project_file_picks_the_profile_and_its_errors_stop_tmlc`).
 #[test]
 fn every_code_has_a_broken_file() {
     let dir = broken_dir();
@@ -213,7 +215,8 @@ fn every_code_has_a_broken_file() {
     let missing: Vec<String> = codes::ALL
         .iter()
         .map(|info| info.code)
-        .filter(|&code| code != codes::TOO_LARGE && !covered.contains(&code))
+        .filter(|&code| code != codes::TOO_LARGE && code.0 / 100 != 11)
+        .filter(|code| !covered.contains(code))
         .map(|code| code.to_string())
         .collect();
     assert!(

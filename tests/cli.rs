@@ -644,3 +644,64 @@ fn errors_write_no_binary() {
     load(&std::fs::read(&out).unwrap());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_project_file_picks_the_profile_and_its_errors_stop_tmlc() {
+    let dir = support::temp_dir("tml-cli", "project");
+    let sprayer = format!(
+        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\n",
+        tml_compiler::profile::BUILTIN_SOURCE
+    );
+    std::fs::create_dir_all(dir.join("profiles")).unwrap();
+    std::fs::create_dir_all(dir.join("fields")).unwrap();
+    std::fs::write(dir.join("profiles/sprayer.toml"), sprayer).unwrap();
+    let mission = dir.join("fields/spray.xml");
+    std::fs::write(
+        &mission,
+        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n",
+    )
+    .unwrap();
+    let mission = mission.to_str().unwrap();
+    let check = |args: &[&str]| tmlc(&[&[mission, "--check"], args].concat(), None);
+
+    // No tml.toml: the built-in profile has no SPRAY.
+    assert!(stderr(&check(&[])).contains("TML0200"));
+    // A tml.toml above the mission picks the profile; `--profile` still wins over it.
+    std::fs::write(
+        dir.join("tml.toml"),
+        "profile = \"profiles/sprayer.toml\"\n",
+    )
+    .unwrap();
+    let o = check(&[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&check(&["--profile", "compiler/src/profile/default.toml"])).contains("TML0200")
+    );
+
+    // `tmlc schema` in the project's folder takes the same profile.
+    let schema = Command::new(env!("CARGO_BIN_EXE_tmlc"))
+        .arg("schema")
+        .current_dir(dir.join("fields"))
+        .output()
+        .unwrap();
+    assert!(schema.status.success(), "{}", stderr(&schema));
+    assert!(String::from_utf8_lossy(&schema.stdout).contains("\"SPRAY\""));
+
+    // Its own errors and a file it cannot read stop tmlc, pointing into tml.toml.
+    for (project, code, at) in [
+        (
+            "profile = \"profiles/sprayer.toml\"\nwrld = \"w.toml\"\n",
+            "TML1100",
+            ":2:1",
+        ),
+        ("profile = \"profile/sprayer.toml\"\n", "TML1101", ":1:12"),
+    ] {
+        std::fs::write(dir.join("tml.toml"), project).unwrap();
+        let o = check(&[]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(&format!("error[{code}]")), "{err}");
+        assert!(err.contains(&format!("tml.toml{at}")), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

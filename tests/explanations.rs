@@ -6,18 +6,23 @@
 //! - a ```xml Example draws its code with the stated severity, and no code the prose does not
 //!   name (a cascade the reader is told of); a ```xml Fix checks with no diagnostic at all;
 //! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads;
-//! - for the world file codes (TML09xx), the same through `tml_sim::world::parse`.
+//! - for the world file codes (TML09xx), the same through `tml_sim::world::parse`;
+//! - for the project file codes (TML11xx), the same through `project::load`, in a folder that
+//!   holds a profile and a world (`project_codes`).
 //!
 //! The graph checks' examples (TML08xx) go through the whole compiler (`compile::compile_source`),
 //! since their findings need the lowered mission; the feasibility checks' (TML10xx) through it
 //! too, in the default world (`tml_sim::world::default_world()`) with the built-in profile's
 //! vehicle; the others through `check` alone.
 
+mod support;
+
 use tml_compiler::check;
 use tml_compiler::codes::{self, Code, CodeInfo};
 use tml_compiler::compile::{self, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
+use tml_compiler::project;
 use tml_compiler::{Diagnostic, Severity};
 
 /// Codes whose Example cannot be written inline and checked with the default limits; their Fix
@@ -146,6 +151,33 @@ fn is_world(code: Code) -> bool {
     code.0 / 100 == 9
 }
 
+fn is_project(code: Code) -> bool {
+    code.0 / 100 == 11
+}
+
+/// The codes a project file draws when it is read in a folder that holds `profiles/quad.toml`
+/// (the built-in profile) and `worlds/hall.toml` (the default world), and nothing else.
+fn project_codes(text: &str) -> Vec<Diagnostic> {
+    let dir = support::temp_dir("tml-explain", "project");
+    for (file, source) in [
+        ("profiles/quad.toml", profile::BUILTIN_SOURCE),
+        ("worlds/hall.toml", tml_sim::world::DEFAULT_WORLD),
+    ] {
+        let file = dir.join(file);
+        std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+        std::fs::write(file, source).unwrap();
+    }
+    let path = dir.join(project::FILE_NAME);
+    std::fs::write(&path, text).unwrap();
+    let loaded = project::load(&path);
+    std::fs::remove_dir_all(&dir).unwrap();
+    loaded
+        .problems
+        .into_iter()
+        .flat_map(|p| p.diagnostics)
+        .collect()
+}
+
 /// The codes a world file draws, or `None` when it reads.
 fn world_codes(text: &str) -> Option<Vec<&'static str>> {
     tml_sim::world::parse(text)
@@ -192,6 +224,10 @@ fn problems(info: &CodeInfo) -> Vec<String> {
             None => out.push(format!("the Example world reads; expected {code}")),
             Some(found) => out.extend(world_problem(code, &found)),
         },
+        Ok(Block { lang: "toml", text }) if is_project(code) => {
+            let found = project_codes(&text);
+            out.extend(example_problem(code, prose, severity, &found));
+        }
         Ok(Block { lang: "toml", text }) => match profile::load(&text) {
             Ok(_) => out.push(format!("the Example profile loads; expected {code}")),
             Err(found) => out.extend(example_problem(code, prose, severity, &found)),
@@ -210,6 +246,15 @@ fn problems(info: &CodeInfo) -> Vec<String> {
         Ok(Block { lang: "toml", text }) if is_world(code) => {
             if let Some(found) = world_codes(&text) {
                 out.push(format!("the Fix world does not read: {found:?}"));
+            }
+        }
+        Ok(Block { lang: "toml", text }) if is_project(code) => {
+            let found = project_codes(&text);
+            if !found.is_empty() {
+                out.push(format!(
+                    "the Fix project file does not read: {}",
+                    describe(&found)
+                ));
             }
         }
         Ok(Block { lang: "toml", text }) => {

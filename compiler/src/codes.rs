@@ -147,6 +147,10 @@ codes! {
     NO_PATH = 1004, "TML1004", "AVOID_OBSTACLES finds no path to the destination";
     STRAIGHT_INTO_OBSTACLE = 1005, "TML1005", "a straight leg without AVOID_OBSTACLES passes too close to an obstacle";
     NO_RETURN = 1007, "TML1007", "after an action the vehicle cannot return to its take-off point and land";
+
+    // The project file `tml.toml` (`docs/editors.md`), read by `tmlc` and the language server.
+    PROJECT_INVALID = 1100, "TML1100", "the project file `tml.toml` is not valid";
+    PROJECT_FILE = 1101, "TML1101", "a file the project file names cannot be used";
 }
 
 pub fn lookup(text: &str) -> Option<&'static CodeInfo> {

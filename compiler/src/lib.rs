@@ -21,11 +21,13 @@ pub mod limits;
 pub mod mission;
 pub mod opt;
 pub mod profile;
+pub mod project;
 pub mod render;
 pub mod span;
 pub mod suggest;
 pub mod syntax;
 pub mod value;
+pub mod xsd;
 
 pub use diagnostic::{Diagnostic, Severity};
 pub use span::Span;

@@ -9,7 +9,7 @@ mod common;
 
 use common::{read_text, same_file, write_file, write_stdout};
 
-use clap::{Parser, ValueEnum};
+use clap::{Parser, Subcommand, ValueEnum};
 use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
 use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
@@ -22,12 +22,21 @@ use tml_compiler::feasibility;
 use tml_compiler::ir;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
+use tml_compiler::project;
 use tml_compiler::render::{self, SourceFile};
 use tml_sim::world::{self, World};
 
 #[derive(Parser)]
-#[command(name = "tmlc", version, about = "The TML mission compiler", long_about = None)]
+#[command(
+    name = "tmlc",
+    version,
+    about = "The TML mission compiler",
+    long_about = None,
+    args_conflicts_with_subcommands = true
+)]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
     /// The mission file; `-` reads standard input.
     file: Option<String>,
     /// Check the mission, graph checks included, and report every problem; write nothing.
@@ -52,12 +61,14 @@ struct Cli {
     /// Leave the debug section (names and source locations) out of the binary.
     #[arg(long, conflicts_with = "check")]
     strip: bool,
-    /// A vehicle profile (TOML) to use instead of the built-in one.
+    /// A vehicle profile (TOML) to use instead of the built-in one, or of the one the nearest
+    /// `tml.toml` names (in the mission's folder or above it; `docs/editors.md`).
     #[arg(long, value_name = "FILE")]
     profile: Option<String>,
     /// A world file (TOML, `docs/world.md`): check that the mission can be flown there, from its
     /// start (clearance, battery, speed, geofence, paths; `docs/feasibility.md`). Without it only
-    /// the destinations given absolutely are checked, against the profile's geofence.
+    /// the destinations given absolutely are checked, against the profile's geofence. By
+    /// default, the world the nearest `tml.toml` names, if any.
     #[arg(long, value_name = "FILE")]
     world: Option<String>,
     /// How diagnostics are written on standard error.
@@ -75,6 +86,23 @@ struct Cli {
     /// Print the built-in vehicle profile (a starting point for `--profile`).
     #[arg(long, conflicts_with = "file")]
     print_profile: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the language server on standard input and output (`docs/editors.md`).
+    Lsp,
+    /// Write an XML Schema of TML for the vehicle profile, so that generic XML editors validate
+    /// missions too (`docs/editors.md`).
+    Schema {
+        /// A vehicle profile (TOML) to use instead of the built-in one, or of the one the
+        /// nearest `tml.toml` (in the current folder or above it) names.
+        #[arg(long, value_name = "FILE")]
+        profile: Option<String>,
+        /// Write the schema to FILE (atomically) instead of standard output.
+        #[arg(short = 'o', value_name = "FILE")]
+        output: Option<String>,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -121,6 +149,43 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: &Cli) -> Result<ExitCode, String> {
+    match &cli.command {
+        Some(Command::Lsp) => {
+            // The protocol's exit codes: 0 after `shutdown`, 1 for `exit` without it.
+            return match tml_lsp::run_stdio() {
+                Ok(tml_lsp::Outcome::Clean) => Ok(ExitCode::SUCCESS),
+                Ok(tml_lsp::Outcome::ExitWithoutShutdown) => Ok(ExitCode::from(1)),
+                Err(e) => Err(format!("language server: {e}")),
+            };
+        }
+        Some(Command::Schema { profile, output }) => {
+            let project = match profile {
+                None => std::env::current_dir()
+                    .ok()
+                    .and_then(|dir| project::find(&dir))
+                    .map(|p| project::load(&p)),
+                Some(_) => None,
+            };
+            if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
+                report_project(cli, loaded)?;
+                return Ok(ExitCode::from(1));
+            }
+            let profile = match project {
+                Some(loaded) => loaded.profile,
+                None => match load_profile(cli, profile.as_deref())? {
+                    Some(profile) => profile,
+                    None => return Ok(ExitCode::from(1)),
+                },
+            };
+            let schema = tml_compiler::xsd::generate(&profile);
+            match output.as_deref() {
+                None | Some("-") => write_stdout(schema.as_bytes())?,
+                Some(path) => write_file(Path::new(path), schema.as_bytes())?,
+            }
+            return Ok(ExitCode::SUCCESS);
+        }
+        None => {}
+    }
     if let Some(code) = &cli.explain {
         let info = codes::lookup(code)
             .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
@@ -143,31 +208,34 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         .file
         .as_deref()
         .ok_or("no mission file given; try `tmlc mission.xml --check`")?;
-    let profile = match &cli.profile {
-        None => Profile::builtin(),
-        Some(path) => {
-            let text =
-                std::fs::read(path).map_err(|e| format!("cannot read profile `{path}`: {e}"))?;
-            let text = String::from_utf8_lossy(&text).into_owned();
-            match profile::load(&text) {
-                Ok(p) => p,
-                Err(diagnostics) => {
-                    emit(
-                        cli,
-                        &SourceFile {
-                            name: path,
-                            text: &text,
-                        },
-                        &diagnostics,
-                    )?;
-                    return Ok(ExitCode::from(1));
-                }
-            }
+    let mission_dir = match file {
+        "-" => std::env::current_dir().ok(),
+        _ => std::fs::canonicalize(file)
+            .ok()
+            .and_then(|p| p.parent().map(Path::to_path_buf)),
+    };
+    let project = match (&cli.profile, &cli.world, mission_dir) {
+        (None, _, Some(dir)) | (_, None, Some(dir)) => {
+            project::find(&dir).map(|p| project::load(&p))
         }
+        _ => None,
+    };
+    if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
+        report_project(cli, loaded)?;
+        return Ok(ExitCode::from(1));
+    }
+    let (project_profile, project_world) =
+        project.map_or((None, None), |p| (Some(p.profile), p.world));
+    let profile = match (&cli.profile, project_profile) {
+        (None, Some(profile)) => profile,
+        (path, _) => match load_profile(cli, path.as_deref())? {
+            Some(profile) => profile,
+            None => return Ok(ExitCode::from(1)),
+        },
     };
     let limits = Limits::default();
     let world = match &cli.world {
-        None => None,
+        None => project_world,
         Some(path) => match load_world(cli, path)? {
             Some(w) => Some(w),
             None => return Ok(ExitCode::from(1)),
@@ -259,6 +327,39 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
 const WITHOUT_WORLD: &str = "note: no `--world` given: of the feasibility checks only the \
      geofence and ceiling were checked, at destinations given absolutely; `--world W` checks \
      clearance, battery, speed and paths in the world W";
+
+/// Reports the problems of a project file (`tml.toml`) and of the files it names.
+fn report_project(cli: &Cli, loaded: &project::Loaded) -> Result<(), String> {
+    for problems in &loaded.problems {
+        let name = problems.path.display().to_string();
+        let file = SourceFile {
+            name: &name,
+            text: &problems.text,
+        };
+        emit(cli, &file, &problems.diagnostics)?;
+    }
+    Ok(())
+}
+
+/// The profile at `path` (the built-in one for none), or `None` once its errors are reported.
+fn load_profile(cli: &Cli, path: Option<&str>) -> Result<Option<Profile>, String> {
+    let Some(path) = path else {
+        return Ok(Some(Profile::builtin()));
+    };
+    let text = std::fs::read(path).map_err(|e| format!("cannot read profile `{path}`: {e}"))?;
+    let text = String::from_utf8_lossy(&text).into_owned();
+    match profile::load(&text) {
+        Ok(p) => Ok(Some(p)),
+        Err(diagnostics) => {
+            let file = SourceFile {
+                name: path,
+                text: &text,
+            };
+            emit(cli, &file, &diagnostics)?;
+            Ok(None)
+        }
+    }
+}
 
 /// The world of `--world`, or `None` once its errors are reported.
 fn load_world(cli: &Cli, path: &str) -> Result<Option<World>, String> {

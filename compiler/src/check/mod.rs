@@ -10,8 +10,8 @@ mod conditions;
 mod dialect;
 mod events;
 mod labels;
-mod references;
-mod schema;
+pub mod references;
+pub mod schema;
 mod tasks;
 
 use crate::codes;
@@ -163,6 +163,9 @@ impl<'d, 'a> Checker<'d, 'a> {
         // missing already.
         let mut meant: Vec<&str> = Vec::new();
         for attr in self.doc.attributes(el) {
+            if is_schema_machinery(attr.name) {
+                continue;
+            }
             if !spec.attributes.contains(&attr.name) {
                 let mut d = Diagnostic::error(
                     codes::UNKNOWN_ATTRIBUTE,
@@ -316,4 +319,10 @@ pub(crate) fn list(names: &[&str]) -> String {
         .map(|n| format!("`{n}`"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// Namespace declarations and `xsi:` attributes, which point XML editors at a schema (`tmlc
+/// schema`, `docs/schema.md`) and mean nothing to the mission; every XSD validator allows them.
+fn is_schema_machinery(name: &str) -> bool {
+    name == "xmlns" || name.starts_with("xmlns:") || name.starts_with("xsi:")
 }

@@ -17,11 +17,7 @@ const MAX_LISTED: usize = 8;
 
 impl Checker<'_, '_> {
     pub(super) fn resolve(&mut self, path: &str, span: Span) -> Option<TaskId> {
-        let segments: Vec<&str> = path
-            .split('/')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .collect();
+        let segments = path_segments(path);
         if segments.is_empty() {
             self.report(
                 Diagnostic::error(codes::UNKNOWN_TASK, "an empty task reference", span)
@@ -75,39 +71,28 @@ impl Checker<'_, '_> {
     /// Tasks whose name chain ends with `segments`, root-anchored ones preferred.
     fn matches(&mut self, segments: &[&str], same: impl Fn(&str, &str) -> bool) -> Vec<TaskId> {
         let last = segments[segments.len() - 1];
-        let candidates: Vec<TaskId> = if same("a", "A") {
+        let candidates: Vec<u32> = if same("a", "A") {
             let key = names_fold(last);
             (0..self.tasks.len())
                 .filter(|&i| names_fold(&self.tasks[i].name) == key)
-                .map(|i| TaskId(i as u32))
+                .map(|i| i as u32)
                 .collect()
         } else {
-            self.tasks_named(last)
+            self.tasks_named(last).into_iter().map(|t| t.0).collect()
         };
-        let mut anchored = Vec::new();
-        let mut suffix = Vec::new();
-        for id in candidates {
-            let chain: Vec<TaskId> = crate::mission::ancestry(&self.tasks, id)
-                .take(segments.len() + 1)
-                .collect();
-            let ends_with_path = chain.len() >= segments.len()
-                && chain
-                    .iter()
-                    .zip(segments.iter().rev())
-                    .all(|(t, segment)| same(&self.tasks[t.0 as usize].name, segment));
-            if ends_with_path {
-                if chain.len() == segments.len() {
-                    anchored.push(id)
-                } else {
-                    suffix.push(id)
-                }
-            }
-        }
-        if anchored.len() == 1 {
-            anchored
-        } else {
-            anchored.into_iter().chain(suffix).collect()
-        }
+        let tasks = &self.tasks;
+        chain_matches(
+            segments,
+            candidates,
+            |i| {
+                let task = &tasks[i as usize];
+                (task.name.as_str(), task.parent.map(|p| p.0))
+            },
+            same,
+        )
+        .into_iter()
+        .map(TaskId)
+        .collect()
     }
 
     /// The tasks called `name`, in document order, from an index built on the first reference.
@@ -222,6 +207,70 @@ impl Checker<'_, '_> {
     }
 }
 
+/// The names of a task reference: its `/`-separated segments, trimmed, empty ones left out.
+pub fn path_segments(path: &str) -> Vec<&str> {
+    path.split('/')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// Of `candidates`, the tasks whose chain of names from the root ends with `segments` (compared
+/// with `same`): the one whose whole chain is the path when exactly one is, else every match,
+/// root-anchored ones first. `task` gives a task's name and parent; `segments` is not empty.
+pub fn chain_matches<'t>(
+    segments: &[&str],
+    candidates: impl IntoIterator<Item = u32>,
+    task: impl Fn(u32) -> (&'t str, Option<u32>),
+    same: impl Fn(&str, &str) -> bool,
+) -> Vec<u32> {
+    let mut anchored = Vec::new();
+    let mut suffix = Vec::new();
+    for id in candidates {
+        let chain: Vec<u32> = std::iter::successors(Some(id), |&t| task(t).1)
+            .take(segments.len() + 1)
+            .collect();
+        let ends_with_path = chain.len() >= segments.len()
+            && chain
+                .iter()
+                .zip(segments.iter().rev())
+                .all(|(&t, segment)| same(task(t).0, segment));
+        if ends_with_path {
+            if chain.len() == segments.len() {
+                anchored.push(id)
+            } else {
+                suffix.push(id)
+            }
+        }
+    }
+    if anchored.len() == 1 {
+        anchored
+    } else {
+        anchored.into_iter().chain(suffix).collect()
+    }
+}
+
+/// The tasks a reference denotes in a task tree given as (name, parent) per task, as the checker
+/// resolves it: exact names first, names that differ only in case (and `_`/space runs) when
+/// none matches exactly. Several when ambiguous, none when unknown or empty.
+pub fn resolve_path(tasks: &[(&str, Option<u32>)], path: &str) -> Vec<u32> {
+    let segments = path_segments(path);
+    let Some(&last) = segments.last() else {
+        return Vec::new();
+    };
+    let task = |i: u32| tasks[i as usize];
+    let exact = (0..tasks.len() as u32).filter(|&i| tasks[i as usize].0 == last);
+    let found = chain_matches(&segments, exact, task, |a, b| a == b);
+    if !found.is_empty() {
+        return found;
+    }
+    let key = names_fold(last);
+    let folded = (0..tasks.len() as u32).filter(|&i| names_fold(tasks[i as usize].0) == key);
+    chain_matches(&segments, folded, task, |a, b| {
+        names_fold(a) == names_fold(b)
+    })
+}
+
 /// Tasks by name without a key string or a vector per name: the first task of each name hash,
 /// and for each task the next one with the same hash.
 pub(super) struct TaskNames {
@@ -242,4 +291,36 @@ impl TaskNames {
 
 fn hash(name: &str) -> u64 {
     BuildHasherDefault::<rustc_hash::FxHasher>::default().hash_one(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resolve_path;
+
+    #[test]
+    fn paths_resolve_as_the_checker_resolves_them() {
+        // Survey/Corner, Back, Back/Corner, Back/corner b, Back/Survey
+        let tasks = [
+            ("Survey", None),
+            ("Corner", Some(0)),
+            ("Back", None),
+            ("Corner", Some(2)),
+            ("corner b", Some(2)),
+            ("Survey", Some(2)),
+        ];
+        for (path, want) in [
+            ("Survey/Corner", &[1][..]),
+            (" Back / Corner ", &[3]),
+            ("Corner", &[1, 3]),
+            // The root-anchored chain wins over one that only ends with the path.
+            ("Survey", &[0]),
+            ("CORNER_B", &[4]),
+            ("back/CORNER B", &[4]),
+            ("Nowhere", &[]),
+            ("/", &[]),
+            ("", &[]),
+        ] {
+            assert_eq!(resolve_path(&tasks, path), want, "{path}");
+        }
+    }
 }

@@ -245,14 +245,19 @@ impl<'a> Checker<'_, 'a> {
                     adopted.push(child);
                 }
                 _ => {
-                    self.report(
-                        Diagnostic::error(
-                            codes::STRAY_ARGUMENT,
-                            "an <argument> outside any action",
-                            self.doc.element(child).name_span,
-                        )
-                        .with_help("move it inside the <action> it belongs to"),
+                    let mut d = Diagnostic::error(
+                        codes::STRAY_ARGUMENT,
+                        "an <argument> outside any action",
+                        self.doc.element(child).name_span,
                     );
+                    if let Some((message, edits, applicability)) =
+                        self.stray_argument_fix(child, children)
+                    {
+                        d = d.with_suggestion(message, edits, applicability);
+                    } else {
+                        d = d.with_help("move it inside the <action> it belongs to");
+                    }
+                    self.report(d);
                 }
             }
         }
@@ -262,6 +267,60 @@ impl<'a> Checker<'_, 'a> {
             }
         }
         out
+    }
+
+    /// With one action beside it: move the stray argument into that action, or remove it when
+    /// the action already has an argument of that name (surely, if with the same value).
+    fn stray_argument_fix(
+        &self,
+        argument: ElementId,
+        siblings: &[ElementId],
+    ) -> Option<(String, Vec<Edit>, Applicability)> {
+        let doc = self.doc;
+        let mut actions = siblings.iter().filter(|&&c| self.name(c) == "action");
+        let (&action, None) = (actions.next()?, actions.next()) else {
+            return None;
+        };
+        let name = doc.attribute(argument, "name")?.value.trim().to_string();
+        let value = |el: ElementId| doc.attribute(el, "value").map(|a| a.value.to_string());
+        let removal = Edit {
+            span: whole_lines(doc.source, doc.element(argument).span),
+            replacement: String::new(),
+        };
+        let twin = doc.children(action).find(|&c| {
+            doc.element(c).name == "argument"
+                && doc
+                    .attribute(c, "name")
+                    .is_some_and(|a| a.value.trim() == name)
+        });
+        if let Some(twin) = twin {
+            let same = value(twin) == value(argument);
+            let applicability = if same {
+                Applicability::MachineApplicable
+            } else {
+                Applicability::MaybeIncorrect
+            };
+            let message = format!("remove it: the action already has its `{name}`");
+            return Some((message, vec![removal], applicability));
+        }
+        let tag = doc.element(action).start_tag;
+        let indent = indent_of(doc.source, tag);
+        let text = doc.text(doc.element(argument).span);
+        let insertion = if doc.element(action).self_closing {
+            Edit {
+                span: Span::new(tag.end as usize - 2, tag.end as usize),
+                replacement: format!(">\n{indent}  {text}\n{indent}</action>"),
+            }
+        } else {
+            Edit {
+                span: tag.end_point(),
+                replacement: format!("\n{indent}  {text}"),
+            }
+        };
+        let mut edits = vec![removal, insertion];
+        edits.sort_by_key(|e| e.span.start);
+        let message = "move the argument inside the action".to_string();
+        Some((message, edits, Applicability::MachineApplicable))
     }
 
     fn adopted_arguments(
@@ -274,13 +333,7 @@ impl<'a> Checker<'_, 'a> {
         let tag = self.doc.element(action).start_tag;
         let close = Span::new(tag.end as usize - 2, tag.end as usize);
         let after = self.doc.element(last).span.end_point();
-        let line_start = self.doc.source[..tag.start as usize]
-            .rfind('\n')
-            .map_or(0, |i| i + 1);
-        let indent: String = self.doc.source[line_start..tag.start as usize]
-            .chars()
-            .take_while(|c| c.is_whitespace())
-            .collect();
+        let indent = indent_of(self.doc.source, tag);
         let what = if count == 1 {
             "an <argument> stands"
         } else {
@@ -462,5 +515,31 @@ impl<'a> Checker<'_, 'a> {
                 Applicability::MaybeIncorrect,
             ),
         );
+    }
+}
+
+/// The white space that starts the line `span` begins on.
+fn indent_of(source: &str, span: Span) -> String {
+    let line_start = source[..span.start as usize]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    source[line_start..span.start as usize]
+        .chars()
+        .take_while(|c| c.is_whitespace())
+        .collect()
+}
+
+/// `span` widened to its whole lines, with the line break, when nothing else stands on them.
+fn whole_lines(source: &str, span: Span) -> Span {
+    let (start, end) = (span.start as usize, span.end as usize);
+    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = source[end..]
+        .find('\n')
+        .map_or(source.len(), |i| end + i + 1);
+    let blank = |s: &str| s.chars().all(char::is_whitespace);
+    if blank(&source[line_start..start]) && blank(&source[end..line_end]) {
+        Span::new(line_start, line_end)
+    } else {
+        span
     }
 }

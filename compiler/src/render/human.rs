@@ -80,6 +80,17 @@ fn preview(text: &str, s: &crate::diagnostic::Suggestion) -> Option<String> {
     if end > text.len() || !text.is_char_boundary(start) || !text.is_char_boundary(end) {
         return None;
     }
+    // Deleting whole lines leaves nothing to show but the lines around them.
+    let whole_lines = |e: &crate::diagnostic::Edit| {
+        let (a, b) = (e.span.start as usize, e.span.end as usize);
+        e.replacement.is_empty()
+            && (a == 0 || text.as_bytes()[a - 1] == b'\n')
+            && b > a
+            && text.as_bytes()[b - 1] == b'\n'
+    };
+    if s.edits.iter().all(whole_lines) {
+        return None;
+    }
     let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[end..].find('\n').map_or(text.len(), |i| end + i);
     let mut edits: Vec<_> = s.edits.iter().collect();

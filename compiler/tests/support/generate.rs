@@ -93,7 +93,9 @@ impl Writer {
     fn ordinary_leaf(&mut self, name: &str, i: usize) {
         let x = format!("{}.{}", i % 17, i % 10);
         let y = format!("{}.5", i % 13);
-        let z = format!("{}.0", 1 + i % 3);
+        // Below the built-in profile's ceiling (3 m for the body's top), so that the checks
+        // that need no world find nothing either.
+        let z = format!("{}.5", i % 3);
         match i % 8 {
             0 => {
                 let point = format!("({x}, {y}, {z})");

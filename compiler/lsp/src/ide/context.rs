@@ -1,0 +1,987 @@
+//! Where the cursor is, in text that is being typed.
+//!
+//! A hand-written, tolerant scan reads the whole text into a flat tree of elements (the same
+//! spans as `tml_compiler::syntax` gives on well-formed XML), never stopping at an error: a
+//! half-typed tag ends where the next `<` begins, an attribute value whose closing quote is not
+//! typed yet ends at the end of its line (or at a `<`, which no value may hold), an end tag that
+//! closes nothing is set aside, and elements left open are closed by their ancestor's end tag or
+//! by the end of the text. The scan is one pass, linear in the text (the open-element stack is
+//! bounded, so matching an end tag is too). [`locate`] then says what the cursor is in, and the
+//! helpers at the end read the document as the checker does: which action an argument belongs
+//! to, which attribute names a memory label, the task tree.
+
+use std::borrow::Cow;
+use tml_compiler::Span;
+use tml_compiler::profile::{self, ActionId, Found, LabelUse, ParamType, ParameterId, Profile};
+
+/// Deeper elements are read as leaves, which keeps end-tag matching linear. The checker refuses
+/// missions deeper than 128 levels anyway.
+const MAX_DEPTH: usize = 256;
+
+/// The elements of a text, in document order: an element's descendants follow it contiguously.
+pub(crate) struct Tree<'a> {
+    pub text: &'a str,
+    pub elements: Vec<Element>,
+    attrs: Vec<Attr>,
+    /// Comments, CDATA sections, processing instructions, declarations; `bool`: terminated.
+    quiet: Vec<(Span, bool)>,
+    /// End tags that close no open element (often one being typed); `bool`: has its `>`.
+    stray_ends: Vec<(Span, bool)>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Element {
+    /// The name after `<`; empty for a lone `<`.
+    pub name: Span,
+    /// From `<` to after `>`, or to where the unfinished tag stops.
+    pub start_tag: Span,
+    /// The start tag has its `>` (or `/>`).
+    pub tag_closed: bool,
+    pub self_closing: bool,
+    pub end_tag: Option<Span>,
+    /// The whole element: to the end of its end tag; to the end of its start tag when it has no
+    /// content; when it is never closed, to where an enclosing element's end tag begins or to the
+    /// end of the text.
+    pub span: Span,
+    pub parent: Option<usize>,
+    /// One past the index of its last descendant.
+    subtree_end: usize,
+    attrs: (usize, usize),
+}
+
+impl Element {
+    /// Whether the element holds content: a start tag with `>`, not self-closed, with a name.
+    fn has_content(&self) -> bool {
+        self.tag_closed && !self.self_closing && !self.name.is_empty()
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Attr {
+    pub name: Span,
+    /// The raw value after the opening quote: to the closing quote, or, when that is missing, to
+    /// the end of the line or a `<`. None without `=` and a quote.
+    pub value: Option<Span>,
+    pub quote: u8,
+    /// The closing quote is there.
+    pub closed: bool,
+}
+
+/// `Span::new` inlined (it is not across crates): the scan makes several per element. Offsets
+/// past `u32::MAX` are clamped, as `Span::new` clamps them.
+#[inline]
+fn span(start: usize, end: usize) -> Span {
+    let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+    Span {
+        start: clamp(start),
+        end: clamp(end.max(start)),
+    }
+}
+
+fn is_name_byte(c: u8) -> bool {
+    !(c.is_ascii_whitespace() || matches!(c, b'/' | b'>' | b'<' | b'=' | b'"' | b'\''))
+}
+
+fn skip_name(b: &[u8], mut k: usize) -> usize {
+    while k < b.len() && is_name_byte(b[k]) {
+        k += 1;
+    }
+    k
+}
+
+fn skip_ws(b: &[u8], mut k: usize) -> usize {
+    while k < b.len() && b[k].is_ascii_whitespace() {
+        k += 1;
+    }
+    k
+}
+
+fn find(b: &[u8], from: usize, what: &[u8]) -> Option<usize> {
+    if from >= b.len() {
+        return None;
+    }
+    b[from..]
+        .windows(what.len())
+        .position(|w| w == what)
+        .map(|p| from + p)
+}
+
+/// A quoted value whose quote is at `q`: (end of the value, closed, where scanning goes on).
+fn quoted(b: &[u8], q: usize) -> (usize, bool, usize) {
+    let quote = b[q];
+    let mut first_newline = None;
+    for (p, &c) in b.iter().enumerate().skip(q + 1) {
+        if c == quote {
+            return (p, true, p + 1);
+        }
+        if c == b'\n' && first_newline.is_none() {
+            first_newline = Some(p);
+        }
+        if c == b'<' {
+            let end = first_newline.unwrap_or(p);
+            return (end, false, end);
+        }
+    }
+    let end = first_newline.unwrap_or(b.len());
+    (end, false, end)
+}
+
+impl<'a> Tree<'a> {
+    pub fn new(text: &'a str) -> Tree<'a> {
+        let b = text.as_bytes();
+        // About one element and one attribute per 40 bytes in real missions.
+        let mut tree = Tree {
+            text,
+            elements: Vec::with_capacity(text.len() / 40),
+            attrs: Vec::with_capacity(text.len() / 40),
+            quiet: Vec::new(),
+            stray_ends: Vec::new(),
+        };
+        let mut stack: Vec<usize> = Vec::new();
+        let mut i = 0;
+        while let Some(p) = b[i.min(b.len())..].iter().position(|&c| c == b'<') {
+            let lt = i + p;
+            let rest = &b[lt..];
+            let skip_to = |close: &[u8], from: usize| match find(b, from, close) {
+                Some(e) => (e + close.len(), true),
+                None => (b.len(), false),
+            };
+            if rest.starts_with(b"<!--") {
+                let (end, done) = skip_to(b"-->", lt + 4);
+                tree.quiet.push((span(lt, end), done));
+                i = end;
+            } else if rest.starts_with(b"<![CDATA[") {
+                let (end, done) = skip_to(b"]]>", lt + 9);
+                tree.quiet.push((span(lt, end), done));
+                i = end;
+            } else if rest.starts_with(b"<!") {
+                let (end, done) = skip_to(b">", lt + 2);
+                tree.quiet.push((span(lt, end), done));
+                i = end;
+            } else if rest.starts_with(b"<?") {
+                let (end, done) = skip_to(b"?>", lt + 2);
+                tree.quiet.push((span(lt, end), done));
+                i = end;
+            } else if rest.starts_with(b"</") {
+                i = tree.end_tag(lt, &mut stack);
+            } else {
+                i = tree.start_tag(lt, &mut stack);
+            }
+        }
+        let len = tree.elements.len();
+        for open in stack {
+            let e = &mut tree.elements[open];
+            e.span.end = b.len() as u32;
+            e.subtree_end = len;
+        }
+        tree
+    }
+
+    fn end_tag(&mut self, lt: usize, stack: &mut Vec<usize>) -> usize {
+        let b = self.text.as_bytes();
+        let name_end = skip_name(b, lt + 2);
+        let stop = b[name_end..]
+            .iter()
+            .position(|&c| c == b'>' || c == b'<')
+            .map(|p| name_end + p);
+        let (end, closed) = match stop {
+            Some(k) if b[k] == b'>' => (k + 1, true),
+            Some(k) => (k, false),
+            None => (b.len(), false),
+        };
+        let name = &self.text[lt + 2..name_end];
+        let depth = if name.is_empty() {
+            None
+        } else {
+            stack.iter().rposition(|&e| self.name(e) == name)
+        };
+        let Some(depth) = depth else {
+            self.stray_ends.push((span(lt, end), closed));
+            return end;
+        };
+        let count = self.elements.len();
+        for &open in &stack[depth + 1..] {
+            let e = &mut self.elements[open];
+            e.span.end = lt as u32;
+            e.subtree_end = count;
+        }
+        let e = &mut self.elements[stack[depth]];
+        e.end_tag = Some(span(lt, end));
+        e.span.end = end as u32;
+        e.subtree_end = count;
+        stack.truncate(depth);
+        end
+    }
+
+    fn start_tag(&mut self, lt: usize, stack: &mut Vec<usize>) -> usize {
+        let b = self.text.as_bytes();
+        let name_end = skip_name(b, lt + 1);
+        let first_attr = self.attrs.len();
+        let mut k = name_end;
+        let (end, closed, self_closing) = loop {
+            k = skip_ws(b, k);
+            if k >= b.len() {
+                break (b.len(), false, false);
+            }
+            match b[k] {
+                b'>' => break (k + 1, true, false),
+                b'/' if b.get(k + 1) == Some(&b'>') => break (k + 2, true, true),
+                b'<' => break (k, false, false),
+                // A value without a name: skipped whole, so that its quotes stay paired.
+                b'"' | b'\'' => k = quoted(b, k).2,
+                b'/' | b'=' => k += 1,
+                _ => {
+                    let name_start = k;
+                    k = skip_name(b, k);
+                    let mut attr = Attr {
+                        name: span(name_start, k),
+                        value: None,
+                        quote: 0,
+                        closed: false,
+                    };
+                    let eq = skip_ws(b, k);
+                    if b.get(eq) == Some(&b'=') {
+                        let q = skip_ws(b, eq + 1);
+                        k = q;
+                        if let Some(&quote @ (b'"' | b'\'')) = b.get(q) {
+                            let (value_end, value_closed, next) = quoted(b, q);
+                            attr.value = Some(span(q + 1, value_end));
+                            attr.quote = quote;
+                            attr.closed = value_closed;
+                            k = next;
+                        }
+                    }
+                    self.attrs.push(attr);
+                }
+            }
+        };
+        let index = self.elements.len();
+        let element = Element {
+            name: span(lt + 1, name_end),
+            start_tag: span(lt, end),
+            tag_closed: closed,
+            self_closing,
+            end_tag: None,
+            span: span(lt, end),
+            parent: stack.last().copied(),
+            subtree_end: index + 1,
+            attrs: (first_attr, self.attrs.len()),
+        };
+        let push = element.has_content() && stack.len() < MAX_DEPTH;
+        self.elements.push(element);
+        if push {
+            stack.push(index);
+        }
+        end
+    }
+
+    pub fn name(&self, e: usize) -> &'a str {
+        &self.text[self.elements[e].name.range()]
+    }
+
+    pub fn attrs(&self, e: usize) -> &[Attr] {
+        let (start, end) = self.elements[e].attrs;
+        &self.attrs[start..end]
+    }
+
+    pub fn attr_at(&self, index: usize) -> &Attr {
+        &self.attrs[index]
+    }
+
+    /// The index (into the tree's attributes) of the element's first attribute called `name`.
+    pub fn attr_index(&self, e: usize, name: &str) -> Option<usize> {
+        let (start, end) = self.elements[e].attrs;
+        (start..end).find(|&i| self.text(self.attrs[i].name) == name)
+    }
+
+    pub fn attr(&self, e: usize, name: &str) -> Option<&Attr> {
+        self.attr_index(e, name).map(|i| &self.attrs[i])
+    }
+
+    pub fn text(&self, s: Span) -> &'a str {
+        &self.text[s.range()]
+    }
+
+    /// An attribute's value with references replaced (as written when they do not parse), not
+    /// trimmed; empty when it has none.
+    pub fn value(&self, attr: &Attr) -> Cow<'a, str> {
+        let Some(v) = attr.value else {
+            return Cow::Borrowed("");
+        };
+        let raw = self.text(v);
+        if raw.contains('&') {
+            match quick_xml::escape::unescape(raw) {
+                Ok(s) => Cow::Owned(s.into_owned()),
+                Err(_) => Cow::Borrowed(raw),
+            }
+        } else {
+            Cow::Borrowed(raw)
+        }
+    }
+
+    /// The trimmed value of the element's attribute `name`.
+    pub fn attr_value(&self, e: usize, name: &str) -> Option<String> {
+        self.attr(e, name).map(|a| self.value(a).trim().to_string())
+    }
+
+    pub fn children(&self, e: usize) -> impl Iterator<Item = usize> + '_ {
+        let end = self.elements[e].subtree_end;
+        let mut next = e + 1;
+        std::iter::from_fn(move || {
+            if next >= end {
+                return None;
+            }
+            let child = next;
+            next = self.elements[child].subtree_end;
+            Some(child)
+        })
+    }
+
+    pub fn top_level(&self) -> impl Iterator<Item = usize> + '_ {
+        let mut next = 0;
+        std::iter::from_fn(move || {
+            let e = next;
+            let element = self.elements.get(e)?;
+            next = element.subtree_end;
+            Some(e)
+        })
+    }
+}
+
+/// What the cursor is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum At {
+    /// The name after `<` of `element` (a tag being typed; its parent encloses it).
+    ElementName { element: usize, word: Span },
+    /// The name of an end tag; `open` is the element it closes or would close.
+    EndTagName { word: Span, open: Option<usize> },
+    /// An attribute name of `element`'s start tag (`word` is empty after whitespace).
+    AttributeName { element: usize, word: Span },
+    /// The value of attribute `attr` (an index for [`Tree::attr_at`]) of `element`.
+    AttributeValue { element: usize, attr: usize },
+    /// Between tags, inside `parent` (none at the top level).
+    Content { parent: Option<usize> },
+    /// Somewhere nothing is offered: a comment, between an attribute's name and value...
+    Nowhere,
+}
+
+/// The offset moved into the text and down to a character boundary.
+pub(crate) fn clamp(text: &str, offset: usize) -> usize {
+    let mut o = offset.min(text.len());
+    while !text.is_char_boundary(o) {
+        o -= 1;
+    }
+    o
+}
+
+/// Where `offset` (already clamped) stands in the tree.
+pub(crate) fn locate(tree: &Tree, o: usize) -> At {
+    let o32 = o as u32;
+    let inside =
+        |(s, done): &(Span, bool)| s.start < o32 && (o32 < s.end || (!done && o32 == s.end));
+    let after = |spans: &[(Span, bool)]| {
+        let i = spans.partition_point(|(s, _)| s.start < o32);
+        i.checked_sub(1).map(|i| spans[i])
+    };
+    if after(&tree.quiet).is_some_and(|q| inside(&q)) {
+        return At::Nowhere;
+    }
+    if let Some(stray) = after(&tree.stray_ends).filter(|s| inside(s)) {
+        let start = stray.0.start as usize;
+        let name = span(start + 2, skip_name(tree.text.as_bytes(), start + 2));
+        if o32 < name.start || o32 > name.end {
+            return At::Nowhere;
+        }
+        let open = match content(tree, start) {
+            At::Content { parent } => parent,
+            _ => None,
+        };
+        return At::EndTagName { word: name, open };
+    }
+    let last = tree
+        .elements
+        .partition_point(|e| e.start_tag.start < o32)
+        .checked_sub(1);
+    if let Some(e) = last {
+        let element = &tree.elements[e];
+        let tag = element.start_tag;
+        let in_tag = if element.tag_closed {
+            o32 < tag.end
+        } else {
+            o32 <= tag.end
+        };
+        if in_tag {
+            return in_start_tag(tree, e, o);
+        }
+    }
+    content(tree, o)
+}
+
+fn in_start_tag(tree: &Tree, e: usize, o: usize) -> At {
+    let o32 = o as u32;
+    let element = &tree.elements[e];
+    if o32 <= element.name.end {
+        return At::ElementName {
+            element: e,
+            word: element.name,
+        };
+    }
+    let (first, _) = element.attrs;
+    for (k, a) in tree.attrs(e).iter().enumerate() {
+        if let Some(v) = a.value
+            && v.start <= o32
+            && o32 <= v.end
+        {
+            return At::AttributeValue {
+                element: e,
+                attr: first + k,
+            };
+        }
+        if a.name.start <= o32 && o32 <= a.name.end {
+            return At::AttributeName {
+                element: e,
+                word: a.name,
+            };
+        }
+    }
+    if tree.text.as_bytes()[o - 1].is_ascii_whitespace() {
+        return At::AttributeName {
+            element: e,
+            word: span(o, o),
+        };
+    }
+    At::Nowhere
+}
+
+/// The place of `o` between tags: the innermost element whose content holds it, or its end tag.
+fn content(tree: &Tree, o: usize) -> At {
+    let o32 = o as u32;
+    let last = tree
+        .elements
+        .partition_point(|e| e.start_tag.start < o32)
+        .checked_sub(1);
+    let mut at = last;
+    while let Some(e) = at {
+        let element = &tree.elements[e];
+        if element.has_content() && element.start_tag.end <= o32 {
+            match element.end_tag {
+                Some(end) if o32 <= end.start => return At::Content { parent: Some(e) },
+                Some(end) if o32 < end.end => {
+                    let name = span(
+                        end.start as usize + 2,
+                        end.start as usize + 2 + element.name.len(),
+                    );
+                    if name.start <= o32 && o32 <= name.end {
+                        return At::EndTagName {
+                            word: name,
+                            open: Some(e),
+                        };
+                    }
+                    return At::Nowhere;
+                }
+                Some(_) => {}
+                None if o32 <= element.span.end => return At::Content { parent: Some(e) },
+                None => {}
+            }
+        }
+        at = element.parent;
+    }
+    At::Content { parent: None }
+}
+
+// ---- The document as the checker reads it ---------------------------------------------------
+
+/// The action an `<argument>` element belongs to: its parent `<action>`, or, as the checker
+/// adopts them, a self-closed (or unfinished) `<action>` it follows among its siblings.
+pub(crate) fn argument_action(tree: &Tree, arg: usize) -> Option<usize> {
+    let parent = tree.elements[arg].parent?;
+    if tree.name(parent) == "action" {
+        return Some(parent);
+    }
+    let mut previous = None;
+    for child in tree.children(parent) {
+        if child == arg {
+            return previous;
+        }
+        let element = &tree.elements[child];
+        match tree.name(child) {
+            "action" if element.self_closing || !element.tag_closed => previous = Some(child),
+            "argument" => {}
+            _ => previous = None,
+        }
+    }
+    None
+}
+
+/// The profile's action named by an `<action>` element.
+pub(crate) fn action_of(tree: &Tree, profile: &Profile, action: usize) -> Option<ActionId> {
+    let name = tree.attr_value(action, "name")?;
+    profile.find_action(&name).map(|f| ActionId(f.id()))
+}
+
+/// The profile's argument an `<argument>` element gives: its action, index and how it was found.
+pub(crate) fn argument_of(
+    tree: &Tree,
+    profile: &Profile,
+    arg: usize,
+) -> Option<(ActionId, usize, Found)> {
+    let action = action_of(tree, profile, argument_action(tree, arg)?)?;
+    let name = tree.attr_value(arg, "name")?;
+    let found = profile.action(action).find_argument(&name)?;
+    Some((action, found.id() as usize, found))
+}
+
+/// The arguments given to an `<action>` element (its own and adopted), as profile indices.
+pub(crate) fn given_arguments(
+    tree: &Tree,
+    profile: &Profile,
+    action_el: usize,
+    action: ActionId,
+    except: usize,
+) -> Vec<usize> {
+    let def = profile.action(action);
+    let element = &tree.elements[action_el];
+    let mut arguments: Vec<usize> = Vec::new();
+    if element.has_content() {
+        arguments.extend(tree.children(action_el));
+    } else if let Some(parent) = element.parent {
+        arguments.extend(
+            tree.children(parent)
+                .skip_while(|&c| c != action_el)
+                .skip(1)
+                .take_while(|&c| tree.name(c) == "argument"),
+        );
+    }
+    arguments
+        .into_iter()
+        .filter(|&c| c != except && tree.name(c) == "argument")
+        .filter_map(|c| tree.attr_value(c, "name"))
+        .filter_map(|n| def.find_argument(&n).map(|f| f.id() as usize))
+        .collect()
+}
+
+/// Whether a label is written or read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LabelRole {
+    Write,
+    Read,
+}
+
+/// The attribute of an `<argument>` element that names a memory label (`label`, or `value` for a
+/// D0 `point_name`), and whether it writes or reads it. An argument the profile does not know
+/// reads its `label`.
+pub(crate) fn argument_label(
+    tree: &Tree,
+    profile: &Profile,
+    arg: usize,
+) -> Option<(usize, LabelRole)> {
+    let Some((action, index, found)) = argument_of(tree, profile, arg) else {
+        return tree.attr_index(arg, "label").map(|i| (i, LabelRole::Read));
+    };
+    let def = &profile.action(action).arguments[index];
+    let legacy_value = matches!(found, Found::Legacy(_, l) if def.legacy[l].value_is_label);
+    let attr = tree.attr_index(arg, if legacy_value { "value" } else { "label" })?;
+    let role = match def.label {
+        LabelUse::Write => LabelRole::Write,
+        LabelUse::Read | LabelUse::None => LabelRole::Read,
+    };
+    Some((attr, role))
+}
+
+/// Every label-writing attribute (MEMORIZE_POINT's), as (label, index of the attribute).
+pub(crate) fn label_writes(tree: &Tree, profile: &Profile) -> Vec<(String, usize)> {
+    (0..tree.elements.len())
+        .filter(|&e| tree.name(e) == "argument")
+        .filter_map(|e| match argument_label(tree, profile, e)? {
+            (attr, LabelRole::Write) => {
+                Some((tree.value(tree.attr_at(attr)).trim().to_string(), attr))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// A task as the checker collects it: a `<task>` under the root element or under a task.
+pub(crate) struct Task<'a> {
+    pub element: usize,
+    pub name: Cow<'a, str>,
+    pub parent: Option<u32>,
+}
+
+/// The task tree, in document order.
+pub(crate) fn tasks<'a>(tree: &Tree<'a>) -> Vec<Task<'a>> {
+    let mut task_of = vec![u32::MAX; tree.elements.len()];
+    let mut tasks = Vec::new();
+    for (e, element) in tree.elements.iter().enumerate() {
+        let Some(parent) = element.parent else {
+            continue;
+        };
+        if tree.name(e) != "task" {
+            continue;
+        }
+        let parent_task = match task_of[parent] {
+            u32::MAX if tree.elements[parent].parent.is_none() => None,
+            u32::MAX => continue,
+            t => Some(t),
+        };
+        task_of[e] = tasks.len() as u32;
+        let name = match tree.attr(e, "name").map(|a| tree.value(a)) {
+            Some(Cow::Borrowed(s)) => Cow::Borrowed(s.trim()),
+            Some(Cow::Owned(s)) => Cow::Owned(s.trim().to_string()),
+            None => Cow::Borrowed(""),
+        };
+        tasks.push(Task {
+            element: e,
+            name,
+            parent: parent_task,
+        });
+    }
+    tasks
+}
+
+/// The tasks a reference denotes (the checker's resolution), as indices into `tasks`.
+pub(crate) fn resolve(tasks: &[Task], path: &str) -> Vec<u32> {
+    let pairs: Vec<(&str, Option<u32>)> = tasks.iter().map(|t| (&*t.name, t.parent)).collect();
+    tml_compiler::check::references::resolve_path(&pairs, path)
+}
+
+/// A task's path from the root.
+pub(crate) fn path(tasks: &[Task], t: u32) -> String {
+    let mut names: Vec<&str> = std::iter::successors(Some(t), |&t| tasks[t as usize].parent)
+        .map(|t| &*tasks[t as usize].name)
+        .collect();
+    names.reverse();
+    names.join("/")
+}
+
+/// What an attribute value means, as the checker reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Role {
+    Action,
+    Skill,
+    /// The `name` of an `<argument>`; the action when known.
+    ArgumentName(Option<ActionId>),
+    /// The `value` of an argument the profile knows.
+    ArgumentValue(ActionId, usize),
+    Parameter,
+    /// A condition's `comparison`: on a known parameter, or on a label (`known`).
+    Comparison {
+        parameter: Option<ParameterId>,
+        label: bool,
+    },
+    /// A condition's `value`.
+    ConditionValue {
+        parameter: Option<ParameterId>,
+        label: bool,
+    },
+    TaskReference,
+    TaskName,
+    Label(LabelRole),
+    Mode,
+    Other,
+}
+
+/// The role of attribute `attr` (a tree index) of element `e`.
+pub(crate) fn role(tree: &Tree, profile: &Profile, e: usize, attr: usize) -> Role {
+    let attr_name = tree.text(tree.attr_at(attr).name);
+    let parameter = || {
+        tree.attr_value(e, "parameter")
+            .and_then(|p| profile.find_parameter(&p))
+            .map(|f| ParameterId(f.id()))
+    };
+    match (tree.name(e), attr_name) {
+        ("action", "name") => Role::Action,
+        ("skill" | "behavior", "name") => Role::Skill,
+        ("task", "name") => Role::TaskName,
+        ("argument", _) => {
+            if let Some((label, role)) = argument_label(tree, profile, e)
+                && label == attr
+            {
+                return Role::Label(role);
+            }
+            let def = argument_of(tree, profile, e);
+            match (attr_name, def) {
+                ("name", _) => Role::ArgumentName(
+                    argument_action(tree, e).and_then(|a| action_of(tree, profile, a)),
+                ),
+                ("value", Some((action, index, _))) => {
+                    let a = profile.action(action);
+                    if is_jump_target(a, &a.arguments[index]) {
+                        Role::TaskReference
+                    } else {
+                        Role::ArgumentValue(action, index)
+                    }
+                }
+                _ => Role::Other,
+            }
+        }
+        ("condition", "parameter") => Role::Parameter,
+        ("condition", "comparison") => Role::Comparison {
+            parameter: parameter(),
+            label: tree.attr(e, "label").is_some(),
+        },
+        ("condition", "value") => {
+            let label = tree.attr(e, "label").is_some();
+            let parameter = parameter();
+            let is_task = parameter.is_some_and(|p| profile.parameter(p).ty == ParamType::Task);
+            if is_task && !label {
+                Role::TaskReference
+            } else {
+                Role::ConditionValue { parameter, label }
+            }
+        }
+        ("condition", "label") => Role::Label(LabelRole::Read),
+        ("condition", "currentTask" | "current_task") => Role::TaskReference,
+        ("termination", "task") => Role::TaskReference,
+        ("termination", "mode") | ("ending", "step") => Role::Mode,
+        _ => Role::Other,
+    }
+}
+
+/// A profile action JUMP_TO_TASK's `task` argument: its value is a task reference. (The
+/// built-in profile has no such action: JUMP_TO_TASK is a termination mode there.)
+fn is_jump_target(action: &profile::Action, argument: &profile::Argument) -> bool {
+    profile::names_fold(&action.name) == "jump to task" && argument.name == "task"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The text with `$0` taken out, and where it stood.
+    pub(crate) fn cursor(marked: &str) -> (String, usize) {
+        let at = marked.find("$0").expect("a $0 marker");
+        (marked.replacen("$0", "", 1), at)
+    }
+
+    fn at(marked: &str) -> (String, At) {
+        let (text, o) = cursor(marked);
+        let tree = Tree::new(&text);
+        let at = locate(&tree, o);
+        (text, at)
+    }
+
+    fn word(text: &str, s: Span) -> &str {
+        &text[s.range()]
+    }
+
+    #[test]
+    fn element_names() {
+        for (marked, name, parent) in [
+            ("<mission name=\"m\">\n  <ta$0", "ta", Some("mission")),
+            (
+                "<mission name=\"m\">\n  <$0\n</mission>",
+                "",
+                Some("mission"),
+            ),
+            (
+                "<mission name=\"m\"><task name=\"a\"><$0</task></mission>",
+                "",
+                Some("task"),
+            ),
+            ("<$0", "", None),
+            ("<<$0", "", None),
+            (
+                "<mission><task><act$0ion name=\"x\"/></task>",
+                "action",
+                Some("task"),
+            ),
+        ] {
+            let (text, at) = at(marked);
+            let tree = Tree::new(&text);
+            let At::ElementName { element, word: w } = at else {
+                panic!("{marked}: {at:?}");
+            };
+            assert_eq!(word(&text, w), name, "{marked}");
+            let p = tree.elements[element].parent.map(|p| tree.name(p));
+            assert_eq!(p, parent, "{marked}");
+        }
+    }
+
+    #[test]
+    fn attribute_names() {
+        for (marked, element, typed) in [
+            ("<mission name=\"m\"><task $0", "task", ""),
+            ("<mission name=\"m\"><task na$0", "task", "na"),
+            ("<condition parameter=\"x\" $0/>", "condition", ""),
+            (
+                "<condition parameter=\"x\"\n    comp$0arison=\"equal\"/>",
+                "condition",
+                "comparison",
+            ),
+        ] {
+            let (text, at) = at(marked);
+            let tree = Tree::new(&text);
+            let At::AttributeName {
+                element: e,
+                word: w,
+            } = at
+            else {
+                panic!("{marked}: {at:?}");
+            };
+            assert_eq!(tree.name(e), element, "{marked}");
+            assert_eq!(word(&text, w), typed, "{marked}");
+        }
+    }
+
+    #[test]
+    fn attribute_values_closed_or_not() {
+        for (marked, attr, value, others) in [
+            ("<action name=\"GO$0\"/>", "name", "GO", 1),
+            ("<action name=\"$0\"/>", "name", "", 1),
+            ("<action name=\"GO$0", "name", "GO", 1),
+            (
+                "<action name=\"GO$0\n  <argument name=\"x\"/>",
+                "name",
+                "GO",
+                1,
+            ),
+            ("<action name='GO$0_TO' >", "name", "GO_TO", 1),
+            ("<argument name=\"direction\" value=\"$0", "value", "", 2),
+            (
+                "<argument value=\"$0\" name=\"direction\"/>",
+                "value",
+                "",
+                2,
+            ),
+            (
+                "<argument name=\"é😀\" value=\"fr$0 <next/>",
+                "value",
+                "fr ",
+                2,
+            ),
+        ] {
+            let (text, at) = at(marked);
+            let tree = Tree::new(&text);
+            let At::AttributeValue { element, attr: a } = at else {
+                panic!("{marked}: {at:?}");
+            };
+            let a = tree.attr_at(a);
+            assert_eq!(tree.text(a.name), attr, "{marked}");
+            assert_eq!(word(&text, a.value.unwrap()), value, "{marked}");
+            assert_eq!(tree.attrs(element).len(), others, "{marked}");
+        }
+    }
+
+    #[test]
+    fn content_end_tags_and_quiet_places() {
+        let (text, at1) = at("<mission name=\"m\">\n  <task name=\"a\">$0</task>\n</mission>");
+        let tree = Tree::new(&text);
+        let At::Content { parent: Some(p) } = at1 else {
+            panic!("{at1:?}");
+        };
+        assert_eq!(tree.name(p), "task");
+        let (_, at2) = at("<mission name=\"m\">\n  <task name=\"a\"></task>$0\n</mission>");
+        assert!(matches!(at2, At::Content { parent: Some(0) }), "{at2:?}");
+        let (text, at3) = at("<mission name=\"m\">\n  <task name=\"a\">\n  </ta$0");
+        let tree = Tree::new(&text);
+        let At::EndTagName {
+            word: w,
+            open: Some(o),
+        } = at3
+        else {
+            panic!("{at3:?}");
+        };
+        assert_eq!((word(&text, w), tree.name(o)), ("ta", "task"));
+        let (_, at10) = at("<mission><task><$0/task></mission>");
+        assert_eq!(at10, At::Nowhere);
+        let (_, at4) = at("<mission><task></ta$0sk></mission>");
+        assert!(
+            matches!(at4, At::EndTagName { open: Some(1), .. }),
+            "{at4:?}"
+        );
+        let (_, at5) = at("<mission><!-- <task name=\"$0\" --></mission>");
+        assert_eq!(at5, At::Nowhere);
+        let (_, at6) = at("<mission name$0=\"x\">");
+        assert!(matches!(at6, At::AttributeName { .. }));
+        let (_, at7) = at("<mission name=$0\"x\">");
+        assert_eq!(at7, At::Nowhere);
+        let (_, at8) = at("<mission name=\"x\"$0>");
+        assert_eq!(at8, At::Nowhere);
+        let (_, at9) = at("$0<mission/>");
+        assert_eq!(at9, At::Content { parent: None });
+    }
+
+    #[test]
+    fn the_tree_closes_what_the_author_left_open() {
+        let text = "<mission name=\"m\">\n  <task name=\"a\">\n    <action name=\"X\">\n  </task>\n  <task name=\"b\"/>\n";
+        let tree = Tree::new(text);
+        let names: Vec<(&str, Option<&str>)> = (0..tree.elements.len())
+            .map(|e| (tree.name(e), tree.elements[e].parent.map(|p| tree.name(p))))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("mission", None),
+                ("task", Some("mission")),
+                ("action", Some("task")),
+                ("task", Some("mission")),
+            ]
+        );
+        assert_eq!(tree.elements[0].span.end as usize, text.len());
+        assert_eq!(tree.children(0).collect::<Vec<_>>(), [1, 3]);
+        let ts = tasks(&tree);
+        assert_eq!(ts.iter().map(|t| &*t.name).collect::<Vec<_>>(), ["a", "b"]);
+    }
+
+    /// On well-formed missions the tolerant tree is the compiler's: the same elements, spans,
+    /// attributes and values (every mission under `missions/`, broken ones included, and the
+    /// shared corpus when it is there).
+    #[test]
+    fn agrees_with_the_compilers_parser_on_the_shipped_missions() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let mut dirs = vec![root.join("missions")];
+        if root.join("../shared").is_dir() {
+            dirs.push(root.join("../shared"));
+        }
+        let mut seen = 0;
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                    continue;
+                }
+                if path.extension().is_none_or(|e| e != "xml") {
+                    continue;
+                }
+                let Ok(text) = std::fs::read_to_string(&path) else {
+                    continue;
+                };
+                let limits = tml_compiler::limits::Limits::default();
+                let (doc, _) = tml_compiler::syntax::parse(&text, &limits);
+                if !doc.well_formed {
+                    continue;
+                }
+                let tree = Tree::new(&text);
+                let name = path.display();
+                assert_eq!(doc.elements.len(), tree.elements.len(), "{name}");
+                for (i, el) in doc.elements.iter().enumerate() {
+                    let mine = &tree.elements[i];
+                    assert_eq!((el.name_span, el.span), (mine.name, mine.span), "{name}");
+                    assert_eq!(el.parent().map(|p| p.0 as usize), mine.parent, "{name}");
+                    let theirs = doc.attributes(tml_compiler::syntax::ElementId(i as u32));
+                    // The parser keeps the first of duplicated attributes only.
+                    let ours: Vec<&Attr> = tree
+                        .attrs(i)
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, a)| {
+                            !tree.attrs(i)[..*k]
+                                .iter()
+                                .any(|b| tree.text(b.name) == tree.text(a.name))
+                        })
+                        .map(|(_, a)| a)
+                        .collect();
+                    assert_eq!(theirs.len(), ours.len(), "{name}");
+                    for (a, b) in theirs.iter().zip(ours) {
+                        assert_eq!((a.name_span, a.value_span), (b.name, b.value.unwrap()));
+                        assert_eq!(&*a.value, &*tree.value(b), "{name}");
+                    }
+                }
+                seen += 1;
+            }
+        }
+        assert!(seen >= 50, "{seen}");
+    }
+}

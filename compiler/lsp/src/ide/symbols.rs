@@ -1,0 +1,210 @@
+//! The outline: the mission, its tasks nested as in the file with each leaf's action, and the
+//! event handling with its events. Read with the tolerant scan, so the outline survives a
+//! half-typed tag. A missing or empty name shows as `(unnamed)`: editors refuse empty names.
+
+use super::context::Tree;
+use super::{Symbol, SymbolKind};
+use tml_compiler::Span;
+
+pub fn symbols(text: &str) -> Vec<Symbol> {
+    let tree = Tree::new(text);
+    tree.top_level()
+        .filter_map(|e| match tree.name(e) {
+            "mission" => Some(mission(&tree, e)),
+            "task" => Some(task(&tree, e)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The element's `name` value (trimmed) and its span, or the element name's span.
+fn named(tree: &Tree, e: usize) -> (String, Span) {
+    match tree.attr(e, "name") {
+        Some(a) if a.value.is_some() => {
+            let name = tree.value(a).trim().to_string();
+            let shown = if name.is_empty() {
+                "(unnamed)".to_string()
+            } else {
+                name
+            };
+            (shown, a.value.unwrap_or(tree.elements[e].name))
+        }
+        _ => ("(unnamed)".to_string(), tree.elements[e].name),
+    }
+}
+
+fn symbol(tree: &Tree, e: usize, kind: SymbolKind, detail: Option<String>) -> Symbol {
+    let (name, selection) = named(tree, e);
+    Symbol {
+        name,
+        detail,
+        kind,
+        span: tree.elements[e].span,
+        selection,
+        children: Vec::new(),
+    }
+}
+
+fn plural(n: usize, what: &str) -> String {
+    format!("{n} {what}{}", if n == 1 { "" } else { "s" })
+}
+
+fn mission(tree: &Tree, e: usize) -> Symbol {
+    let mut children = Vec::new();
+    for c in tree.children(e) {
+        match tree.name(c) {
+            "task" => children.push(task(tree, c)),
+            "event_handling" => children.push(event_handling(tree, c)),
+            _ => {}
+        }
+    }
+    let tasks = children
+        .iter()
+        .filter(|s| s.kind == SymbolKind::Task)
+        .count();
+    Symbol {
+        children,
+        ..symbol(tree, e, SymbolKind::Mission, Some(plural(tasks, "task")))
+    }
+}
+
+fn task(tree: &Tree, e: usize) -> Symbol {
+    let mut children = Vec::new();
+    let mut action = None;
+    let mut subtasks = 0;
+    for c in tree.children(e) {
+        match tree.name(c) {
+            "task" => {
+                subtasks += 1;
+                children.push(task(tree, c));
+            }
+            "action" => {
+                let s = symbol(tree, c, SymbolKind::Action, None);
+                action.get_or_insert_with(|| s.name.clone());
+                children.push(s);
+            }
+            _ => {}
+        }
+    }
+    let detail = match action {
+        Some(a) if subtasks == 0 => Some(a),
+        _ => (subtasks > 0).then(|| plural(subtasks, "subtask")),
+    };
+    Symbol {
+        children,
+        ..symbol(tree, e, SymbolKind::Task, detail)
+    }
+}
+
+fn event_handling(tree: &Tree, e: usize) -> Symbol {
+    let events: Vec<Symbol> = tree
+        .children(e)
+        .filter(|&c| tree.name(c) == "event")
+        .map(|c| event(tree, c))
+        .collect();
+    let element = &tree.elements[e];
+    Symbol {
+        name: "event handling".to_string(),
+        detail: Some(plural(events.len(), "event")),
+        kind: SymbolKind::EventHandling,
+        span: element.span,
+        selection: element.name,
+        children: events,
+    }
+}
+
+fn event(tree: &Tree, e: usize) -> Symbol {
+    let mut mode = None;
+    let mut actions = Vec::new();
+    for c in tree.children(e) {
+        match tree.name(c) {
+            "action" => actions.push(symbol(tree, c, SymbolKind::Action, None)),
+            "termination" => mode = mode.or_else(|| tree.attr_value(c, "mode")),
+            "ending" => mode = mode.or_else(|| tree.attr_value(c, "step")),
+            _ => {}
+        }
+    }
+    Symbol {
+        children: actions,
+        ..symbol(tree, e, SymbolKind::Event, mode)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The outline as indented lines: kind, name, detail, and the selected text.
+    fn outline(text: &str) -> Vec<String> {
+        fn walk(text: &str, s: &Symbol, depth: usize, out: &mut Vec<String>) {
+            assert!(
+                s.span.start <= s.selection.start && s.selection.end <= s.span.end,
+                "{s:?}"
+            );
+            out.push(format!(
+                "{}{:?} {} [{}] `{}`",
+                "  ".repeat(depth),
+                s.kind,
+                s.name,
+                s.detail.as_deref().unwrap_or("-"),
+                &text[s.selection.range()]
+            ));
+            for c in &s.children {
+                walk(text, c, depth + 1, out);
+            }
+        }
+        let mut out = Vec::new();
+        for s in symbols(text) {
+            walk(text, &s, 0, &mut out);
+        }
+        out
+    }
+
+    #[test]
+    fn the_outline_of_the_surveillance_mission() {
+        let text = include_str!("../../../../missions/search_5_1.xml");
+        let got = outline(text);
+        let want = [
+            "Mission Search for a subject (section 5.1) [3 tasks] `Search for a subject (section 5.1)`",
+            "  Task Preparation [3 subtasks] `Preparation`",
+            "    Task Take off [TAKE_OFF] `Take off`",
+            "      Action TAKE_OFF [-] `TAKE_OFF`",
+            "    Task Stabilize after take-off [STABILIZE] `Stabilize after take-off`",
+            "      Action STABILIZE [-] `STABILIZE`",
+            "    Task Memorize the starting point [MEMORIZE_POINT] `Memorize the starting point`",
+            "      Action MEMORIZE_POINT [-] `MEMORIZE_POINT`",
+        ];
+        assert_eq!(got[..want.len()], want);
+        let tail = [
+            "  EventHandling event handling [2 events] `event_handling`",
+            "    Event Subject found [END_MISSION] `Subject found`",
+            "      Action STABILIZE [-] `STABILIZE`",
+            "      Action FLIP [-] `FLIP`",
+            "      Action GO_TO_POINT [-] `GO_TO_POINT`",
+            "      Action LAND [-] `LAND`",
+            "    Event Low battery [ABORT_MISSION] `Low battery`",
+            "      Action LAND [-] `LAND`",
+        ];
+        assert_eq!(got[got.len() - tail.len()..], tail);
+        let whole = symbols(text);
+        assert_eq!(
+            &text[whole[0].span.range()].lines().last().unwrap(),
+            &"</mission>"
+        );
+    }
+
+    #[test]
+    fn unfinished_text_still_has_an_outline() {
+        let text = "<mission name=\"é 😀\">\n  <task name=\"\">\n    <task>\n      <action name=\"LAND\n  <task name=\"B\"";
+        assert_eq!(
+            outline(text),
+            [
+                "Mission é 😀 [1 task] `é 😀`",
+                "  Task (unnamed) [1 subtask] ``",
+                "    Task (unnamed) [1 subtask] `task`",
+                "      Action LAND [-] `LAND`",
+                "      Task B [-] `B`",
+            ]
+        );
+    }
+}

@@ -1,0 +1,167 @@
+//! The compiler's diagnostics and the IDE answers as LSP types.
+
+use crate::explain::Explanations;
+use crate::ide;
+use crate::text::{Encoding, Text};
+use lsp_types as lsp;
+use tml_compiler::codes;
+use tml_compiler::diagnostic::{Diagnostic, Severity};
+
+pub fn diagnostic(
+    d: &Diagnostic,
+    text: &Text,
+    encoding: Encoding,
+    uri: &lsp::Uri,
+    explanations: &mut Explanations,
+) -> lsp::Diagnostic {
+    let related: Vec<_> = d
+        .labels
+        .iter()
+        .map(|label| lsp::DiagnosticRelatedInformation {
+            location: lsp::Location {
+                uri: uri.clone(),
+                range: text.range(label.span, encoding),
+            },
+            message: if label.message.is_empty() {
+                "related".to_string()
+            } else {
+                label.message.clone()
+            },
+        })
+        .collect();
+    lsp::Diagnostic {
+        range: text.range(d.primary.span, encoding),
+        severity: Some(match d.severity {
+            Severity::Error => lsp::DiagnosticSeverity::ERROR,
+            Severity::Warning => lsp::DiagnosticSeverity::WARNING,
+            Severity::Note => lsp::DiagnosticSeverity::INFORMATION,
+        }),
+        code: Some(lsp::NumberOrString::String(d.code.to_string())),
+        code_description: explanations
+            .link(d.code)
+            .map(|href| lsp::CodeDescription { href }),
+        source: Some("tmlc".to_string()),
+        message: message(d),
+        related_information: (!related.is_empty()).then_some(related),
+        tags: tag(d.code).map(|t| vec![t]),
+        data: None,
+    }
+}
+
+/// The headline, then what the primary label, the notes and the help lines say.
+fn message(d: &Diagnostic) -> String {
+    let mut out = d.message.clone();
+    if !d.primary.message.is_empty() {
+        out.push_str(": ");
+        out.push_str(&d.primary.message);
+    }
+    for note in &d.notes {
+        out.push_str("\nnote: ");
+        out.push_str(note);
+    }
+    for help in &d.help {
+        out.push_str("\nhelp: ");
+        out.push_str(help);
+    }
+    out
+}
+
+fn tag(code: codes::Code) -> Option<lsp::DiagnosticTag> {
+    match code {
+        codes::DEPRECATED_D0 => Some(lsp::DiagnosticTag::DEPRECATED),
+        codes::DEAD_TASK | codes::LABEL_NEVER_READ => Some(lsp::DiagnosticTag::UNNECESSARY),
+        _ => None,
+    }
+}
+
+pub fn completion(c: ide::Completion, text: &Text, encoding: Encoding) -> lsp::CompletionItem {
+    use ide::CompletionKind as K;
+    let kind = match c.kind {
+        K::Action => lsp::CompletionItemKind::FUNCTION,
+        K::Skill => lsp::CompletionItemKind::MODULE,
+        K::Argument => lsp::CompletionItemKind::FIELD,
+        K::Parameter => lsp::CompletionItemKind::VARIABLE,
+        K::Comparison => lsp::CompletionItemKind::OPERATOR,
+        K::Termination => lsp::CompletionItemKind::KEYWORD,
+        K::Value => lsp::CompletionItemKind::ENUM_MEMBER,
+        K::Task => lsp::CompletionItemKind::REFERENCE,
+        K::Label => lsp::CompletionItemKind::CONSTANT,
+        K::Element => lsp::CompletionItemKind::CLASS,
+        K::Attribute => lsp::CompletionItemKind::PROPERTY,
+    };
+    lsp::CompletionItem {
+        label: c.label,
+        kind: Some(kind),
+        detail: c.detail,
+        documentation: c.documentation.map(markdown_doc),
+        tags: c
+            .deprecated
+            .then(|| vec![lsp::CompletionItemTag::DEPRECATED]),
+        text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
+            range: text.range(c.replace, encoding),
+            new_text: c.insert,
+        })),
+        ..Default::default()
+    }
+}
+
+fn markdown_doc(value: String) -> lsp::Documentation {
+    lsp::Documentation::MarkupContent(lsp::MarkupContent {
+        kind: lsp::MarkupKind::Markdown,
+        value,
+    })
+}
+
+pub fn hover(h: ide::Hover, text: &Text, encoding: Encoding) -> lsp::Hover {
+    lsp::Hover {
+        contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+            kind: lsp::MarkupKind::Markdown,
+            value: h.markdown,
+        }),
+        range: Some(text.range(h.span, encoding)),
+    }
+}
+
+#[allow(deprecated)]
+pub fn symbol(s: ide::Symbol, text: &Text, encoding: Encoding) -> lsp::DocumentSymbol {
+    use ide::SymbolKind as K;
+    let kind = match s.kind {
+        K::Mission => lsp::SymbolKind::MODULE,
+        K::Task => lsp::SymbolKind::NAMESPACE,
+        K::Action => lsp::SymbolKind::FUNCTION,
+        K::EventHandling => lsp::SymbolKind::PACKAGE,
+        K::Event => lsp::SymbolKind::EVENT,
+    };
+    let range = text.range(s.span, encoding);
+    let selection = text.range(s.selection, encoding);
+    let children: Vec<_> = s
+        .children
+        .into_iter()
+        .map(|c| symbol(c, text, encoding))
+        .collect();
+    lsp::DocumentSymbol {
+        // Editors refuse empty names.
+        name: if s.name.trim().is_empty() {
+            "(unnamed)".to_string()
+        } else {
+            s.name
+        },
+        detail: s.detail,
+        kind,
+        tags: None,
+        deprecated: None,
+        range,
+        // Must lie inside the range.
+        selection_range: if contains(range, selection) {
+            selection
+        } else {
+            range
+        },
+        children: (!children.is_empty()).then_some(children),
+    }
+}
+
+fn contains(outer: lsp::Range, inner: lsp::Range) -> bool {
+    let key = |p: lsp::Position| (p.line, p.character);
+    key(outer.start) <= key(inner.start) && key(inner.end) <= key(outer.end)
+}

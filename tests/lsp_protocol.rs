@@ -1,0 +1,624 @@
+//! `tmlc lsp` driven through its standard input and output with JSON-RPC, as an editor does:
+//! the session's life, diagnostics, quick fixes, help while typing, the profile it picks, and
+//! input that must not bring it down.
+
+#[path = "support/lsp.rs"]
+mod lsp;
+mod support;
+
+use lsp::{Client, apply_edits, url};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use tml_compiler::compile::{self, Options};
+use tml_compiler::limits::Limits;
+use tml_compiler::profile::Profile;
+
+fn dir(test: &str) -> PathBuf {
+    support::temp_dir("tml-lsp", test)
+}
+
+fn start(test: &str) -> (Client, PathBuf) {
+    let dir = dir(test);
+    let (client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    (client, dir)
+}
+
+fn broken(name: &str) -> String {
+    std::fs::read_to_string(support::root().join("missions/broken").join(name)).unwrap()
+}
+
+fn codes(diagnostics: &[Value]) -> Vec<String> {
+    diagnostics
+        .iter()
+        .map(|d| d["code"].as_str().unwrap_or("").to_string())
+        .collect()
+}
+
+/// Where a mission is "opened": a file URL in the test's folder (not written unless needed).
+fn mission_url(dir: &Path, name: &str) -> String {
+    format!("{}/{name}", url(dir))
+}
+
+fn position_of(text: &str, needle: &str) -> Value {
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle:?} in the text"));
+    let line = text[..at].matches('\n').count();
+    let column: usize = text[..at]
+        .rsplit('\n')
+        .next()
+        .unwrap()
+        .chars()
+        .map(char::len_utf16)
+        .sum();
+    json!({"line": line, "character": column})
+}
+
+#[test]
+fn a_session_initializes_and_shuts_down_cleanly() {
+    let dir = dir("session");
+    let (client, result) = Client::initialized(&dir, json!({}), Value::Null);
+    let caps = &result["capabilities"];
+    assert_eq!(caps["positionEncoding"], "utf-16");
+    assert_eq!(caps["textDocumentSync"]["change"], 2, "incremental");
+    for provider in [
+        "hoverProvider",
+        "definitionProvider",
+        "documentSymbolProvider",
+        "completionProvider",
+        "codeActionProvider",
+    ] {
+        assert!(!caps[provider].is_null(), "{provider}: {caps}");
+    }
+    assert_eq!(result["serverInfo"]["name"], "tmlc");
+    assert_eq!(client.shutdown().code(), Some(0));
+}
+
+#[test]
+fn exit_without_shutdown_and_requests_before_initialize_follow_the_protocol() {
+    let dir = dir("lifecycle");
+    let mut client = Client::start(&dir);
+    let early = client.request("textDocument/hover", json!({})).unwrap_err();
+    assert_eq!(early["code"], -32002, "ServerNotInitialized: {early}");
+    client
+        .request("initialize", json!({"capabilities": {}}))
+        .unwrap();
+    let again = client
+        .request("initialize", json!({"capabilities": {}}))
+        .unwrap_err();
+    assert_eq!(again["code"], -32600, "{again}");
+    client.request("shutdown", Value::Null).unwrap();
+    let late = client.request("textDocument/hover", json!({})).unwrap_err();
+    assert_eq!(late["code"], -32600, "{late}");
+    client.notify("exit", Value::Null);
+    assert_eq!(client.wait().code(), Some(0));
+
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    client.notify("exit", Value::Null);
+    assert_eq!(client.wait().code(), Some(1), "exit without shutdown");
+}
+
+#[test]
+fn utf8_positions_are_used_when_the_client_offers_them() {
+    let dir = dir("utf8");
+    let caps = json!({"general": {"positionEncodings": ["utf-8", "utf-16"]}});
+    let (mut client, result) = Client::initialized(&dir, caps, Value::Null);
+    assert_eq!(result["capabilities"]["positionEncoding"], "utf-8");
+    let uri = mission_url(&dir, "m.xml");
+    let text =
+        "<mission name=\"é🚁\">\n  <task name=\"t\"><action name=\"TAKEOF\"/></task>\n</mission>\n";
+    client.open(&uri, text);
+    let d = client.diagnostics(&uri, Some(1));
+    let unknown = d.iter().find(|d| d["code"] == "TML0200").expect("TML0200");
+    let line = "  <task name=\"t\"><action name=\"";
+    assert_eq!(
+        unknown["range"]["start"],
+        json!({"line": 1, "character": line.len()})
+    );
+    client.shutdown();
+}
+
+#[test]
+fn diagnostics_carry_codes_lines_related_information_and_explanations() {
+    let (mut client, dir) = start("diagnostics");
+    let uri = mission_url(&dir, "m.xml");
+    let text = broken("TML0113_argument_after_action.xml");
+    client.open(&uri, &text);
+    let d = client.diagnostics(&uri, Some(1));
+    // The same findings as `tmlc --check`, on the same lines (0-based here, 1-based there).
+    let compiled = compile::compile_source_in(
+        &text,
+        &Profile::builtin(),
+        &Limits::default(),
+        Options { optimize: false },
+        compile::Feasibility::WithoutWorld,
+    );
+    assert_eq!(d.len(), compiled.diagnostics.len(), "{d:#?}");
+    let index = tml_compiler::span::LineIndex::new(&text);
+    for (got, want) in d.iter().zip(&compiled.diagnostics) {
+        assert_eq!(got["code"], want.code.to_string());
+        assert_eq!(got["source"], "tmlc");
+        let (line, _) = index.line_col(want.primary.span.start as usize);
+        assert_eq!(got["range"]["start"]["line"], json!(line - 1));
+    }
+    let moved = d.iter().find(|d| d["code"] == "TML0113").unwrap();
+    assert_eq!(moved["severity"], 2, "a warning");
+    let related = &moved["relatedInformation"][0];
+    assert_eq!(
+        related["message"],
+        "the action is closed here, before its argument"
+    );
+    assert_eq!(related["location"]["uri"], uri.as_str());
+    assert!(
+        moved["message"]
+            .as_str()
+            .unwrap()
+            .contains("note: the argument is taken")
+    );
+    let href = moved["codeDescription"]["href"].as_str().unwrap();
+    let path = href.strip_prefix("file://").expect("a file link");
+    let explanation = std::fs::read_to_string(path).unwrap();
+    assert!(explanation.starts_with("# TML0113:"), "{explanation}");
+    client.shutdown();
+}
+
+#[test]
+fn changes_recheck_and_close_clears() {
+    let (mut client, dir) = start("changes");
+    let uri = mission_url(&dir, "m.xml");
+    let text = broken("TML0200_unknown_action.xml");
+    client.open(&uri, &text);
+    let found = client.diagnostics(&uri, Some(1));
+    assert_eq!(codes(&found), ["TML0200"]);
+    // An incremental change where the finding is: TAKEOFF becomes TAKE_OFF.
+    client.notify(
+        "textDocument/didChange",
+        json!({
+            "textDocument": {"uri": uri, "version": 2},
+            "contentChanges": [{"range": found[0]["range"], "text": "TAKE_OFF"}],
+        }),
+    );
+    assert_eq!(client.diagnostics(&uri, Some(2)), Vec::<Value>::new());
+    // A whole-text change.
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 3}, "contentChanges": [{"text": "<mission"}]}),
+    );
+    assert!(!client.diagnostics(&uri, Some(3)).is_empty());
+    client.notify(
+        "textDocument/didClose",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let closed = client.wait_for(|m| {
+        m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri.as_str()
+    });
+    assert_eq!(closed["params"]["diagnostics"], json!([]));
+    assert!(closed["params"]["version"].is_null());
+    client.shutdown();
+}
+
+#[test]
+fn typing_is_debounced_to_one_check_of_the_last_version() {
+    let dir = dir("debounce");
+    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"debounceMs": 400}));
+    let uri = mission_url(&dir, "m.xml");
+    let text = broken("TML0200_unknown_action.xml");
+    client.open(&uri, &text);
+    client.diagnostics(&uri, Some(1));
+    for version in 2..=6 {
+        client.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [{"text": text}]}),
+        );
+    }
+    client.diagnostics(&uri, Some(6));
+    let earlier = client
+        .seen
+        .iter()
+        .filter(|m| m["method"] == "textDocument/publishDiagnostics")
+        .filter(|m| (2..6).contains(&m["params"]["version"].as_i64().unwrap_or(0)))
+        .count();
+    assert_eq!(
+        earlier, 0,
+        "versions 2 to 5 were superseded before the pause"
+    );
+    client.shutdown();
+}
+
+fn code_actions(client: &mut Client, uri: &str, diagnostic: &Value) -> Vec<Value> {
+    let actions = client
+        .request(
+            "textDocument/codeAction",
+            json!({
+                "textDocument": {"uri": uri},
+                "range": diagnostic["range"],
+                "context": {"diagnostics": [diagnostic], "only": ["quickfix"]},
+            }),
+        )
+        .unwrap();
+    actions.as_array().cloned().unwrap_or_default()
+}
+
+fn count(text: &str, code: &str) -> usize {
+    let compiled = compile::compile_source_in(
+        text,
+        &Profile::builtin(),
+        &Limits::default(),
+        Options { optimize: false },
+        compile::Feasibility::WithoutWorld,
+    );
+    compiled
+        .diagnostics
+        .iter()
+        .filter(|d| d.code.to_string() == code)
+        .count()
+}
+
+/// Every quick fix offered on every broken mission of ours removes a finding of its code.
+#[test]
+fn every_quick_fix_on_our_broken_missions_removes_its_finding() {
+    let (mut client, dir) = start("fixes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(support::root().join("missions/broken"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+        .collect();
+    files.sort();
+    let (mut offered, mut preferred) = (0, 0);
+    let mut kinds = std::collections::BTreeSet::new();
+    for file in &files {
+        let Ok(text) = std::fs::read_to_string(file) else {
+            continue; // Not UTF-8: an editor cannot open it as text either.
+        };
+        let name = file.file_name().unwrap().to_string_lossy();
+        let uri = mission_url(&dir, &name);
+        client.open(&uri, &text);
+        for diagnostic in client.diagnostics(&uri, Some(1)) {
+            let code = diagnostic["code"].as_str().unwrap().to_string();
+            for action in code_actions(&mut client, &uri, &diagnostic) {
+                assert_eq!(action["kind"], "quickfix");
+                assert_eq!(action["diagnostics"][0]["code"], code.as_str());
+                let edits = action["edit"]["changes"][uri.as_str()].as_array().unwrap();
+                let fixed = apply_edits(&text, edits);
+                assert!(
+                    count(&fixed, &code) < count(&text, &code),
+                    "{name}: `{}` leaves {code}:\n{fixed}",
+                    action["title"]
+                );
+                offered += 1;
+                preferred += usize::from(action["isPreferred"] == true);
+                kinds.insert(code.clone());
+            }
+        }
+        client.notify(
+            "textDocument/didClose",
+            json!({"textDocument": {"uri": uri}}),
+        );
+    }
+    println!(
+        "{offered} quick fixes ({preferred} preferred) for {} codes: {kinds:?}",
+        kinds.len()
+    );
+    for code in [
+        "TML0105", "TML0113", "TML0116", "TML0200", "TML0206", "TML0600",
+    ] {
+        assert!(kinds.contains(code), "no quick fix for {code}: {kinds:?}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn fix_all_applies_every_sure_fix() {
+    let (mut client, dir) = start("fix-all");
+    let uri = mission_url(&dir, "m.xml");
+    let hover = "<action name=\"HOVER\"><argument name=\"duration\" value=\"1\"/></action>";
+    let text = &format!(
+        "<mission name=\"m\">\n  <task name=\"a\">{hover}</task>\n  \
+         <task name=\"b\">{hover}</task>\n</mission>\n"
+    );
+    client.open(&uri, text);
+    assert_eq!(
+        codes(&client.diagnostics(&uri, Some(1))),
+        ["TML0206", "TML0206"]
+    );
+    let actions = client
+        .request(
+            "textDocument/codeAction",
+            json!({
+                "textDocument": {"uri": uri},
+                "range": {"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 0}},
+                "context": {"diagnostics": [], "only": ["source.fixAll"]},
+            }),
+        )
+        .unwrap();
+    let [action] = actions.as_array().unwrap().as_slice() else {
+        panic!("one fix-all action: {actions:#}");
+    };
+    let fixed = apply_edits(
+        text,
+        action["edit"]["changes"][uri.as_str()].as_array().unwrap(),
+    );
+    assert_eq!(fixed.matches("\"WAIT\"").count(), 2, "{fixed}");
+    assert_eq!(count(&fixed, "TML0206"), 0);
+    client.shutdown();
+}
+
+const SEARCH: &str = include_str!("../missions/search_5_1.xml");
+
+fn at(uri: &str, text: &str, needle: &str, shift: u64) -> Value {
+    let mut p = position_of(text, needle);
+    p["character"] = json!(p["character"].as_u64().unwrap() + shift);
+    json!({"textDocument": {"uri": uri}, "position": p})
+}
+
+#[test]
+fn completion_offers_the_profiles_names() {
+    let (mut client, dir) = start("completion");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, SEARCH);
+    let labels = |result: Value| -> Vec<String> {
+        let items = result.get("items").cloned().unwrap_or(result);
+        items
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|i| i["label"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let actions = labels(
+        client
+            .request("textDocument/completion", at(&uri, SEARCH, "TAKE_OFF\"", 0))
+            .unwrap(),
+    );
+    for name in ["TAKE_OFF", "GO_TO_POINT", "MEMORIZE_POINT"] {
+        assert!(actions.contains(&name.to_string()), "{actions:?}");
+    }
+    let skills = labels(
+        client
+            .request(
+                "textDocument/completion",
+                at(&uri, SEARCH, "AVOID_OBSTACLES\"", 0),
+            )
+            .unwrap(),
+    );
+    assert!(
+        skills.contains(&"RECOGNIZE_ARUCO_MARKERS".to_string()),
+        "{skills:?}"
+    );
+    let comparisons = labels(
+        client
+            .request("textDocument/completion", at(&uri, SEARCH, "includes\"", 0))
+            .unwrap(),
+    );
+    assert!(
+        comparisons.contains(&"includes".to_string()),
+        "{comparisons:?}"
+    );
+    client.shutdown();
+}
+
+#[test]
+fn hover_definition_and_symbols() {
+    let (mut client, dir) = start("hover");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, SEARCH);
+    let hover = client
+        .request("textDocument/hover", at(&uri, SEARCH, "GO_TO_POINT\"", 2))
+        .unwrap();
+    let markdown = hover["contents"]["value"].as_str().unwrap();
+    assert!(
+        markdown.contains("GO_TO_POINT") && markdown.contains("coordinates"),
+        "{markdown}"
+    );
+    // From the event's `currentTask` to the task.
+    let definition = client
+        .request(
+            "textDocument/definition",
+            at(&uri, SEARCH, "currentTask=\"Search the square\"", 14),
+        )
+        .unwrap();
+    let target = &definition[0]["range"]["start"];
+    assert_eq!(
+        target,
+        &position_of(SEARCH, "Search the square\">"),
+        "{definition:#}"
+    );
+    let symbols = client
+        .request(
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": uri}}),
+        )
+        .unwrap();
+    let names: Vec<&str> = symbols[0]["children"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.starts_with(&["Preparation", "Search the square", "Finish"]),
+        "{names:?}"
+    );
+    client.shutdown();
+}
+
+#[test]
+fn the_profile_comes_from_tml_toml_or_the_setting() {
+    let dir = dir("profile");
+    let extra = format!(
+        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\ndoc = \"Spray the field.\"\n",
+        tml_compiler::profile::BUILTIN_SOURCE
+    );
+    let project = dir.join("farm");
+    std::fs::create_dir_all(project.join("fields")).unwrap();
+    std::fs::write(project.join("sprayer.toml"), &extra).unwrap();
+    std::fs::write(project.join("tml.toml"), "profile = \"sprayer.toml\"\n").unwrap();
+    let mission =
+        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n";
+
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let inside = format!("{}/fields/m.xml", url(&project));
+    let outside = mission_url(&dir, "m.xml");
+    client.open(&inside, mission);
+    assert!(!codes(&client.diagnostics(&inside, Some(1))).contains(&"TML0200".to_string()));
+    client.open(&outside, mission);
+    assert!(codes(&client.diagnostics(&outside, Some(1))).contains(&"TML0200".to_string()));
+    client.shutdown();
+
+    // The setting, for missions under no tml.toml; relative to the workspace root.
+    std::fs::copy(project.join("sprayer.toml"), dir.join("sprayer.toml")).unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"profile": "sprayer.toml"}));
+    client.open(&outside, mission);
+    assert!(!codes(&client.diagnostics(&outside, Some(1))).contains(&"TML0200".to_string()));
+    client.shutdown();
+}
+
+#[test]
+fn a_broken_project_file_is_reported_on_it_and_the_built_in_profile_used() {
+    let dir = dir("broken-project");
+    std::fs::write(dir.join("tml.toml"), "profil = \"x.toml\"\n").unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, SEARCH);
+    assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
+    let project = format!("{}/tml.toml", url(&dir));
+    assert_eq!(codes(&client.diagnostics(&project, None)), ["TML1100"]);
+    client.wait_for(|m| m["method"] == "window/showMessage");
+    // Mended on disk and saved: the next check clears it.
+    std::fs::write(dir.join("tml.toml"), "").unwrap();
+    client.notify(
+        "textDocument/didSave",
+        json!({"textDocument": {"uri": project}}),
+    );
+    assert_eq!(client.diagnostics(&project, None), Vec::<Value>::new());
+    client.shutdown();
+}
+
+#[test]
+fn malformed_input_never_brings_the_server_down() {
+    let (mut client, dir) = start("malformed");
+    let frames: [&[u8]; 6] = [
+        b"Content-Length: 9\r\n\r\nnot json!",
+        b"Content-Length: 40\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":77,\"method\":false}",
+        b"Content-Length: nine\r\n\r\n",
+        b"Content-Length: 18446744073709551615\r\n\r\n",
+        b"\r\n\r\n",
+        b"Content-Length: 4\r\n\r\n\xff\xfe\x00\x01",
+    ];
+    for frame in frames {
+        client.send_raw(frame);
+    }
+    let answered = client.wait_for(|m| m["id"] == 77);
+    assert_eq!(answered["error"]["code"], -32600, "{answered}");
+    // Parameters of the wrong shape, an unknown method, a document never opened.
+    let bad = client
+        .request("textDocument/hover", json!({"textDocument": 3}))
+        .unwrap_err();
+    assert_eq!(bad["code"], -32602);
+    let unknown = client.request("tml/unknown", json!({})).unwrap_err();
+    assert_eq!(unknown["code"], -32601);
+    let closed = client
+        .request(
+            "textDocument/hover",
+            json!({"textDocument": {"uri": "file:///nowhere.xml"}, "position": {"line": 0, "character": 0}}),
+        )
+        .unwrap_err();
+    assert_eq!(closed["code"], -32602);
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": "file:///x", "version": 1}}),
+    );
+    // Binary junk as a mission, and positions far outside it.
+    let mut junk = String::new();
+    let mut state = 0x2545_f491_u32;
+    for _ in 0..4096 {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        junk.push(char::from_u32(state % 0x3000).unwrap_or('\u{fffd}'));
+    }
+    let uri = mission_url(&dir, "junk.xml");
+    client.open(&uri, &junk);
+    assert!(!client.diagnostics(&uri, Some(1)).is_empty());
+    for (line, character) in [(0, 0), (0, 100_000), (1_000_000, 5), (3, u32::MAX)] {
+        let p = json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}});
+        for method in [
+            "textDocument/hover",
+            "textDocument/completion",
+            "textDocument/definition",
+        ] {
+            client.request(method, p.clone()).expect(method);
+        }
+    }
+    client
+        .request(
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": uri}}),
+        )
+        .unwrap();
+    assert!(client.alive());
+    assert_eq!(client.shutdown().code(), Some(0));
+}
+
+#[test]
+fn a_client_that_vanishes_ends_the_server() {
+    let (client, _) = start("vanish");
+    let status = client.wait();
+    assert!(!status.success());
+}
+
+#[test]
+fn settings_change_in_flight_and_unknown_keys_are_named() {
+    let dir = dir("settings");
+    let sprayer = format!(
+        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\n",
+        tml_compiler::profile::BUILTIN_SOURCE
+    );
+    std::fs::write(dir.join("sprayer.toml"), sprayer).unwrap();
+    let mission =
+        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n";
+    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"profil": "sprayer.toml"}));
+    let warning = client.wait_for(|m| m["method"] == "window/showMessage");
+    assert!(
+        warning["params"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`profil` is not a setting")
+    );
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, mission);
+    assert!(codes(&client.diagnostics(&uri, Some(1))).contains(&"TML0200".to_string()));
+    // As VS Code sends it, with the editor's own keys beside ours: the mission is checked again.
+    let settings = json!({"tml": {"profile": "sprayer.toml", "serverPath": "tmlc"}});
+    client.notify(
+        "workspace/didChangeConfiguration",
+        json!({"settings": settings}),
+    );
+    assert!(!codes(&client.diagnostics(&uri, Some(1))).contains(&"TML0200".to_string()));
+    // An empty table, as Neovim encodes it (`[]`): back to the built-in profile.
+    client.notify(
+        "workspace/didChangeConfiguration",
+        json!({"settings": {"tml": []}}),
+    );
+    assert!(codes(&client.diagnostics(&uri, Some(1))).contains(&"TML0200".to_string()));
+    // A TOML file the editor opens is not checked as a mission, and is answered with nothing.
+    let toml = format!("{}/sprayer.toml", url(&dir));
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": toml, "languageId": "toml", "version": 1, "text": "x = 1"}}),
+    );
+    let hover = json!({"textDocument": {"uri": toml}, "position": {"line": 0, "character": 0}});
+    assert_eq!(
+        client.request("textDocument/hover", hover).unwrap(),
+        Value::Null
+    );
+    assert!(
+        !client
+            .seen
+            .iter()
+            .any(|m| m["params"]["uri"] == toml.as_str()),
+        "{:#?}",
+        client.seen
+    );
+    client.shutdown();
+}
