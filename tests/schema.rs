@@ -20,19 +20,6 @@ use tml_compiler::profile::{self, Profile};
 use tml_compiler::syntax;
 use tml_compiler::xsd::{ENFORCED, PARTLY_ENFORCED, XML_LEVEL};
 
-/// Elements whose children the checker does not look at: it reports nothing for
-/// `<skill name="X"><task .../></skill>`, though `check::schema::ELEMENTS` gives these elements
-/// no children. The schema follows the table and refuses such children; this list pins the gap so
-/// that a fix in the checker shows here.
-const CHECKER_IGNORES_CHILDREN_OF: &[&str] = &[
-    "skill",
-    "behavior",
-    "repeat",
-    "condition",
-    "termination",
-    "ending",
-];
-
 /// Broken missions of codes outside `ENFORCED` and `XML_LEVEL` that the schema refuses anyway,
 /// with the form of their code it refuses. Every other broken mission must validate.
 const REFUSED_TOO: &[(&str, &str)] = &[
@@ -541,10 +528,9 @@ fn the_element_table_mirrors_the_checker() {
             let element = element_text(child.name, &child_attrs, &child_inner);
             let mission = place(spec.name, &defaults, &element);
             let message = format!("`<{}>` cannot stand inside `<{}>`", child.name, spec.name);
-            let ignored = CHECKER_IGNORES_CHILDREN_OF.contains(&spec.name);
             assert_eq!(
                 has_message(&mission, &message),
-                !spec.children.contains(&child.name) && !ignored,
+                !spec.children.contains(&child.name),
                 "{message}\n{mission}"
             );
             variants.push((format!("{} in {}", child.name, spec.name), mission));
@@ -725,7 +711,6 @@ fn agree(schema: &Path, dir: &Path, variants: &[(String, Vec<u8>)]) -> String {
     let verdicts = verdicts_of(schema, dir, variants);
     let mut failures = Vec::new();
     let (mut accepted, mut refused_enforced, mut refused_other, mut also_refused) = (0, 0, 0, 0);
-    let mut gap = 0;
     for ((name, bytes), verdict) in variants.iter().zip(&verdicts) {
         let errors = checker_errors(bytes);
         // TML0105 and TML0012 are enforced but for namespace declarations and `xsi:`.
@@ -738,16 +723,7 @@ fn agree(schema: &Path, dir: &Path, variants: &[(String, Vec<u8>)]) -> String {
                     || (!namespaces && [codes::UNKNOWN_ATTRIBUTE, codes::TOO_MANY].contains(c))
             })
             .collect();
-        if errors.is_empty() && child_of_a_leaf(bytes) {
-            // The checker's gap (CHECKER_IGNORES_CHILDREN_OF): the schema refuses these.
-            gap += 1;
-            if *verdict == Verdict::Valid {
-                failures.push(format!(
-                    "{name}: an element inside a leaf element validates\n{}",
-                    String::from_utf8_lossy(bytes)
-                ));
-            }
-        } else if errors.is_empty() {
+        if errors.is_empty() {
             accepted += 1;
             if *verdict != Verdict::Valid {
                 failures.push(format!(
@@ -783,22 +759,9 @@ fn agree(schema: &Path, dir: &Path, variants: &[(String, Vec<u8>)]) -> String {
     );
     format!(
         "{} variants: {accepted} accepted by both; {refused_enforced} with an enforced error, \
-         all refused; {refused_other} with other errors only, {also_refused} of them refused too; \
-         {gap} with an element inside a leaf element, which only the schema refuses",
+         all refused; {refused_other} with other errors only, {also_refused} of them refused too",
         variants.len()
     )
-}
-
-/// Whether an element stands inside one whose children the checker ignores.
-fn child_of_a_leaf(bytes: &[u8]) -> bool {
-    let Ok(source) = std::str::from_utf8(bytes) else {
-        return false;
-    };
-    let (doc, _) = syntax::parse(source, &Limits::default());
-    doc.elements.iter().any(|e| {
-        e.parent()
-            .is_some_and(|p| CHECKER_IGNORES_CHILDREN_OF.contains(&doc.element(p).name))
-    })
 }
 
 fn verdicts_of(schema: &Path, dir: &Path, variants: &[(String, Vec<u8>)]) -> Vec<Verdict> {

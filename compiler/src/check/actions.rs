@@ -188,7 +188,6 @@ impl<'d, 'a> Checker<'d, 'a> {
         site: Site,
     ) -> Option<Argument> {
         self.check_attributes(el);
-        self.children(el);
         let name = self.attr(el, "name")?;
         let (written, name_span) = (name.value.trim(), name.value_span);
         let Some(found) = def.find_argument(written) else {

@@ -81,6 +81,7 @@ fn check_tree(doc: &Document, profile: &Profile) -> (Option<Mission>, Vec<Diagno
     }
     let mut checker = Checker::new(doc, profile);
     let head = checker.mission(root);
+    checker.inside_leaves();
     labels::analyse(&mut checker);
     let mission = checker.finish(head);
     (Some(mission), checker.diagnostics)
@@ -159,6 +160,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let Some(spec) = schema::spec(element.name) else {
             return;
         };
+
         // Required attributes that a misspelt one stands for: "did you mean" says they are
         // missing already.
         let mut meant: Vec<&str> = Vec::new();
@@ -232,6 +234,18 @@ impl<'d, 'a> Checker<'d, 'a> {
                 Applicability::MaybeIncorrect,
             ),
         );
+    }
+
+    /// Elements inside the elements that hold none (`<skill>`, `<condition>`, ...), which no
+    /// other pass reads inside.
+    fn inside_leaves(&mut self) {
+        for i in 0..self.doc.elements.len() {
+            let el = ElementId(i as u32);
+            let leaf = schema::spec(self.name(el)).is_some_and(|s| s.children.is_empty());
+            if leaf && self.doc.children(el).next().is_some() {
+                let _ = self.children(el);
+            }
+        }
     }
 
     /// Child elements, with unknown and misplaced ones reported and left out.
