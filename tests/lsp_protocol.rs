@@ -2,6 +2,8 @@
 //! the session's life, diagnostics, quick fixes, help while typing, the profile it picks, and
 //! input that must not bring it down.
 
+#[path = "../compiler/tests/support/generate.rs"]
+mod generate;
 #[path = "support/lsp.rs"]
 mod lsp;
 mod support;
@@ -157,6 +159,10 @@ fn diagnostics_carry_codes_lines_related_information_and_explanations() {
     );
     let href = moved["codeDescription"]["href"].as_str().unwrap();
     let path = href.strip_prefix("file://").expect("a file link");
+    assert!(
+        path.starts_with(&format!("{}/.cache/tml/", dir.display())),
+        "{path}"
+    );
     let explanation = std::fs::read_to_string(path).unwrap();
     assert!(explanation.starts_with("# TML0113:"), "{explanation}");
     client.shutdown();
@@ -620,5 +626,53 @@ fn settings_change_in_flight_and_unknown_keys_are_named() {
         "{:#?}",
         client.seen
     );
+    client.shutdown();
+}
+
+/// Typing on a 10,000-task mission: every keystroke's completion is answered while the changes
+/// come, and the mission is checked once, at the pause, in its last version.
+#[test]
+fn typing_on_a_large_mission_answers_every_request_and_checks_once() {
+    let dir = dir("large");
+    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"debounceMs": 300}));
+    let uri = mission_url(&dir, "large.xml");
+    let text = generate::mission(10_000).text;
+    client.open(&uri, &text);
+    assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
+    let start = position_of(&text, "<action name=\"");
+    let at = |shift: u64| {
+        let mut p = start.clone();
+        p["character"] =
+            json!(p["character"].as_u64().unwrap() + "<action name=\"".len() as u64 + shift);
+        p
+    };
+    // Type "XY" at the front of the first action's name, one character a change, completing
+    // after each.
+    for (i, letter) in ["X", "Y"].iter().enumerate() {
+        let version = 2 + i as i64;
+        let p = at(i as u64);
+        client.notify(
+            "textDocument/didChange",
+            json!({
+                "textDocument": {"uri": uri, "version": version},
+                "contentChanges": [{"range": {"start": p, "end": p}, "text": letter}],
+            }),
+        );
+        let items = client
+            .request(
+                "textDocument/completion",
+                json!({"textDocument": {"uri": uri}, "position": at(i as u64 + 1)}),
+            )
+            .unwrap();
+        assert!(!items.as_array().unwrap().is_empty());
+    }
+    let found = client.diagnostics(&uri, Some(3));
+    assert_eq!(codes(&found), ["TML0200"], "the action is now unknown");
+    let earlier = client
+        .seen
+        .iter()
+        .filter(|m| m["method"] == "textDocument/publishDiagnostics")
+        .count();
+    assert_eq!(earlier, 0, "version 2 was superseded before the pause");
     client.shutdown();
 }

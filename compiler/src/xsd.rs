@@ -702,6 +702,34 @@ struct Hidden {
     note: String,
 }
 
+/// A name's current spellings, offered with its documentation, and its D0 ones, which validate
+/// but are not offered.
+fn spellings<'a>(
+    words: &mut Vec<Word>,
+    hidden: &mut Vec<Hidden>,
+    name: &str,
+    aliases: &[String],
+    legacy: impl Iterator<Item = &'a str>,
+    doc: String,
+) {
+    words.push(Word {
+        spelling: name.trim().to_string(),
+        doc: doc.clone(),
+    });
+    for alias in aliases {
+        words.push(Word {
+            spelling: alias.trim().to_string(),
+            doc: format!("Another name of {name}. {doc}"),
+        });
+    }
+    for spelling in legacy {
+        hidden.push(Hidden {
+            spelling: spelling.trim().to_string(),
+            note: format!("the D0 form of {name} (TML0206)"),
+        });
+    }
+}
+
 fn vocabulary(x: &mut Xsd, profile: &Profile) {
     x.section("Names: the profile's vocabulary and the language's words");
 
@@ -709,23 +737,16 @@ fn vocabulary(x: &mut Xsd, profile: &Profile) {
     let mut words = Vec::new();
     let mut hidden = Vec::new();
     for action in &profile.actions {
+        let legacy = action.legacy.iter().map(|l| l.name.as_str());
         let doc = action_doc(action);
-        words.push(Word {
-            spelling: action.name.trim().to_string(),
-            doc: doc.clone(),
-        });
-        for alias in &action.aliases {
-            words.push(Word {
-                spelling: alias.trim().to_string(),
-                doc: format!("Another name of {}. {doc}", action.name),
-            });
-        }
-        for legacy in &action.legacy {
-            hidden.push(Hidden {
-                spelling: legacy.name.trim().to_string(),
-                note: format!("the D0 form of {} (TML0206)", action.name),
-            });
-        }
+        spellings(
+            &mut words,
+            &mut hidden,
+            &action.name,
+            &action.aliases,
+            legacy,
+            doc,
+        );
     }
     names_type(
         x,
@@ -784,22 +805,16 @@ fn vocabulary(x: &mut Xsd, profile: &Profile) {
     let mut words = Vec::new();
     let mut hidden = Vec::new();
     for skill in &profile.skills {
-        words.push(Word {
-            spelling: skill.name.trim().to_string(),
-            doc: skill.doc.clone(),
-        });
-        for alias in &skill.aliases {
-            words.push(Word {
-                spelling: alias.trim().to_string(),
-                doc: format!("Another name of {}. {}", skill.name, skill.doc),
-            });
-        }
-        for legacy in &skill.legacy {
-            hidden.push(Hidden {
-                spelling: legacy.trim().to_string(),
-                note: format!("the D0 form of {} (TML0206)", skill.name),
-            });
-        }
+        let legacy = skill.legacy.iter().map(String::as_str);
+        let doc = skill.doc.clone();
+        spellings(
+            &mut words,
+            &mut hidden,
+            &skill.name,
+            &skill.aliases,
+            legacy,
+            doc,
+        );
     }
     names_type(
         x,
@@ -814,22 +829,11 @@ fn vocabulary(x: &mut Xsd, profile: &Profile) {
     let mut hidden = Vec::new();
     let mut legacy_comparisons = Vec::new();
     for parameter in &profile.parameters {
+        let names = parameter.legacy.iter().map(|l| l.name.as_str());
         let doc = parameter_doc(profile, parameter);
-        words.push(Word {
-            spelling: parameter.name.trim().to_string(),
-            doc: doc.clone(),
-        });
-        for alias in &parameter.aliases {
-            words.push(Word {
-                spelling: alias.trim().to_string(),
-                doc: format!("Another name of {}. {doc}", parameter.name),
-            });
-        }
+        let (name, aliases) = (&parameter.name, &parameter.aliases);
+        spellings(&mut words, &mut hidden, name, aliases, names, doc);
         for legacy in &parameter.legacy {
-            hidden.push(Hidden {
-                spelling: legacy.name.trim().to_string(),
-                note: format!("the D0 form of {} (TML0206)", parameter.name),
-            });
             // The checker matches a legacy comparison against the folded text, so only a
             // spelling already folded can ever match.
             for (old, _) in &legacy.comparisons {

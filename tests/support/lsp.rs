@@ -28,6 +28,8 @@ impl Client {
         let mut child = Command::new(env!("CARGO_BIN_EXE_tmlc"))
             .arg("lsp")
             .current_dir(dir)
+            // The explanations it links to are written there, not into the user's cache.
+            .env("XDG_CACHE_HOME", dir.join(".cache"))
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())

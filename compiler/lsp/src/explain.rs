@@ -11,7 +11,8 @@ use tml_compiler::codes::{self, Code};
 
 pub struct Explanations {
     template: Option<String>,
-    folder: PathBuf,
+    /// Where the explanations are written: the user's cache, else the temporary folder.
+    folders: [PathBuf; 2],
     written: BTreeMap<Code, Option<lsp_types::Uri>>,
 }
 
@@ -19,7 +20,10 @@ impl Explanations {
     pub fn new(template: Option<String>) -> Explanations {
         Explanations {
             template,
-            folder: cache_folder(),
+            folders: [
+                cache_folder(),
+                std::env::temp_dir().join(format!("tml-explain-{}", env!("CARGO_PKG_VERSION"))),
+            ],
             written: BTreeMap::new(),
         }
     }
@@ -38,7 +42,11 @@ impl Explanations {
         }
         let uri = match &self.template {
             Some(t) => t.replace("{code}", &code.to_string()).parse().ok(),
-            None => write(&self.folder, code).and_then(|path| crate::uri::from_path(&path)),
+            None => self
+                .folders
+                .iter()
+                .find_map(|folder| write(folder, code))
+                .and_then(|path| crate::uri::from_path(&path)),
         };
         self.written.insert(code, uri.clone());
         uri
@@ -46,13 +54,13 @@ impl Explanations {
 }
 
 fn cache_folder() -> PathBuf {
+    let version = format!("explain-{}", env!("CARGO_PKG_VERSION"));
     let base = std::env::var_os("XDG_CACHE_HOME")
         .map(PathBuf::from)
         .filter(|p| p.is_absolute())
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
         .unwrap_or_else(std::env::temp_dir);
-    base.join("tml")
-        .join(format!("explain-{}", env!("CARGO_PKG_VERSION")))
+    base.join("tml").join(version)
 }
 
 /// Writes the explanation unless the file already holds it; atomically, so that two servers
