@@ -112,6 +112,19 @@ impl Comparison {
         (Comparison::Includes, "includes"),
     ];
 
+    /// What a condition with this comparison means, in words.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Comparison::Equal => "holds while the parameter has the value",
+            Comparison::NotEqual => "holds while the parameter has another value",
+            Comparison::Less => "holds while the parameter is below the value",
+            Comparison::LessOrEqual => "holds while the parameter is at most the value",
+            Comparison::Greater => "holds while the parameter is above the value",
+            Comparison::GreaterOrEqual => "holds while the parameter is at least the value",
+            Comparison::Includes => "holds while the set parameter contains the value",
+        }
+    }
+
     pub fn spelling(self) -> &'static str {
         Self::ALL
             .iter()
@@ -179,6 +192,22 @@ impl Mode {
         (Mode::AbortTask, "ABORT_TASK"),
         (Mode::JumpToTask, "JUMP_TO_TASK"),
     ];
+
+    /// What a handler ending in this mode does, in words.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Mode::NextTask => "go on with the task after the interrupted one",
+            Mode::RepeatTask => "run the interrupted task again, from its start",
+            Mode::AbortMission => "stop the mission, aborted",
+            Mode::EndMission => "stop the mission as finished",
+            Mode::Continue => {
+                "resume the interrupted task (its action is asked for again if it was preempted \
+                 or failed)"
+            }
+            Mode::AbortTask => "give up the interrupted task and go on with what follows it",
+            Mode::JumpToTask => "continue at the task given by the `task` attribute",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]

@@ -142,29 +142,28 @@ pub enum Problem {
 }
 
 pub fn read_profile(path: &Path) -> Result<Profile, Problem> {
+    read_with(path, profile::load)
+}
+
+pub fn read_world(path: &Path) -> Result<World, Problem> {
+    read_with(path, |text| {
+        world::parse(text).map_err(|errors| crate::feasibility::world::diagnostics(&errors))
+    })
+}
+
+fn read_with<T>(
+    path: &Path,
+    parse: impl FnOnce(&str) -> Result<T, Vec<Diagnostic>>,
+) -> Result<T, Problem> {
     let text = read(path).map_err(|why| Problem::Unreadable {
         path: path.to_path_buf(),
         why,
     })?;
-    profile::load(&text).map_err(|diagnostics| {
+    parse(&text).map_err(|diagnostics| {
         Problem::Broken(FileProblems {
             path: path.to_path_buf(),
             text,
             diagnostics,
-        })
-    })
-}
-
-pub fn read_world(path: &Path) -> Result<World, Problem> {
-    let text = read(path).map_err(|why| Problem::Unreadable {
-        path: path.to_path_buf(),
-        why,
-    })?;
-    world::parse(&text).map_err(|errors| {
-        Problem::Broken(FileProblems {
-            path: path.to_path_buf(),
-            text,
-            diagnostics: crate::feasibility::world::diagnostics(&errors),
         })
     })
 }

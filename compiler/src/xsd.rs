@@ -25,7 +25,8 @@
 use crate::check::schema::ELEMENTS;
 use crate::codes::{self, Code};
 use crate::mission::{Comparison, Mode};
-use crate::profile::{ArgType, LabelUse, ParamType, Profile, names_fold};
+use crate::profile::describe::{self, Style};
+use crate::profile::{ParamType, Profile, names_fold};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::sync::OnceLock;
@@ -859,7 +860,7 @@ fn vocabulary(x: &mut Xsd, profile: &Profile) {
         .iter()
         .map(|(c, s)| Word {
             spelling: s.to_string(),
-            doc: comparison_doc(*c).to_string(),
+            doc: sentence(c.meaning()),
         })
         .collect();
     words.push(Word {
@@ -889,7 +890,7 @@ fn vocabulary(x: &mut Xsd, profile: &Profile) {
             .filter(|(m, _)| jump || *m != Mode::JumpToTask)
             .map(|(m, s)| Word {
                 spelling: s.to_string(),
-                doc: mode_doc(*m).to_string(),
+                doc: sentence(m.meaning()),
             })
             .collect()
     };
@@ -994,21 +995,7 @@ fn action_doc(action: &crate::profile::Action) -> String {
     let arguments: Vec<String> = action
         .arguments
         .iter()
-        .map(|a| {
-            let mut text = a.name.clone();
-            let mut facts = vec![arg_type_word(a.ty).to_string()];
-            if let Some(unit) = &a.unit {
-                facts.push(unit.clone());
-            }
-            if a.required {
-                facts.push("required".to_string());
-            }
-            if let Some(default) = &a.default {
-                facts.push(format!("default {default}"));
-            }
-            let _ = write!(text, " ({})", facts.join(", "));
-            text
-        })
+        .map(|a| format!("{} ({})", a.name, describe::argument_facts(a, Style::Plain)))
         .collect();
     doc.push_str(&arguments.join("; "));
     if !action.one_of.is_empty() {
@@ -1030,71 +1017,14 @@ fn action_doc(action: &crate::profile::Action) -> String {
 }
 
 fn argument_doc(argument: &crate::profile::Argument) -> String {
-    let mut facts = vec![arg_type_word(argument.ty).to_string()];
-    if !argument.values.is_empty() {
-        facts.push(argument.values.join("|"));
-    }
-    if let Some(unit) = &argument.unit {
-        facts.push(unit.clone());
-    }
-    match (argument.min, argument.max) {
-        (Some(min), Some(max)) => facts.push(format!("{min} to {max}")),
-        (Some(min), None) => facts.push(format!("at least {min}")),
-        (None, Some(max)) => facts.push(format!("at most {max}")),
-        (None, None) => {}
-    }
-    match argument.label {
-        LabelUse::None => {}
-        LabelUse::Read => facts.push("or a label to read".to_string()),
-        LabelUse::Write => facts.push("a label to write".to_string()),
-    }
-    if argument.required {
-        facts.push("required".to_string());
-    }
-    if let Some(default) = &argument.default {
-        facts.push(format!("default {default}"));
-    }
-    format!(
-        "{} ({}). {}",
-        argument.name,
-        facts.join(", "),
-        argument.doc.trim()
-    )
-    .trim()
-    .to_string()
-}
-
-fn arg_type_word(ty: ArgType) -> &'static str {
-    match ty {
-        ArgType::Number => "number",
-        ArgType::Integer => "integer",
-        ArgType::Point => "point (x, y, z)",
-        ArgType::Enum => "one of",
-        ArgType::Bool => "yes or no",
-        ArgType::Text => "text",
-    }
+    let facts = describe::argument_facts(argument, Style::Plain);
+    format!("{} ({facts}). {}", argument.name, argument.doc.trim())
+        .trim()
+        .to_string()
 }
 
 fn parameter_doc(profile: &Profile, parameter: &crate::profile::Parameter) -> String {
-    let mut facts = vec![match parameter.ty {
-        ParamType::Number => "number".to_string(),
-        ParamType::Set => "set of numbers".to_string(),
-        ParamType::Enum => format!("one of {}", parameter.values.join("|")),
-        ParamType::Bool => "yes or no".to_string(),
-        ParamType::Task => "task path".to_string(),
-    }];
-    if let Some(unit) = &parameter.unit {
-        facts.push(unit.clone());
-    }
-    match (parameter.min, parameter.max) {
-        (Some(min), Some(max)) => facts.push(format!("{min} to {max}")),
-        (Some(min), None) => facts.push(format!("at least {min}")),
-        (None, Some(max)) => facts.push(format!("at most {max}")),
-        (None, None) => {}
-    }
-    if let Some(skill) = parameter.skill {
-        facts.push(format!("while {} is on", profile.skill(skill).name));
-    }
+    let facts = describe::parameter_facts(profile, parameter, Style::Plain);
     let comparisons = match parameter.ty {
         ParamType::Number => {
             "equal, not equal to, less than (or equal to), greater than (or equal to)"
@@ -1103,36 +1033,18 @@ fn parameter_doc(profile: &Profile, parameter: &crate::profile::Parameter) -> St
         ParamType::Enum | ParamType::Bool | ParamType::Task => "equal, not equal to",
     };
     format!(
-        "{} ({}; compared with {comparisons})",
-        parameter.doc.trim(),
-        facts.join(", ")
+        "{} ({facts}; compared with {comparisons})",
+        parameter.doc.trim()
     )
     .trim()
     .to_string()
 }
 
-fn comparison_doc(c: Comparison) -> &'static str {
-    match c {
-        Comparison::Equal => "The parameter equals the value (number, word, yes/no or task).",
-        Comparison::NotEqual => "The parameter differs from the value.",
-        Comparison::Less => "The number is less than the value.",
-        Comparison::LessOrEqual => "The number is at most the value.",
-        Comparison::Greater => "The number is greater than the value.",
-        Comparison::GreaterOrEqual => "The number is at least the value.",
-        Comparison::Includes => "The set (for example RECOGNIZED_ARUCO_MARKERS) holds the value.",
-    }
-}
-
-fn mode_doc(m: Mode) -> &'static str {
-    match m {
-        Mode::NextTask => "Go on with the task after the interrupted one.",
-        Mode::RepeatTask => "Run the interrupted task again.",
-        Mode::AbortMission => "Stop the mission, aborted.",
-        Mode::EndMission => "Stop the mission as finished.",
-        Mode::Continue => "Resume the interrupted task.",
-        Mode::AbortTask => "Give up the interrupted task.",
-        Mode::JumpToTask => "Continue at the task given by the `task` attribute (required).",
-    }
+/// A meaning in words as a sentence: capitalized, with a full stop.
+fn sentence(meaning: &str) -> String {
+    let mut chars = meaning.chars();
+    let first = chars.next().map(|c| c.to_uppercase().collect::<String>());
+    format!("{}{}.", first.unwrap_or_default(), chars.as_str())
 }
 
 // ---- Value syntax typed by the attribute alone -----------------------------------------------

@@ -5,6 +5,7 @@
 //! vocabulary. The checker knows no action by name: all it knows comes from here. The same file
 //! gives the vehicle's physical limits ([`Vehicle`]), which the feasibility checks use.
 
+pub mod describe;
 mod file;
 mod load;
 mod names;

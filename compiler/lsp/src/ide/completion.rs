@@ -14,6 +14,7 @@ use std::collections::{HashMap, HashSet};
 use tml_compiler::Span;
 use tml_compiler::check::schema;
 use tml_compiler::mission::{Comparison, Mode};
+use tml_compiler::profile::describe::{self, Style};
 use tml_compiler::profile::{ActionId, ArgType, Found, ParamType, ParameterId, Profile, SkillId};
 
 pub fn complete(text: &str, offset: usize, profile: &Profile) -> Vec<Completion> {
@@ -166,7 +167,7 @@ fn actions(profile: &Profile, slot: &ValueSlot) -> Vec<Completion> {
     .map(|(spelling, id, deprecated)| {
         let def = profile.action(ActionId(id));
         let arguments: Vec<&str> = def.arguments.iter().map(|a| a.name.as_str()).collect();
-        let mut detail = hover::category_text(def.category).to_string();
+        let mut detail = describe::category(def.category).to_string();
         if !arguments.is_empty() {
             detail.push_str(&format!(": {}", arguments.join(", ")));
         }
@@ -233,7 +234,7 @@ fn arguments(
         })
         .map(|(spelling, index, deprecated)| {
             let arg = &def.arguments[index as usize];
-            let mut detail = hover::argument_facts(arg);
+            let mut detail = describe::argument_facts(arg, Style::Markdown);
             if spelling != arg.name {
                 detail = format!("{} ({detail})", arg.name);
             }
@@ -259,7 +260,7 @@ fn parameters(profile: &Profile, slot: &ValueSlot) -> Vec<Completion> {
     .into_iter()
     .map(|(spelling, id, deprecated)| {
         let def = profile.parameter(ParameterId(id));
-        let mut detail = hover::parameter_facts(profile, def);
+        let mut detail = describe::parameter_facts(profile, def, Style::Markdown);
         if spelling != def.name {
             detail = format!("{} ({detail})", def.name);
         }
@@ -325,7 +326,7 @@ fn modes(slot: &ValueSlot) -> Vec<Completion> {
     Mode::ALL
         .iter()
         .map(|(mode, spelling)| Completion {
-            detail: Some(hover::mode_meaning(*mode).to_string()),
+            detail: Some(mode.meaning().to_string()),
             ..slot.item(spelling, CompletionKind::Termination)
         })
         .collect()

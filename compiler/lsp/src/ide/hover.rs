@@ -3,10 +3,8 @@
 use super::Hover;
 use super::context::{self, At, LabelRole, Role, Tree};
 use tml_compiler::mission::{Comparison, Mode};
-use tml_compiler::profile::{
-    self, ActionId, ArgType, Category, Flight, Found, LabelUse, ParamType, ParameterId, Profile,
-    SkillId, Source,
-};
+use tml_compiler::profile::describe::{self, Style};
+use tml_compiler::profile::{self, ActionId, Found, ParameterId, Profile, SkillId};
 
 pub fn hover(text: &str, offset: usize, profile: &Profile) -> Option<Hover> {
     let tree = Tree::new(text);
@@ -60,7 +58,7 @@ pub fn hover(text: &str, offset: usize, profile: &Profile) -> Option<Hover> {
             let (mode, spelling) = Mode::ALL
                 .iter()
                 .find(|(_, s)| profile::names_fold(s) == profile::names_fold(written))?;
-            format!("**{spelling}** (termination mode): {}", mode_meaning(*mode))
+            format!("**{spelling}** (termination mode): {}", mode.meaning())
         }
         Role::TaskReference => task_reference_markdown(&tree, written),
         Role::TaskName => {
@@ -103,90 +101,6 @@ fn spelling_note<'p>(
     }
 }
 
-pub(super) fn category_text(c: Category) -> &'static str {
-    match c {
-        Category::Translation => "translation",
-        Category::Rotation => "rotation",
-        Category::TakeoffLanding => "take-off and landing",
-        Category::Manipulation => "manipulation",
-        Category::Hover => "hovering",
-        Category::Memory => "memory",
-    }
-}
-
-fn flight_text(f: Flight) -> &'static str {
-    match f {
-        Flight::TakeOff => "takes off",
-        Flight::Land => "lands",
-        Flight::Airborne => "needs the vehicle in the air",
-        Flight::Any => "on the ground or in the air",
-    }
-}
-
-pub(super) fn arg_type_text(t: ArgType) -> &'static str {
-    match t {
-        ArgType::Number => "number",
-        ArgType::Integer => "whole number",
-        ArgType::Point => "point (x, y, z)",
-        ArgType::Enum => "word",
-        ArgType::Bool => "yes or no",
-        ArgType::Text => "text",
-    }
-}
-
-pub(super) fn param_type_text(t: ParamType) -> &'static str {
-    match t {
-        ParamType::Number => "number",
-        ParamType::Set => "set of numbers",
-        ParamType::Enum => "word",
-        ParamType::Bool => "yes or no",
-        ParamType::Task => "task path",
-    }
-}
-
-fn range_text(min: Option<f64>, max: Option<f64>) -> Option<String> {
-    match (min, max) {
-        (Some(a), Some(b)) => Some(format!("from {a} to {b}")),
-        (Some(a), None) => Some(format!("at least {a}")),
-        (None, Some(b)) => Some(format!("at most {b}")),
-        (None, None) => None,
-    }
-}
-
-fn words(values: &[String]) -> String {
-    values
-        .iter()
-        .map(|v| format!("`{v}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// The facts of an argument on one line: type, unit, required or default, values, range, memory.
-pub(super) fn argument_facts(arg: &profile::Argument) -> String {
-    let mut facts = vec![arg_type_text(arg.ty).to_string()];
-    if let Some(unit) = &arg.unit {
-        facts.push(format!("in {unit}"));
-    }
-    if arg.required && arg.default.is_none() {
-        facts.push("required".to_string());
-    }
-    if let Some(default) = &arg.default {
-        facts.push(format!("default `{default}`"));
-    }
-    if !arg.values.is_empty() {
-        facts.push(format!("one of {}", words(&arg.values)));
-    }
-    if let Some(range) = range_text(arg.min, arg.max) {
-        facts.push(range);
-    }
-    match arg.label {
-        LabelUse::Read => facts.push("or a memory label (`label=`)".to_string()),
-        LabelUse::Write => facts.push("memorizes under a label (`label=`)".to_string()),
-        LabelUse::None => {}
-    }
-    facts.join(", ")
-}
-
 fn also_written<'s>(md: &mut String, aliases: impl Iterator<Item = &'s str>, legacy: Vec<&str>) {
     let aliases: Vec<String> = aliases.map(|a| format!("`{a}`")).collect();
     if !aliases.is_empty() {
@@ -206,8 +120,8 @@ pub(super) fn action_markdown(profile: &Profile, id: ActionId) -> String {
     let mut md = format!(
         "**{}** (action: {}; {})",
         def.name,
-        category_text(def.category),
-        flight_text(def.flight)
+        describe::category(def.category),
+        describe::flight(def.flight)
     );
     if !def.doc.is_empty() {
         md.push_str(&format!("\n\n{}", def.doc));
@@ -239,7 +153,11 @@ pub(super) fn action_markdown(profile: &Profile, id: ActionId) -> String {
     }
     md.push_str("\n\nArguments:");
     for arg in &def.arguments {
-        md.push_str(&format!("\n- `{}`: {}", arg.name, argument_facts(arg)));
+        md.push_str(&format!(
+            "\n- `{}`: {}",
+            arg.name,
+            describe::argument_facts(arg, Style::Markdown)
+        ));
         if !arg.doc.is_empty() {
             md.push_str(&format!(". {}", arg.doc));
         }
@@ -252,7 +170,7 @@ pub(super) fn argument_markdown(action: &profile::Action, arg: &profile::Argumen
         "**{}** (argument of `{}`): {}",
         arg.name,
         action.name,
-        argument_facts(arg)
+        describe::argument_facts(arg, Style::Markdown)
     );
     if !arg.doc.is_empty() {
         md.push_str(&format!("\n\n{}", arg.doc));
@@ -293,40 +211,12 @@ pub(super) fn skill_markdown(profile: &Profile, id: SkillId) -> String {
     md
 }
 
-fn source_text(s: Source) -> &'static str {
-    match s {
-        Source::Vehicle => "the vehicle",
-        Source::CurrentTask => "the runtime: the task that is running",
-        Source::ActionOutcome => "the runtime: the outcome, at the step an action ends",
-        Source::ActionFailure => "the runtime: the reason, at the step an action fails",
-    }
-}
-
-/// One line: type, unit, range, values, source, feeding skill.
-pub(super) fn parameter_facts(profile: &Profile, p: &profile::Parameter) -> String {
-    let mut facts = vec![param_type_text(p.ty).to_string()];
-    if let Some(unit) = &p.unit {
-        facts.push(format!("in {unit}"));
-    }
-    if let Some(range) = range_text(p.min, p.max) {
-        facts.push(range);
-    }
-    if !p.values.is_empty() {
-        facts.push(format!("one of {}", words(&p.values)));
-    }
-    facts.push(format!("given by {}", source_text(p.source)));
-    if let Some(skill) = p.skill {
-        facts.push(format!("fed by the skill `{}`", profile.skill(skill).name));
-    }
-    facts.join(", ")
-}
-
 pub(super) fn parameter_markdown(profile: &Profile, id: ParameterId) -> String {
     let def = profile.parameter(id);
     let mut md = format!(
         "**{}** (parameter): {}",
         def.name,
-        parameter_facts(profile, def)
+        describe::parameter_facts(profile, def, Style::Markdown)
     );
     if !def.doc.is_empty() {
         md.push_str(&format!("\n\n{}", def.doc));
@@ -352,33 +242,7 @@ pub(super) fn comparison_meaning(folded: &str) -> Option<(&'static str, &'static
         return Some(("less", "the D0 spelling of `less than` (deprecated)"));
     }
     let (c, spelling) = Comparison::ALL.iter().find(|(_, s)| *s == folded)?;
-    Some((spelling, comparison_text(*c)))
-}
-
-pub(super) fn comparison_text(c: Comparison) -> &'static str {
-    match c {
-        Comparison::Equal => "holds while the parameter has the value",
-        Comparison::NotEqual => "holds while the parameter has another value",
-        Comparison::Less => "holds while the parameter is below the value",
-        Comparison::LessOrEqual => "holds while the parameter is at most the value",
-        Comparison::Greater => "holds while the parameter is above the value",
-        Comparison::GreaterOrEqual => "holds while the parameter is at least the value",
-        Comparison::Includes => "holds while the set parameter contains the value",
-    }
-}
-
-pub(super) fn mode_meaning(m: Mode) -> &'static str {
-    match m {
-        Mode::NextTask => "go on with the task after the interrupted one",
-        Mode::RepeatTask => "run the interrupted task again, from its start",
-        Mode::AbortMission => "stop the mission, aborted",
-        Mode::EndMission => "stop the mission as finished",
-        Mode::Continue => {
-            "resume the interrupted task (its action is asked for again if it was preempted or failed)"
-        }
-        Mode::AbortTask => "give up the interrupted task and go on with what follows it",
-        Mode::JumpToTask => "continue at the task given by the `task` attribute",
-    }
+    Some((spelling, c.meaning()))
 }
 
 fn task_reference_markdown(tree: &Tree, written: &str) -> String {
