@@ -97,7 +97,9 @@ impl<'a> Checker<'a> {
             Step::Memorize(labels) => {
                 let at = (!flight.lost).then_some(flight.state.position);
                 for l in labels {
-                    if let Some(slot) = flight.labels.get_mut(l.0 as usize) {
+                    if let Some(slot) =
+                        std::rc::Rc::make_mut(&mut flight.labels).get_mut(l.0 as usize)
+                    {
                         *slot = at;
                     }
                 }

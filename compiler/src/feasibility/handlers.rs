@@ -175,7 +175,7 @@ fn key(r: &Record) -> Vec<u64> {
             | u64::from(s.carrying) << 2
             | u64::from(s.active_skills) << 3,
     );
-    for l in &f.labels {
+    for l in f.labels.iter() {
         match l {
             Some(p) => k.extend(p.iter().map(|x| x.to_bits())),
             None => k.push(u64::MAX),

@@ -48,7 +48,7 @@ pub fn check(module: &Module, profile: &Profile, world: &World) -> Vec<Diagnosti
             carrying: false,
         },
         heading: world.start.yaw_deg,
-        labels: vec![None; module.labels.len()],
+        labels: std::rc::Rc::new(vec![None; module.labels.len()]),
         home: None,
         lost: false,
     };
@@ -72,7 +72,7 @@ pub fn check_without_world(module: &Module, profile: &Profile) -> Vec<Diagnostic
             carrying: false,
         },
         heading: 0.0,
-        labels: vec![None; module.labels.len()],
+        labels: std::rc::Rc::new(vec![None; module.labels.len()]),
         home: None,
         lost: true,
     };

@@ -6,6 +6,7 @@
 use crate::ir::ActionCall;
 use crate::mission::{ArgValue, LabelId};
 use crate::profile::{Category, Flight as FlightUse, Profile};
+use std::rc::Rc;
 use tml_sim::feasibility::{Motion, State};
 use tml_sim::world::World;
 
@@ -19,8 +20,9 @@ pub struct Flight {
     pub state: State,
     /// Degrees, counter-clockwise from +x.
     pub heading: f64,
-    /// The point each label holds on this path, by [`LabelId`].
-    pub labels: Vec<Option<[f64; 3]>>,
+    /// The point each label holds on this path, by [`LabelId`]; shared until a path memorizes,
+    /// as the walk keeps the flight before and after every action.
+    pub labels: Rc<Vec<Option<[f64; 3]>>>,
     /// Where the last take-off ended: "return and land" goes there.
     pub home: Option<[f64; 3]>,
     /// The position, and so the battery, is no longer known (after EXPLORE_SPACE, a label not

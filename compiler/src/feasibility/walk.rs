@@ -196,8 +196,10 @@ impl<'c> Walk<'c> {
         self.can_return(leaf, call);
     }
 
+    /// Keeps the flight for the handlers' checks, which start only from known positions: once
+    /// the position is lost (always, without a world) there is nothing to keep.
     fn record(&mut self, leaf: Handle<IrState>, done: bool) {
-        if self.after.is_none() {
+        if self.after.is_none() && !self.flight.lost {
             self.records.push(Record {
                 leaf,
                 flight: self.flight.clone(),
