@@ -676,3 +676,32 @@ fn typing_on_a_large_mission_answers_every_request_and_checks_once() {
     assert_eq!(earlier, 0, "version 2 was superseded before the pause");
     client.shutdown();
 }
+
+#[test]
+fn a_broken_profile_is_reported_on_it_and_cleared_when_mended() {
+    let dir = dir("broken-profile");
+    std::fs::write(dir.join("tml.toml"), "profile = \"quad.toml\"\n").unwrap();
+    std::fs::write(dir.join("quad.toml"), "[profile]\nname = \"quad\n").unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, SEARCH);
+    assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
+    let project = format!("{}/tml.toml", url(&dir));
+    let profile = format!("{}/quad.toml", url(&dir));
+    let on_profile = client.diagnostics(&profile, None);
+    assert_eq!(codes(&on_profile), ["TML0700"]);
+    assert_eq!(
+        on_profile[0]["range"]["start"]["line"], 1,
+        "{on_profile:#?}"
+    );
+    assert_eq!(codes(&client.diagnostics(&project, None)), ["TML1101"]);
+    // Mended on disk; the editor reports the change.
+    std::fs::write(dir.join("quad.toml"), tml_compiler::profile::BUILTIN_SOURCE).unwrap();
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({"changes": [{"uri": profile, "type": 2}]}),
+    );
+    assert_eq!(client.diagnostics(&profile, None), Vec::<Value>::new());
+    assert_eq!(client.diagnostics(&project, None), Vec::<Value>::new());
+    client.shutdown();
+}

@@ -60,6 +60,8 @@ pub struct Server {
     shown: BTreeSet<String>,
     /// Open documents that are not missions (TOML files), answered with nothing.
     others: BTreeSet<String>,
+    /// Files other than missions on which problems are shown, so that they can be cleared.
+    flagged: BTreeSet<String>,
 }
 
 /// Serves one session on `connection` until `exit`.
@@ -93,6 +95,7 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         shutting_down: false,
         shown: BTreeSet::new(),
         others: BTreeSet::new(),
+        flagged: BTreeSet::new(),
         connection,
     };
     server.respond(Response::new_ok(id, result));
@@ -481,14 +484,14 @@ impl Server {
         }
     }
 
-    /// The problems of the files a setup was read from, on those files; an empty list on the
-    /// project file when it has none, to clear what an earlier version showed.
+    /// The problems of the files a setup was read from, on those files, and an empty list on
+    /// each of them that showed problems before and has none now.
     fn publish_setup(&mut self, setup: &Setup) {
         let mut files: BTreeMap<String, (lsp::Uri, Vec<lsp::Diagnostic>)> = BTreeMap::new();
-        if let Some(project) = &setup.project
-            && let Some(u) = uri::from_path(project)
-        {
-            files.insert(u.as_str().to_string(), (u, Vec::new()));
+        for u in setup.files().filter_map(uri::from_path) {
+            if self.flagged.contains(u.as_str()) {
+                files.insert(u.as_str().to_string(), (u, Vec::new()));
+            }
         }
         for problems in &setup.problems {
             let Some(u) = uri::from_path(&problems.path) else {
@@ -503,7 +506,12 @@ impl Server {
                 entry.1.push(l);
             }
         }
-        for (_, (u, diagnostics)) in files {
+        for (key, (u, diagnostics)) in files {
+            if diagnostics.is_empty() {
+                self.flagged.remove(&key);
+            } else {
+                self.flagged.insert(key);
+            }
             self.publish(u, diagnostics, None);
         }
         let mut messages = setup.messages.clone();

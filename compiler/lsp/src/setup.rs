@@ -74,6 +74,11 @@ pub struct Setup {
 }
 
 impl Setup {
+    /// Every file it was read from.
+    pub fn files(&self) -> impl Iterator<Item = &Path> {
+        self.stamps.iter().map(|(path, _)| path.as_path())
+    }
+
     fn stale(&self) -> bool {
         self.stamps
             .iter()
