@@ -705,3 +705,189 @@ fn a_broken_profile_is_reported_on_it_and_cleared_when_mended() {
     assert_eq!(client.diagnostics(&project, None), Vec::<Value>::new());
     client.shutdown();
 }
+
+/// A small deterministic generator (xorshift64*).
+struct Gen(u64);
+
+impl Gen {
+    fn below(&mut self, n: usize) -> usize {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 33) as usize % n.max(1)
+    }
+}
+
+/// A position in `text` at a character boundary, or past the end of its line or of the text,
+/// which the protocol says to clamp.
+fn random_position(g: &mut Gen, text: &str) -> (Value, usize) {
+    let lines: Vec<&str> = text.split('\n').collect();
+    let line = g.below(lines.len() + 1);
+    if line == lines.len() {
+        let p = json!({"line": line + g.below(3), "character": g.below(5)});
+        return (p, text.len());
+    }
+    let start: usize = lines[..line].iter().map(|l| l.len() + 1).sum();
+    let chars: Vec<(usize, char)> = lines[line].char_indices().collect();
+    let k = g.below(chars.len() + 2);
+    let (byte, units) = if k >= chars.len() {
+        let units: usize = lines[line].chars().map(char::len_utf16).sum();
+        (lines[line].len(), units + (k - chars.len()) * 7)
+    } else {
+        let units: usize = lines[line][..chars[k].0].chars().map(char::len_utf16).sum();
+        (chars[k].0, units)
+    };
+    (json!({"line": line, "character": units}), start + byte)
+}
+
+/// Random incremental edits (insertions, deletions, replacements with multi-byte text, ranges
+/// past the ends), each followed by a request at a random place: the server stays up, answers
+/// every request, and its diagnostics for the last version are those of the text the client
+/// holds, so its copy of the document never drifted.
+#[test]
+fn random_edits_keep_the_servers_text_in_step() {
+    let (mut client, dir) = start("random-edits");
+    let uri = mission_url(&dir, "m.xml");
+    let mut text = SEARCH.to_string();
+    client.open(&uri, &text);
+    client.diagnostics(&uri, Some(1));
+    let pieces = [
+        "",
+        "a",
+        "é",
+        "🚁",
+        "<",
+        ">",
+        "\"",
+        "<task name=\"ñ\">",
+        "</task>",
+        "\n",
+        "  ",
+        "GO_TO",
+        "<action name=\"LAND\"/>",
+        "&amp;",
+        "\u{0}",
+        "日本",
+    ];
+    let mut g = Gen(0x5eed_1234_abcd_0001);
+    let methods = [
+        "textDocument/hover",
+        "textDocument/completion",
+        "textDocument/definition",
+        "textDocument/codeAction",
+        "textDocument/documentSymbol",
+    ];
+    for version in 2..=300 {
+        let (a, a_byte) = random_position(&mut g, &text);
+        let (b, b_byte) = random_position(&mut g, &text);
+        let ((start, start_byte), (end, end_byte)) = if a_byte <= b_byte {
+            ((a, a_byte), (b, b_byte))
+        } else {
+            ((b, b_byte), (a, a_byte))
+        };
+        // Keep edits local, so that the mission stays a mission most of the time.
+        let end_byte = if end_byte - start_byte > 200 {
+            start_byte
+        } else {
+            end_byte
+        };
+        let end = if end_byte == start_byte {
+            start.clone()
+        } else {
+            end
+        };
+        let new = pieces[g.below(pieces.len())];
+        client.notify(
+            "textDocument/didChange",
+            json!({
+                "textDocument": {"uri": uri, "version": version},
+                "contentChanges": [{"range": {"start": start, "end": end}, "text": new}],
+            }),
+        );
+        text.replace_range(start_byte..end_byte, new);
+        let (p, _) = random_position(&mut g, &text);
+        let method = methods[g.below(methods.len())];
+        let params = match method {
+            "textDocument/documentSymbol" => json!({"textDocument": {"uri": uri}}),
+            "textDocument/codeAction" => json!({
+                "textDocument": {"uri": uri},
+                "range": {"start": p, "end": p},
+                "context": {"diagnostics": []},
+            }),
+            _ => json!({"textDocument": {"uri": uri}, "position": p}),
+        };
+        client
+            .request(method, params)
+            .unwrap_or_else(|e| panic!("{method}: {e}"));
+        if version % 50 == 0 {
+            let n = assert_in_step(&mut client, &uri, version, &text);
+            println!("after {} edits: {n} diagnostics, in step", version - 1);
+        }
+    }
+    client.shutdown();
+}
+
+/// The diagnostics published for `version` are those of `text`, code by code and line by line;
+/// how many there are.
+fn assert_in_step(client: &mut Client, uri: &str, version: i64, text: &str) -> usize {
+    let published = client.diagnostics(uri, Some(version));
+    let compiled = compile::compile_source_in(
+        text,
+        &Profile::builtin(),
+        &Limits::default(),
+        Options { optimize: false },
+        compile::Feasibility::WithoutWorld,
+    );
+    let index = tml_compiler::span::LineIndex::new(text);
+    let want: Vec<(String, u64)> = compiled
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let (line, _) = index.line_col(d.primary.span.start as usize);
+            (d.code.to_string(), line as u64 - 1)
+        })
+        .collect();
+    let got: Vec<(String, u64)> = published
+        .iter()
+        .map(|d| {
+            let line = d["range"]["start"]["line"].as_u64().unwrap();
+            (d["code"].as_str().unwrap().to_string(), line)
+        })
+        .collect();
+    assert_eq!(got, want, "version {version}:\n{text}");
+    got.len()
+}
+
+#[test]
+fn attribute_names_complete_with_their_quotes_for_clients_that_take_snippets() {
+    let dir = dir("snippets");
+    let caps =
+        json!({"textDocument": {"completion": {"completionItem": {"snippetSupport": true}}}});
+    let text =
+        "<mission name=\"m\">\n  <task name=\"t\">\n    <condition par/>\n  </task>\n</mission>\n";
+    let item = |client: &mut Client, uri: &str| {
+        let items = client
+            .request("textDocument/completion", at(uri, text, "par/>", 3))
+            .unwrap();
+        items
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|i| i["label"] == "parameter")
+            .cloned()
+            .unwrap_or_else(|| panic!("{items:#}"))
+    };
+    let (mut client, _) = Client::initialized(&dir, caps, Value::Null);
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, text);
+    let snippet = item(&mut client, &uri);
+    assert_eq!(snippet["textEdit"]["newText"], "parameter=\"$1\"");
+    assert_eq!(snippet["insertTextFormat"], 2);
+    client.shutdown();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    client.open(&uri, text);
+    let plain = item(&mut client, &uri);
+    assert_eq!(plain["textEdit"]["newText"], "parameter");
+    assert!(plain["insertTextFormat"].is_null());
+    client.shutdown();
+}

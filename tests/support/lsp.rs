@@ -134,12 +134,18 @@ impl Client {
     }
 
     /// The diagnostics published for `uri` at `version` (any version for `None`).
+    /// A publication that came while the client waited for something else counts (a code
+    /// action checks its document first and publishes before it answers).
     pub fn diagnostics(&mut self, uri: &str, version: Option<i64>) -> Vec<Value> {
-        let m = self.wait_for(|m| {
+        let wanted = |m: &Value| {
             m["method"] == "textDocument/publishDiagnostics"
                 && m["params"]["uri"] == uri
                 && version.is_none_or(|v| m["params"]["version"] == json!(v))
-        });
+        };
+        let m = match self.seen.iter().position(wanted) {
+            Some(i) => self.seen.remove(i),
+            None => self.wait_for(wanted),
+        };
         m["params"]["diagnostics"]
             .as_array()
             .cloned()

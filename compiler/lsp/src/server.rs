@@ -62,6 +62,8 @@ pub struct Server {
     others: BTreeSet<String>,
     /// Files other than missions on which problems are shown, so that they can be cleared.
     flagged: BTreeSet<String>,
+    /// Whether the client takes snippets in completions.
+    snippets: bool,
 }
 
 /// Serves one session on `connection` until `exit`.
@@ -96,6 +98,7 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         shown: BTreeSet::new(),
         others: BTreeSet::new(),
         flagged: BTreeSet::new(),
+        snippets: snippets(&params),
         connection,
     };
     server.respond(Response::new_ok(id, result));
@@ -159,6 +162,18 @@ fn encoding(params: &lsp::InitializeParams) -> Encoding {
         Some(kinds) if kinds.contains(&lsp::PositionEncodingKind::UTF8) => Encoding::Utf8,
         _ => Encoding::Utf16,
     }
+}
+
+fn snippets(params: &lsp::InitializeParams) -> bool {
+    let completion = params
+        .capabilities
+        .text_document
+        .as_ref()
+        .and_then(|t| t.completion.as_ref());
+    completion
+        .and_then(|c| c.completion_item.as_ref())
+        .and_then(|i| i.snippet_support)
+        .unwrap_or(false)
 }
 
 #[allow(deprecated)]
@@ -556,11 +571,11 @@ impl Server {
     }
 
     fn completion(&mut self, p: lsp::CompletionParams) -> Result<lsp::CompletionResponse, Failure> {
-        let encoding = self.encoding;
+        let (encoding, snippets) = (self.encoding, self.snippets);
         let (doc, offset, setup) = self.at(&p.text_document_position)?;
         let items = ide::complete(doc.text.as_str(), offset, &setup.profile)
             .into_iter()
-            .map(|c| to_lsp::completion(c, &doc.text, encoding))
+            .map(|c| to_lsp::completion(c, &doc.text, encoding, snippets))
             .collect();
         Ok(lsp::CompletionResponse::Array(items))
     }

@@ -74,8 +74,25 @@ fn tag(code: codes::Code) -> Option<lsp::DiagnosticTag> {
     }
 }
 
-pub fn completion(c: ide::Completion, text: &Text, encoding: Encoding) -> lsp::CompletionItem {
+/// A completion item; an attribute name comes with `="…"` and the cursor between the quotes
+/// when the client takes snippets and no `=` follows already.
+pub fn completion(
+    c: ide::Completion,
+    text: &Text,
+    encoding: Encoding,
+    snippets: bool,
+) -> lsp::CompletionItem {
     use ide::CompletionKind as K;
+    let after = &text.as_str()[(c.replace.end as usize).min(text.as_str().len())..];
+    let snippet = snippets && c.kind == K::Attribute && !after.trim_start().starts_with('=');
+    let (new_text, format) = if snippet {
+        (
+            format!("{}=\"$1\"", c.insert.replace('$', "\\$")),
+            Some(lsp::InsertTextFormat::SNIPPET),
+        )
+    } else {
+        (c.insert, None)
+    };
     let kind = match c.kind {
         K::Action => lsp::CompletionItemKind::FUNCTION,
         K::Skill => lsp::CompletionItemKind::MODULE,
@@ -99,8 +116,9 @@ pub fn completion(c: ide::Completion, text: &Text, encoding: Encoding) -> lsp::C
             .then(|| vec![lsp::CompletionItemTag::DEPRECATED]),
         text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
             range: text.range(c.replace, encoding),
-            new_text: c.insert,
+            new_text,
         })),
+        insert_text_format: format,
         ..Default::default()
     }
 }
