@@ -25,6 +25,53 @@ fn start(test: &str) -> (Client, PathBuf) {
     (client, dir)
 }
 
+/// What the server finds in `text`: the pipeline of `tmlc --check`, with the built-in profile and
+/// no world.
+fn checked(text: &str) -> Vec<tml_compiler::Diagnostic> {
+    let compiled = compile::compile_source_in(
+        text,
+        &Profile::builtin(),
+        &Limits::default(),
+        Options { optimize: false },
+        compile::Feasibility::WithoutWorld,
+    );
+    compiled.diagnostics
+}
+
+/// (code, 0-based line) of each finding in `text`, as the server must publish them.
+fn expected(text: &str) -> Vec<(String, u64)> {
+    let index = tml_compiler::span::LineIndex::new(text);
+    checked(text)
+        .iter()
+        .map(|d| {
+            let (line, _) = index.line_col(d.primary.span.start as usize);
+            (d.code.to_string(), line as u64 - 1)
+        })
+        .collect()
+}
+
+/// (code, line) of each published diagnostic.
+fn published(diagnostics: &[Value]) -> Vec<(String, u64)> {
+    diagnostics
+        .iter()
+        .map(|d| {
+            let line = d["range"]["start"]["line"].as_u64().unwrap();
+            (d["code"].as_str().unwrap().to_string(), line)
+        })
+        .collect()
+}
+
+/// The built-in profile with one more action, SPRAY.
+fn sprayer_profile() -> String {
+    format!(
+        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\ndoc = \"Spray the field.\"\n",
+        tml_compiler::profile::BUILTIN_SOURCE
+    )
+}
+
+const SPRAY_MISSION: &str =
+    "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n";
+
 fn broken(name: &str) -> String {
     std::fs::read_to_string(support::root().join("missions/broken").join(name)).unwrap()
 }
@@ -128,21 +175,8 @@ fn diagnostics_carry_codes_lines_related_information_and_explanations() {
     client.open(&uri, &text);
     let d = client.diagnostics(&uri, Some(1));
     // The same findings as `tmlc --check`, on the same lines (0-based here, 1-based there).
-    let compiled = compile::compile_source_in(
-        &text,
-        &Profile::builtin(),
-        &Limits::default(),
-        Options { optimize: false },
-        compile::Feasibility::WithoutWorld,
-    );
-    assert_eq!(d.len(), compiled.diagnostics.len(), "{d:#?}");
-    let index = tml_compiler::span::LineIndex::new(&text);
-    for (got, want) in d.iter().zip(&compiled.diagnostics) {
-        assert_eq!(got["code"], want.code.to_string());
-        assert_eq!(got["source"], "tmlc");
-        let (line, _) = index.line_col(want.primary.span.start as usize);
-        assert_eq!(got["range"]["start"]["line"], json!(line - 1));
-    }
+    assert_eq!(published(&d), expected(&text), "{d:#?}");
+    assert!(d.iter().all(|d| d["source"] == "tmlc"), "{d:#?}");
     let moved = d.iter().find(|d| d["code"] == "TML0113").unwrap();
     assert_eq!(moved["severity"], 2, "a warning");
     let related = &moved["relatedInformation"][0];
@@ -246,15 +280,7 @@ fn code_actions(client: &mut Client, uri: &str, diagnostic: &Value) -> Vec<Value
 }
 
 fn count(text: &str, code: &str) -> usize {
-    let compiled = compile::compile_source_in(
-        text,
-        &Profile::builtin(),
-        &Limits::default(),
-        Options { optimize: false },
-        compile::Feasibility::WithoutWorld,
-    );
-    compiled
-        .diagnostics
+    checked(text)
         .iter()
         .filter(|d| d.code.to_string() == code)
         .count()
@@ -451,16 +477,11 @@ fn hover_definition_and_symbols() {
 #[test]
 fn the_profile_comes_from_tml_toml_or_the_setting() {
     let dir = dir("profile");
-    let extra = format!(
-        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\ndoc = \"Spray the field.\"\n",
-        tml_compiler::profile::BUILTIN_SOURCE
-    );
     let project = dir.join("farm");
     std::fs::create_dir_all(project.join("fields")).unwrap();
-    std::fs::write(project.join("sprayer.toml"), &extra).unwrap();
+    std::fs::write(project.join("sprayer.toml"), sprayer_profile()).unwrap();
     std::fs::write(project.join("tml.toml"), "profile = \"sprayer.toml\"\n").unwrap();
-    let mission =
-        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n";
+    let mission = SPRAY_MISSION;
 
     let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
     let inside = format!("{}/fields/m.xml", url(&project));
@@ -576,13 +597,8 @@ fn a_client_that_vanishes_ends_the_server() {
 #[test]
 fn settings_change_in_flight_and_unknown_keys_are_named() {
     let dir = dir("settings");
-    let sprayer = format!(
-        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\n",
-        tml_compiler::profile::BUILTIN_SOURCE
-    );
-    std::fs::write(dir.join("sprayer.toml"), sprayer).unwrap();
-    let mission =
-        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n";
+    std::fs::write(dir.join("sprayer.toml"), sprayer_profile()).unwrap();
+    let mission = SPRAY_MISSION;
     let (mut client, _) = Client::initialized(&dir, json!({}), json!({"profil": "sprayer.toml"}));
     let warning = client.wait_for(|m| m["method"] == "window/showMessage");
     assert!(
@@ -830,30 +846,8 @@ fn random_edits_keep_the_servers_text_in_step() {
 /// The diagnostics published for `version` are those of `text`, code by code and line by line;
 /// how many there are.
 fn assert_in_step(client: &mut Client, uri: &str, version: i64, text: &str) -> usize {
-    let published = client.diagnostics(uri, Some(version));
-    let compiled = compile::compile_source_in(
-        text,
-        &Profile::builtin(),
-        &Limits::default(),
-        Options { optimize: false },
-        compile::Feasibility::WithoutWorld,
-    );
-    let index = tml_compiler::span::LineIndex::new(text);
-    let want: Vec<(String, u64)> = compiled
-        .diagnostics
-        .iter()
-        .map(|d| {
-            let (line, _) = index.line_col(d.primary.span.start as usize);
-            (d.code.to_string(), line as u64 - 1)
-        })
-        .collect();
-    let got: Vec<(String, u64)> = published
-        .iter()
-        .map(|d| {
-            let line = d["range"]["start"]["line"].as_u64().unwrap();
-            (d["code"].as_str().unwrap().to_string(), line)
-        })
-        .collect();
+    let got = published(&client.diagnostics(uri, Some(version)));
+    let want = expected(text);
     assert_eq!(got, want, "version {version}:\n{text}");
     got.len()
 }

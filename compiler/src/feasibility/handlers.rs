@@ -186,10 +186,6 @@ fn key(r: &Record) -> Vec<u64> {
 
 #[cfg(test)]
 mod tests {
-    use crate::compile::{Feasibility, Options, compile_source_in};
-    use crate::limits::Limits;
-    use crate::profile::Profile;
-
     /// A look south during the watch: from (5, 2) the way north passes through the pole.
     const LOOK_SOUTH: &str = r#"<mission name="Look south">
   <task name="Take off"><action name="TAKE_OFF"/></task>
@@ -213,16 +209,7 @@ mod tests {
     /// (code, primary text, secondary labels) of every finding in the default world.
     fn findings(mode: &str) -> Vec<(String, String, Vec<String>)> {
         let text = LOOK_SOUTH.replace("MODE", mode);
-        let world = tml_sim::world::default_world();
-        let compiled = compile_source_in(
-            &text,
-            &Profile::builtin(),
-            &Limits::default(),
-            Options::default(),
-            Feasibility::In(&world),
-        );
-        compiled
-            .diagnostics
+        crate::feasibility::tests::in_default_world(&text)
             .iter()
             .map(|d| {
                 let labels = d.labels.iter().map(|l| l.message.clone()).collect();

@@ -5,8 +5,8 @@ use crate::limits::Limits;
 use crate::profile::Profile;
 use tml_sim::world::default_world;
 
-/// Every diagnostic in the default world: code, primary text, message.
-fn findings(text: &str) -> Vec<(String, String, String)> {
+/// Every diagnostic of compiling `text` in the default world with the built-in profile.
+pub(super) fn in_default_world(text: &str) -> Vec<crate::Diagnostic> {
     let world = default_world();
     let compiled = compile_source_in(
         text,
@@ -15,8 +15,12 @@ fn findings(text: &str) -> Vec<(String, String, String)> {
         Options::default(),
         Feasibility::In(&world),
     );
-    compiled
-        .diagnostics
+    compiled.diagnostics
+}
+
+/// Every diagnostic in the default world: code, primary text, message.
+fn findings(text: &str) -> Vec<(String, String, String)> {
+    in_default_world(text)
         .iter()
         .map(|d| {
             (
