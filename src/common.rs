@@ -100,3 +100,18 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), String> {
         .and_then(|()| out.flush())
         .map_err(|e| format!("cannot write to standard output: {e}"))
 }
+
+/// Rewrites the file at `path` in place (through [`write_file`]) with `bytes`, unless it no longer
+/// holds `original`: a file that changed while a tool worked on it (an editor saved it) is refused
+/// and left as it is.
+#[allow(dead_code)]
+pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
+    let now = std::fs::read(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    if now != original {
+        return Err(format!(
+            "`{}` changed while it was being worked on; left as it is, run again",
+            path.display()
+        ));
+    }
+    write_file(path, bytes)
+}

@@ -4,7 +4,7 @@
 //! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
 //! `--world W` checks that the mission can be flown in the world W (`docs/feasibility.md`).
 
-#[path = "../common.rs"]
+#[path = "../../common.rs"]
 mod common;
 
 use common::{read_text, same_file, write_file, write_stdout};
