@@ -1,16 +1,34 @@
 //! What `tmlc` and `tmlrt` share (each includes this file): reading the command line with the
-//! exit codes both promise (2 for a usage error, never clap's own), reading an input file with a
-//! size limit, and writing outputs safely (files atomically and never over an input, standard
-//! output without panicking).
+//! exit codes both promise (2 for a usage error, never clap's own) and clap's colours following
+//! `--color`, reading an input file with a size limit, writing outputs (`output`), reporting
+//! diagnostics and messages (`report`), and the shell completions and man pages (`generate`).
 
-use std::io::{Read, Write};
-use std::path::Path;
+#[path = "common/generate.rs"]
+pub mod generate;
+#[path = "common/output.rs"]
+pub mod output;
+#[path = "common/report.rs"]
+pub mod report;
+
+#[allow(unused_imports)]
+pub use output::{Output, OutputError, rewrite, write_file, write_stdout};
+pub use report::Color;
+
+use clap::{CommandFactory, FromArgMatches};
+use std::ffi::OsString;
+use std::io::Read;
 use std::process::ExitCode;
 
 /// The parsed command line, or the exit code after clap has printed help, a version or a usage
-/// error (2).
-pub fn parse_args<C: clap::Parser>() -> Result<C, ExitCode> {
-    C::try_parse().map_err(|e| {
+/// error (2). Help and errors are coloured as `--color` says, before the rest is parsed.
+pub fn parse_args<C: CommandFactory + FromArgMatches>() -> Result<C, ExitCode> {
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let mut command = C::command().color(Color::given(&args).clap());
+    let parsed = command
+        .try_get_matches_from_mut(&args)
+        .and_then(|mut matches| C::from_arg_matches_mut(&mut matches))
+        .map_err(|e| e.format(&mut command));
+    parsed.map_err(|e| {
         let _ = e.print();
         if e.use_stderr() {
             ExitCode::from(2)
@@ -33,85 +51,4 @@ pub fn read_text(path: &str, max: usize, what: &str) -> Result<String, String> {
         return Err(format!("{what} `{path}` is larger than {} KiB", max >> 10));
     }
     String::from_utf8(bytes).map_err(|e| format!("cannot read {what} `{path}`: not UTF-8: {e}"))
-}
-
-/// Whether two paths name one file (through symbolic or hard links); false when either is absent.
-pub fn same_file(a: &Path, b: &Path) -> bool {
-    if let (Ok(x), Ok(y)) = (std::fs::canonicalize(a), std::fs::canonicalize(b))
-        && x == y
-    {
-        return true;
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
-            return x.dev() == y.dev() && x.ino() == y.ino();
-        }
-    }
-    false
-}
-
-/// Writes `bytes` to `target` atomically: into a new file beside it, then renamed over it, so
-/// that a reader never sees half a file and a failure leaves the old one in place.
-pub fn write_file(target: &Path, bytes: &[u8]) -> Result<(), String> {
-    let path = target.display();
-    let fail = |e: std::io::Error| format!("cannot write `{path}`: {e}");
-    let file_name = target
-        .file_name()
-        .ok_or_else(|| format!("cannot write `{path}`: not a file name"))?;
-    let dir = match target.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let (temp, mut file) = (0..100)
-        .find_map(|n| {
-            let temp = dir.join(format!(
-                ".{}.{}-{n}.tmp",
-                file_name.to_string_lossy(),
-                std::process::id()
-            ));
-            match std::fs::File::create_new(&temp) {
-                Ok(f) => Some(Ok((temp, f))),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => None,
-                Err(e) => Some(Err(e)),
-            }
-        })
-        .unwrap_or_else(|| Err(std::io::ErrorKind::AlreadyExists.into()))
-        .map_err(fail)?;
-    let written = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            std::fs::rename(&temp, target)
-        });
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&temp);
-        return Err(fail(e));
-    }
-    Ok(())
-}
-
-/// Writes to standard output; a closed pipe is an I/O problem (exit 2), never a panic.
-pub fn write_stdout(bytes: &[u8]) -> Result<(), String> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(bytes)
-        .and_then(|()| out.flush())
-        .map_err(|e| format!("cannot write to standard output: {e}"))
-}
-
-/// Rewrites the file at `path` in place (through [`write_file`]) with `bytes`, unless it no longer
-/// holds `original`: a file that changed while a tool worked on it (an editor saved it) is refused
-/// and left as it is.
-#[allow(dead_code)]
-pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
-    let now = std::fs::read(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-    if now != original {
-        return Err(format!(
-            "`{}` changed while it was being worked on; left as it is, run again",
-            path.display()
-        ));
-    }
-    write_file(path, bytes)
 }

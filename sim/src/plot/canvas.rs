@@ -1,5 +1,6 @@
-//! The drawing surface: the SVG's size from the world's bounds (one scale for x and y, so
+//! The drawing surface: the picture's size from the world's bounds (one scale for x and y, so
 //! the room keeps its shape), the axes, the title, and the layers drawn in order, labels last.
+//! The same drawing goes to any plotters backend: SVG or a bitmap.
 
 use super::placement::Rect;
 use super::style::{self, FONT};
@@ -10,8 +11,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-pub type Chart<'a, 'b> =
-    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 const TOP: u32 = 44;
 const BOTTOM: u32 = 44;
@@ -51,12 +51,16 @@ impl Layout {
     }
 }
 
-pub fn draw(out: &mut String, layout: &Layout, scene: &Scene) -> Result<(), PlotError> {
+/// Draws the scene on `root`, a drawing area of the layout's size.
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+    scene: &Scene,
+) -> Result<(), PlotError> {
     {
-        let root = SVGBackend::with_string(out, (layout.width, layout.height)).into_drawing_area();
         root.fill(&WHITE).map_err(fail)?;
         title(&root, layout, &scene.title)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .margin_top(TOP - 10)
             .margin_right(RIGHT)
             .x_label_area_size(BOTTOM - 10)
@@ -97,8 +101,8 @@ fn axis_labels((lo, hi): (f64, f64)) -> usize {
     ((hi - lo).round() as usize + 1).clamp(2, 15)
 }
 
-fn title(
-    root: &DrawingArea<SVGBackend, Shift>,
+fn title<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
     layout: &Layout,
     text: &str,
 ) -> Result<(), PlotError> {

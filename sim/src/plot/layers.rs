@@ -12,7 +12,11 @@ use plotters::prelude::*;
 
 type Result = std::result::Result<(), PlotError>;
 
-pub fn world(chart: &mut Chart, world: &World, labels: &mut Labels) -> Result {
+pub fn world<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    world: &World,
+    labels: &mut Labels,
+) -> Result {
     let b = &world.bounds;
     let outline = [
         (b.min.x, b.min.y),
@@ -87,7 +91,11 @@ pub fn world(chart: &mut Chart, world: &World, labels: &mut Labels) -> Result {
     Ok(())
 }
 
-fn obstacle(chart: &mut Chart, o: &Obstacle, labels: &mut Labels) -> Result {
+fn obstacle<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    o: &Obstacle,
+    labels: &mut Labels,
+) -> Result {
     let outline = match o.shape {
         Shape::Box { center, size } => {
             let (x0, y0) = (center.x - size.x / 2.0, center.y - size.y / 2.0);
@@ -135,7 +143,11 @@ fn corners(shape: &Shape) -> ((f64, f64), (f64, f64)) {
 }
 
 /// A bar across the opening in the frame's colour, and a tick along its facing.
-fn frame(chart: &mut Chart, f: &crate::world::Frame, labels: &mut Labels) -> Result {
+fn frame<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    f: &crate::world::Frame,
+    labels: &mut Labels,
+) -> Result {
     let at = (f.center.x, f.center.y);
     let across = f.facing_deg + 90.0;
     let ends = vec![
@@ -157,7 +169,11 @@ fn frame(chart: &mut Chart, f: &crate::world::Frame, labels: &mut Labels) -> Res
     Ok(())
 }
 
-pub fn flight(chart: &mut Chart, scene: &Scene, labels: &mut Labels) -> Result {
+pub fn flight<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    scene: &Scene,
+    labels: &mut Labels,
+) -> Result {
     let path: Vec<(f64, f64)> = scene.path.iter().map(|p| (p[0], p[1])).collect();
     if path.len() >= 2 {
         draw(
@@ -192,15 +208,20 @@ pub fn flight(chart: &mut Chart, scene: &Scene, labels: &mut Labels) -> Result {
     Ok(())
 }
 
-fn draw<'b, E>(chart: &mut Chart<'_, 'b>, element: E) -> Result
+fn draw<DB: DrawingBackend, E>(chart: &mut Chart<DB>, element: E) -> Result
 where
     for<'e> &'e E: PointCollection<'e, (f64, f64)>,
-    E: Drawable<SVGBackend<'b>>,
+    E: Drawable<DB>,
 {
     chart.plotting_area().draw(&element).map_err(fail)
 }
 
-fn dot(chart: &mut Chart, at: (f64, f64), radius: i32, color: RGBColor) -> Result {
+fn dot<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    at: (f64, f64),
+    radius: i32,
+    color: RGBColor,
+) -> Result {
     draw(chart, Circle::new(at, radius, color.filled()))
 }
 
@@ -215,9 +236,9 @@ pub struct Labels {
 
 impl Labels {
     /// Text for the point `at`, best `prefer` pixels right and down from it.
-    fn add(
+    fn add<DB: DrawingBackend>(
         &mut self,
-        chart: &Chart,
+        chart: &Chart<DB>,
         at: (f64, f64),
         text: &str,
         color: RGBColor,
@@ -232,7 +253,13 @@ impl Labels {
     }
 
     /// Keeps labels off the line from `a` to `b` and `margin` pixels around it.
-    fn keep_clear(&mut self, chart: &Chart, a: (f64, f64), b: (f64, f64), margin: i32) {
+    fn keep_clear<DB: DrawingBackend>(
+        &mut self,
+        chart: &Chart<DB>,
+        a: (f64, f64),
+        b: (f64, f64),
+        margin: i32,
+    ) {
         let (a, b) = (chart.backend_coord(&a), chart.backend_coord(&b));
         self.clear.push(Rect {
             x0: a.0.min(b.0) - margin,
@@ -245,7 +272,7 @@ impl Labels {
 
 /// Every label where [`placement::place`] puts it inside `area`, with a thin
 /// line back to its point when it had to go further out.
-pub fn labels(chart: &Chart, labels: &Labels, area: Rect) -> Result {
+pub fn labels<DB: DrawingBackend>(chart: &Chart<DB>, labels: &Labels, area: Rect) -> Result {
     let screen = chart.plotting_area().use_screen_coord();
     let placed = placement::place(&labels.list, &labels.clear, area);
     for ((label, &color), p) in labels.list.iter().zip(&labels.colors).zip(placed) {

@@ -1,29 +1,35 @@
 //! `tmlc`: the TML compiler's command line.
 //!
-//! By default it compiles the mission into the runtime's binary (`docs/bytecode.md`), written
-//! beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable form.
-//! `--world W` checks that the mission can be flown in the world W (`docs/feasibility.md`).
+//! By default it compiles each mission given into the runtime's binary (`docs/bytecode.md`),
+//! written beside it as `STEM.bin`; `--check` only reports problems, `--emit` writes a readable
+//! form. `--world W` checks that the mission can be flown in the world W (`docs/feasibility.md`).
+//! The missions are a list (`Cli::files`): each goes through [`Session::compile`] and
+//! [`Session::report`], and what a flag does with a compiled mission is its own function
+//! ([`compile_one`] for checking and compiling).
 
 #[path = "../../common.rs"]
 mod common;
 
-use common::{read_text, same_file, write_file, write_stdout};
+use common::generate;
+use common::report::{Level, Reporter};
+use common::{Color, Output, OutputError, read_text, write_stdout};
 
-use clap::{Parser, Subcommand, ValueEnum};
-use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
-use std::io::{IsTerminal, Read, Write};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
+use std::collections::BTreeMap;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::rc::Rc;
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::codes;
-use tml_compiler::compile::{self, Feasibility, Options};
+use tml_compiler::compile::{self, Compiled, Feasibility, Options};
 use tml_compiler::diagnostic::{Diagnostic, Severity};
 use tml_compiler::feasibility;
 use tml_compiler::ir;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
-use tml_compiler::render::{self, SourceFile};
+use tml_compiler::render::SourceFile;
 use tml_sim::world::{self, World};
 
 #[derive(Parser)]
@@ -32,14 +38,17 @@ use tml_sim::world::{self, World};
     version,
     about = "The TML mission compiler",
     long_about = None,
-    args_conflicts_with_subcommands = true
+    args_conflicts_with_subcommands = true,
+    disable_help_subcommand = true
 )]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-    /// The mission file; `-` reads standard input.
-    file: Option<String>,
-    /// Check the mission, graph checks included, and report every problem; write nothing.
+    /// The mission files; `-` reads standard input. Several are checked (`--check`) or compiled
+    /// each into its STEM.bin beside it, every one reported under its own name.
+    #[arg(value_name = "FILE", value_hint = ValueHint::FilePath)]
+    files: Vec<String>,
+    /// Check the missions, graph checks included, and report every problem; write nothing.
     #[arg(long, conflicts_with = "emit")]
     check: bool,
     /// Write a readable form instead of the binary: `ir` (the state machine as text), `dot` (as
@@ -54,38 +63,49 @@ struct Cli {
         conflicts_with = "check"
     )]
     opt_level: Option<String>,
-    /// Write the output to FILE (atomically); `-` is standard output. By default the binary goes
-    /// beside the mission as STEM.bin, and `--emit` forms to standard output.
-    #[arg(short = 'o', value_name = "FILE", conflicts_with = "check")]
+    /// Write the output of one mission to FILE (atomically, or through a device or pipe); `-`
+    /// is standard output. By default the binary goes beside the mission as STEM.bin, and
+    /// `--emit` forms to standard output.
+    #[arg(
+        short = 'o',
+        value_name = "FILE",
+        value_hint = ValueHint::FilePath,
+        conflicts_with = "check"
+    )]
     output: Option<String>,
     /// Leave the debug section (names and source locations) out of the binary.
     #[arg(long, conflicts_with = "check")]
     strip: bool,
     /// A vehicle profile (TOML) to use instead of the built-in one, or of the one the nearest
     /// `tml.toml` names (in the mission's folder or above it; `docs/editors.md`).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_hint = ValueHint::FilePath)]
     profile: Option<String>,
     /// A world file (TOML, `docs/world.md`): check that the mission can be flown there, from its
     /// start (clearance, battery, speed, geofence, paths; `docs/feasibility.md`). Without it only
     /// the destinations given absolutely are checked, against the profile's geofence. By
     /// default, the world the nearest `tml.toml` names, if any.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_hint = ValueHint::FilePath)]
     world: Option<String>,
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
-    /// When to colour human-readable diagnostics.
-    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    /// When to colour diagnostics, messages and help: `auto` on a terminal unless `NO_COLOR` is
+    /// set (`CLICOLOR_FORCE` forces it).
+    #[arg(long, value_enum, value_name = "WHEN", default_value_t = Color::Auto)]
     color: Color,
     /// `-D warnings` makes warnings count as errors.
     #[arg(short = 'D', value_name = "LINT")]
     deny: Vec<String>,
     /// Print the long explanation of a diagnostic code, such as TML0001.
-    #[arg(long, value_name = "CODE", conflicts_with_all = ["file", "print_profile"])]
+    #[arg(long, value_name = "CODE", conflicts_with_all = ["files", "print_profile"])]
     explain: Option<String>,
     /// Print the built-in vehicle profile (a starting point for `--profile`).
-    #[arg(long, conflicts_with = "file")]
+    #[arg(long, conflicts_with = "files")]
     print_profile: bool,
+    /// Print a man page (`man`) or a shell's completions (`complete-bash`, `complete-zsh`,
+    /// `complete-fish`, `complete-powershell`, `complete-elvish`) for tmlc.
+    #[arg(long, value_enum, value_name = "KIND", exclusive = true)]
+    generate: Option<generate::Kind>,
 }
 
 #[derive(Subcommand)]
@@ -97,10 +117,11 @@ enum Command {
     Schema {
         /// A vehicle profile (TOML) to use instead of the built-in one, or of the one the
         /// nearest `tml.toml` (in the current folder or above it) names.
-        #[arg(long, value_name = "FILE")]
+        #[arg(long, value_name = "FILE", value_hint = ValueHint::FilePath)]
         profile: Option<String>,
-        /// Write the schema to FILE (atomically) instead of standard output.
-        #[arg(short = 'o', value_name = "FILE")]
+        /// Write the schema to FILE (atomically, or through a device or pipe) instead of
+        /// standard output.
+        #[arg(short = 'o', value_name = "FILE", value_hint = ValueHint::FilePath)]
         output: Option<String>,
     },
 }
@@ -115,24 +136,45 @@ enum Emit {
     Asm,
 }
 
-/// Where the output goes.
-enum Destination {
-    Stdout,
-    File(PathBuf),
-}
-
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, ValueEnum)]
 enum ErrorFormat {
     Human,
     Json,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Color {
-    Auto,
-    Always,
-    Never,
+/// Why a run stops short.
+enum Stop {
+    /// A usage or I/O problem: `error: ...`, exit 2.
+    Usage(String),
+    /// A reader of an output went away: a quiet end, exit 0.
+    Closed,
 }
+
+impl From<String> for Stop {
+    fn from(message: String) -> Stop {
+        Stop::Usage(message)
+    }
+}
+
+impl From<&str> for Stop {
+    fn from(message: &str) -> Stop {
+        Stop::Usage(message.to_string())
+    }
+}
+
+impl From<OutputError> for Stop {
+    fn from(e: OutputError) -> Stop {
+        match e {
+            OutputError::Closed => Stop::Closed,
+            OutputError::Failed(message) => Stop::Usage(message),
+        }
+    }
+}
+
+/// Exit statuses, the worst of a run's missions winning.
+const CLEAN: u8 = 0;
+const ERRORS: u8 = 1;
+const TROUBLE: u8 = 2;
 
 fn main() -> ExitCode {
     let cli: Cli = match common::parse_args() {
@@ -140,172 +182,189 @@ fn main() -> ExitCode {
         Err(code) => return code,
     };
     match run(&cli) {
-        Ok(code) => code,
-        Err(message) => {
-            let _ = writeln!(std::io::stderr(), "error: {message}");
-            ExitCode::from(2)
+        Ok(code) => ExitCode::from(code),
+        Err(Stop::Closed) => ExitCode::SUCCESS,
+        Err(Stop::Usage(message)) => {
+            common::report::message(cli.color.on_stderr(), Level::Error, &message);
+            ExitCode::from(TROUBLE)
         }
     }
 }
 
-fn run(cli: &Cli) -> Result<ExitCode, String> {
-    match &cli.command {
-        Some(Command::Lsp) => {
-            // The protocol's exit codes: 0 after `shutdown`, 1 for `exit` without it.
-            return match tml_lsp::run_stdio() {
-                Ok(tml_lsp::Outcome::Clean) => Ok(ExitCode::SUCCESS),
-                Ok(tml_lsp::Outcome::ExitWithoutShutdown) => Ok(ExitCode::from(1)),
-                Err(e) => Err(format!("language server: {e}")),
-            };
-        }
-        Some(Command::Schema { profile, output }) => {
-            let project = match profile {
-                None => std::env::current_dir()
-                    .ok()
-                    .and_then(|dir| project::find(&dir))
-                    .map(|p| project::load(&p)),
-                Some(_) => None,
-            };
-            if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
-                report_project(cli, loaded)?;
-                return Ok(ExitCode::from(1));
-            }
-            let profile = match project {
-                Some(loaded) => loaded.profile,
-                None => match load_profile(cli, profile.as_deref())? {
-                    Some(profile) => profile,
-                    None => return Ok(ExitCode::from(1)),
-                },
-            };
-            let schema = tml_compiler::xsd::generate(&profile);
-            match output.as_deref() {
-                None | Some("-") => write_stdout(schema.as_bytes())?,
-                Some(path) => write_file(Path::new(path), schema.as_bytes())?,
-            }
-            return Ok(ExitCode::SUCCESS);
-        }
-        None => {}
+fn run(cli: &Cli) -> Result<u8, Stop> {
+    if let Some(kind) = cli.generate {
+        write_stdout(&generate::generate(kind, Cli::command()))?;
+        return Ok(CLEAN);
     }
+    match &cli.command {
+        Some(Command::Lsp) => lsp(),
+        Some(Command::Schema { profile, output }) => {
+            schema(cli, profile.as_deref(), output.as_deref())
+        }
+        None => missions(cli),
+    }
+}
+
+fn lsp() -> Result<u8, Stop> {
+    // The protocol's exit codes: 0 after `shutdown`, 1 for `exit` without it.
+    match tml_lsp::run_stdio() {
+        Ok(tml_lsp::Outcome::Clean) => Ok(CLEAN),
+        Ok(tml_lsp::Outcome::ExitWithoutShutdown) => Ok(ERRORS),
+        Err(e) => Err(format!("language server: {e}").into()),
+    }
+}
+
+fn schema(cli: &Cli, profile: Option<&str>, output: Option<&str>) -> Result<u8, Stop> {
+    let mut inputs: Vec<&str> = profile.into_iter().collect();
+    let project = match profile {
+        None => std::env::current_dir()
+            .ok()
+            .and_then(|dir| project::find(&dir))
+            .map(|p| project::load(&p)),
+        Some(_) => None,
+    };
+    let names: Vec<String> = project
+        .iter()
+        .flat_map(|p| &p.files)
+        .map(|f| f.display().to_string())
+        .collect();
+    inputs.extend(names.iter().map(String::as_str));
+    let output = Output::prepare(output.unwrap_or("-"), &inputs)?;
+    let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color);
+    if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
+        report_project(&mut reporter, loaded);
+        reporter.finish();
+        return Ok(ERRORS);
+    }
+    let profile = match project {
+        Some(loaded) => loaded.profile,
+        None => match load_profile(&mut reporter, profile)? {
+            Some(profile) => profile,
+            None => {
+                reporter.finish();
+                return Ok(ERRORS);
+            }
+        },
+    };
+    output.commit(tml_compiler::xsd::generate(&profile).as_bytes())?;
+    Ok(CLEAN)
+}
+
+/// `tmlc FILE...`: `--explain`, `--print-profile`, or the missions checked or compiled.
+fn missions(cli: &Cli) -> Result<u8, Stop> {
     if let Some(code) = &cli.explain {
         let info = codes::lookup(code)
             .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
         write_stdout(info.explanation.as_bytes())?;
-        return Ok(ExitCode::SUCCESS);
+        return Ok(CLEAN);
     }
     if cli.print_profile {
         write_stdout(profile::BUILTIN_SOURCE.as_bytes())?;
-        return Ok(ExitCode::SUCCESS);
+        return Ok(CLEAN);
     }
     for lint in &cli.deny {
         if lint != "warnings" {
+            return Err(
+                format!("unknown lint group `{lint}`; `-D warnings` is the one there is").into(),
+            );
+        }
+    }
+    let files: Vec<&str> = cli.files.iter().map(String::as_str).collect();
+    match files.as_slice() {
+        [] => return Err("no mission file given; try `tmlc mission.xml --check`".into()),
+        [_] => {}
+        [_, _, ..] if cli.output.is_some() => {
             return Err(format!(
-                "unknown lint group `{lint}`; `-D warnings` is the one there is"
-            ));
+                "`-o` names the output of one mission, and {} are given; without `-o` each is \
+                 compiled into its STEM.bin beside it",
+                files.len()
+            )
+            .into());
         }
-    }
-    let deny_warnings = !cli.deny.is_empty();
-    let file = cli
-        .file
-        .as_deref()
-        .ok_or("no mission file given; try `tmlc mission.xml --check`")?;
-    let mission_dir = match file {
-        "-" => std::env::current_dir().ok(),
-        _ => std::fs::canonicalize(file)
-            .ok()
-            .and_then(|p| p.parent().map(Path::to_path_buf)),
-    };
-    let project = match (&cli.profile, &cli.world, mission_dir) {
-        (None, _, Some(dir)) | (_, None, Some(dir)) => {
-            project::find(&dir).map(|p| project::load(&p))
+        [_, _, ..] if cli.emit.is_some() => {
+            return Err(format!(
+                "`--emit` writes one mission's form, and {} are given; emit them one at a time",
+                files.len()
+            )
+            .into());
         }
-        _ => None,
-    };
-    if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
-        report_project(cli, loaded)?;
-        return Ok(ExitCode::from(1));
+        _ => {}
     }
-    let (project_profile, project_world) =
-        project.map_or((None, None), |p| (Some(p.profile), p.world));
-    let profile = match (&cli.profile, project_profile) {
-        (None, Some(profile)) => profile,
-        (path, _) => match load_profile(cli, path.as_deref())? {
-            Some(profile) => profile,
-            None => return Ok(ExitCode::from(1)),
-        },
-    };
-    let limits = Limits::default();
-    let world = match &cli.world {
-        None => project_world,
-        Some(path) => match load_world(cli, path)? {
-            Some(w) => Some(w),
-            None => return Ok(ExitCode::from(1)),
-        },
-    };
+    if files.iter().filter(|f| **f == "-").count() > 1 {
+        return Err("standard input (`-`) is given more than once".into());
+    }
     if cli.strip && matches!(cli.emit, Some(Emit::Ir | Emit::Dot)) {
-        return Err("`--strip` applies to the binary and `--emit=asm` only".to_string());
+        return Err("`--strip` applies to the binary and `--emit=asm` only".into());
     }
-    let destination = destination(cli, file)?;
-    if let Some(Destination::File(output)) = &destination
-        && file != "-"
-        && same_file(Path::new(file), output)
-    {
-        return Err(format!(
-            "`{}` is the mission file itself; refusing to overwrite it",
-            output.display()
-        ));
-    }
-    let (name, bytes) = read_input(file, &limits)?;
-    // Checking runs the graph checks, which read the unoptimized machine.
-    let options = Options {
-        optimize: !cli.check && cli.opt_level.as_deref() != Some("0"),
+    let Some(mut session) = Session::new(cli)? else {
+        return Ok(ERRORS);
     };
-    let feasibility = world
-        .as_ref()
-        .map_or(Feasibility::WithoutWorld, Feasibility::In);
-    let compiled = compile::compile_bytes_in(&bytes, &profile, &limits, options, feasibility);
-    let text = String::from_utf8_lossy(&bytes);
-    emit(
-        cli,
-        &SourceFile {
-            name: &name,
-            text: &text,
-        },
-        &compiled.diagnostics,
-    )?;
-    let errors = compiled.error_count();
-    let warnings = compiled
-        .diagnostics
+    // Every output is checked before any mission is compiled.
+    let mut inputs = files.clone();
+    inputs.extend(cli.profile.as_deref());
+    inputs.extend(cli.world.as_deref());
+    let outputs = files
         .iter()
-        .filter(|d| d.severity == Severity::Warning)
-        .count();
-    let verb = if cli.check { "check" } else { "compile" };
-    if matches!(cli.error_format, ErrorFormat::Human) && (errors > 0 || warnings > 0) {
-        let mut err = std::io::stderr();
-        // Said beside other findings only, so that a clean mission stays silent.
-        let checked = !compiled
-            .diagnostics
-            .iter()
-            .any(|d| d.is_error() && d.code < codes::TOO_CLOSE);
-        if world.is_none() && checked {
-            let _ = writeln!(err, "{WITHOUT_WORLD}");
+        .map(|file| destination(cli, file, &inputs))
+        .collect::<Result<Vec<_>, Stop>>()?;
+    for (i, a) in outputs.iter().enumerate() {
+        for (j, b) in outputs.iter().enumerate().skip(i + 1) {
+            if let (Some(a), Some(b)) = (a, b)
+                && a.same_as(b)
+            {
+                return Err(format!(
+                    "`{}` and `{}` would both be compiled into `{}`",
+                    files[i],
+                    files[j],
+                    a.name()
+                )
+                .into());
+            }
         }
-        let _ = writeln!(err, "{}", summary(verb, errors, warnings));
     }
-    if errors > 0 || (deny_warnings && warnings > 0) {
-        return Ok(ExitCode::from(1));
+    let mut status = CLEAN;
+    for (file, output) in files.iter().zip(outputs) {
+        let code = match compile_one(&mut session, file, output) {
+            Ok(code) => code,
+            Err(Stop::Closed) => return Err(Stop::Closed),
+            Err(Stop::Usage(message)) => {
+                common::report::message(session.reporter.color(), Level::Error, &message);
+                TROUBLE
+            }
+        };
+        status = status.max(code);
     }
-    let (Some(destination), Some(module)) = (destination, &compiled.module) else {
-        return Ok(ExitCode::SUCCESS);
+    session.reporter.finish();
+    Ok(status)
+}
+
+/// The per-mission work of checking and compiling: compile, report, and write the output
+/// (prepared already) when there is no error. The exit status of this mission.
+fn compile_one(session: &mut Session, file: &str, output: Option<Output>) -> Result<u8, Stop> {
+    let cli = session.cli;
+    // Checking runs the graph checks, which read the unoptimized machine.
+    let optimize = !cli.check && cli.opt_level.as_deref() != Some("0");
+    let Some(mission) = session.compile(file, optimize)? else {
+        return Ok(ERRORS);
     };
+    let verb = if cli.check { "check" } else { "compile" };
+    let findings = session.report(&mission, verb);
+    if findings.errors > 0 || (session.deny_warnings && findings.warnings > 0) {
+        return Ok(ERRORS);
+    }
+    let (Some(output), Some(module)) = (output, &mission.compiled.module) else {
+        return Ok(CLEAN);
+    };
+    let profile = &mission.profile;
     let out = match cli.emit {
-        Some(Emit::Ir) => ir::text::print(module, &profile).into_bytes(),
-        Some(Emit::Dot) => ir::dot::print(module, &profile).into_bytes(),
+        Some(Emit::Ir) => ir::text::print(module, profile).into_bytes(),
+        Some(Emit::Dot) => ir::dot::print(module, profile).into_bytes(),
         Some(Emit::Asm) | None => {
             let debug = DebugInput {
-                file: &name,
-                source: &text,
+                file: &mission.name,
+                source: &mission.text,
             };
-            let program = back::emit(module, &profile, (!cli.strip).then_some(&debug));
+            let program = back::emit(module, profile, (!cli.strip).then_some(&debug));
             let binary = tml_runtime::binary::write(&program);
             // The runtime must accept whatever is written; a refusal is a compiler bug.
             let verified = tml_runtime::load(&binary).map_err(|e| {
@@ -317,32 +376,198 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             }
         }
     };
-    match destination {
-        Destination::File(path) => write_file(&path, &out)?,
-        Destination::Stdout => write_stdout(&out)?,
-    }
-    Ok(ExitCode::SUCCESS)
+    output.commit(&out)?;
+    Ok(CLEAN)
 }
 
-const WITHOUT_WORLD: &str = "note: no `--world` given: of the feasibility checks only the \
-     geofence and ceiling were checked, at destinations given absolutely; `--world W` checks \
-     clearance, battery, speed and paths in the world W";
+/// What the run's missions share: how to report, the profile and world the command line
+/// gives, and the project files (`tml.toml`) found so far, each read and reported once.
+struct Session<'c> {
+    cli: &'c Cli,
+    reporter: Reporter,
+    deny_warnings: bool,
+    limits: Limits,
+    profile: Option<Rc<Profile>>,
+    world: Option<Rc<World>>,
+    /// By project file: its profile and world, or None when it has problems (reported).
+    projects: BTreeMap<PathBuf, Option<(Rc<Profile>, Option<Rc<World>>)>>,
+    /// Whether the note on checking without a world was written.
+    noted_world: bool,
+}
+
+/// One mission read and compiled, with the profile it was compiled against.
+struct Mission {
+    /// The name diagnostics give it: the path as given, or `<stdin>`.
+    name: String,
+    text: String,
+    profile: Rc<Profile>,
+    world: Option<Rc<World>>,
+    compiled: Compiled,
+}
+
+/// How many errors and warnings a mission has.
+struct Findings {
+    errors: usize,
+    warnings: usize,
+}
+
+impl<'c> Session<'c> {
+    /// The session, or None when the profile or world the command line names has errors
+    /// (reported).
+    fn new(cli: &'c Cli) -> Result<Option<Session<'c>>, Stop> {
+        let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color);
+        let profile = match cli.profile.as_deref() {
+            None => None,
+            Some(path) => match load_profile(&mut reporter, Some(path))? {
+                Some(p) => Some(Rc::new(p)),
+                None => {
+                    reporter.finish();
+                    return Ok(None);
+                }
+            },
+        };
+        let world = match cli.world.as_deref() {
+            None => None,
+            Some(path) => match load_world(&mut reporter, path)? {
+                Some(w) => Some(Rc::new(w)),
+                None => {
+                    reporter.finish();
+                    return Ok(None);
+                }
+            },
+        };
+        Ok(Some(Session {
+            cli,
+            reporter,
+            deny_warnings: !cli.deny.is_empty(),
+            limits: Limits::default(),
+            profile,
+            world,
+            projects: BTreeMap::new(),
+            noted_world: false,
+        }))
+    }
+
+    /// Reads and compiles the mission `file` (`-`: standard input) with the profile and world
+    /// that apply to it; None when its project file has problems (reported).
+    fn compile(&mut self, file: &str, optimize: bool) -> Result<Option<Mission>, Stop> {
+        let Some((profile, world)) = self.setup(file) else {
+            return Ok(None);
+        };
+        let (name, bytes) = read_input(file, &self.limits)?;
+        let feasibility = world
+            .as_deref()
+            .map_or(Feasibility::WithoutWorld, Feasibility::In);
+        let compiled = compile::compile_bytes_in(
+            &bytes,
+            &profile,
+            &self.limits,
+            Options { optimize },
+            feasibility,
+        );
+        Ok(Some(Mission {
+            name,
+            text: String::from_utf8_lossy(&bytes).into_owned(),
+            profile,
+            world,
+            compiled,
+        }))
+    }
+
+    /// The profile and world for `file`: those the command line gives, else those of the
+    /// nearest `tml.toml` above the mission, else the built-in profile and no world.
+    fn setup(&mut self, file: &str) -> Option<(Rc<Profile>, Option<Rc<World>>)> {
+        if let (Some(p), Some(w)) = (&self.profile, &self.world) {
+            return Some((p.clone(), Some(w.clone())));
+        }
+        let folder = match file {
+            "-" => std::env::current_dir().ok(),
+            _ => std::fs::canonicalize(file)
+                .ok()
+                .and_then(|p| p.parent().map(Path::to_path_buf)),
+        };
+        let project = folder.and_then(|dir| project::find(&dir));
+        let (project_profile, project_world) = match project {
+            None => (None, None),
+            Some(path) => {
+                if !self.projects.contains_key(&path) {
+                    let loaded = project::load(&path);
+                    let setup = if loaded.has_problems() {
+                        report_project(&mut self.reporter, &loaded);
+                        None
+                    } else {
+                        Some((Rc::new(loaded.profile), loaded.world.map(Rc::new)))
+                    };
+                    self.projects.insert(path.clone(), setup);
+                }
+                let (p, w) = self.projects[&path].clone()?;
+                (Some(p), w)
+            }
+        };
+        let profile = self
+            .profile
+            .clone()
+            .or(project_profile)
+            .unwrap_or_else(|| Rc::new(Profile::builtin()));
+        Some((profile, self.world.clone().or(project_world)))
+    }
+
+    /// Writes the mission's diagnostics and, for people, its summary.
+    fn report(&mut self, mission: &Mission, verb: &str) -> Findings {
+        let diagnostics = &mission.compiled.diagnostics;
+        let file = SourceFile {
+            name: &mission.name,
+            text: &mission.text,
+        };
+        self.reporter.diagnostics(&file, diagnostics);
+        let count = |severity| {
+            diagnostics
+                .iter()
+                .filter(|d| d.severity == severity)
+                .count()
+        };
+        let findings = Findings {
+            errors: mission.compiled.error_count(),
+            warnings: count(Severity::Warning),
+        };
+        if findings.errors > 0 || findings.warnings > 0 {
+            // Said beside other findings only, so that a clean mission stays silent.
+            let checked = !diagnostics
+                .iter()
+                .any(|d| d.is_error() && d.code < codes::TOO_CLOSE);
+            if mission.world.is_none() && checked && !self.noted_world {
+                self.reporter.message(Level::Note, WITHOUT_WORLD);
+                self.noted_world = true;
+            }
+            let what = match self.cli.files.len() {
+                1 => "the mission".to_string(),
+                _ => format!("`{}`", mission.name),
+            };
+            let (level, text) = summary(verb, &what, findings.errors, findings.warnings);
+            self.reporter.message(level, &text);
+        }
+        findings
+    }
+}
+
+const WITHOUT_WORLD: &str = "no `--world` given: of the feasibility checks only the geofence \
+     and ceiling were checked, at destinations given absolutely; `--world W` checks clearance, \
+     battery, speed and paths in the world W";
 
 /// Reports the problems of a project file (`tml.toml`) and of the files it names.
-fn report_project(cli: &Cli, loaded: &project::Loaded) -> Result<(), String> {
+fn report_project(reporter: &mut Reporter, loaded: &project::Loaded) {
     for problems in &loaded.problems {
         let name = problems.path.display().to_string();
         let file = SourceFile {
             name: &name,
             text: &problems.text,
         };
-        emit(cli, &file, &problems.diagnostics)?;
+        reporter.diagnostics(&file, &problems.diagnostics);
     }
-    Ok(())
 }
 
 /// The profile at `path` (the built-in one for none), or `None` once its errors are reported.
-fn load_profile(cli: &Cli, path: Option<&str>) -> Result<Option<Profile>, String> {
+fn load_profile(reporter: &mut Reporter, path: Option<&str>) -> Result<Option<Profile>, Stop> {
     let Some(path) = path else {
         return Ok(Some(Profile::builtin()));
     };
@@ -351,86 +576,95 @@ fn load_profile(cli: &Cli, path: Option<&str>) -> Result<Option<Profile>, String
     match profile::load(&text) {
         Ok(p) => Ok(Some(p)),
         Err(diagnostics) => {
-            let file = SourceFile {
-                name: path,
-                text: &text,
-            };
-            emit(cli, &file, &diagnostics)?;
+            report_file(reporter, path, &text, &diagnostics);
             Ok(None)
         }
     }
 }
 
 /// The world of `--world`, or `None` once its errors are reported.
-fn load_world(cli: &Cli, path: &str) -> Result<Option<World>, String> {
+fn load_world(reporter: &mut Reporter, path: &str) -> Result<Option<World>, Stop> {
     let text = read_text(path, world::MAX_BYTES, "world")?;
     match world::parse(&text) {
         Ok(w) => Ok(Some(w)),
         Err(errors) => {
-            let file = SourceFile {
-                name: path,
-                text: &text,
-            };
-            emit(cli, &file, &feasibility::world::diagnostics(&errors))?;
-            if matches!(cli.error_format, ErrorFormat::Human) {
-                let n = errors.len();
-                let plural = if n == 1 { "" } else { "s" };
-                let _ = writeln!(
-                    std::io::stderr(),
-                    "error: could not read the world `{path}`: {n} error{plural}"
-                );
-            }
+            report_file(
+                reporter,
+                path,
+                &text,
+                &feasibility::world::diagnostics(&errors),
+            );
+            let n = errors.len();
+            let plural = if n == 1 { "" } else { "s" };
+            reporter.message(
+                Level::Error,
+                &format!("could not read the world `{path}`: {n} error{plural}"),
+            );
             Ok(None)
         }
     }
 }
 
-/// Where the output goes, or None for `--check`: `-o`, else standard output for the readable
-/// forms and `STEM.bin` beside the mission for the binary, never a terminal for the binary.
-fn destination(cli: &Cli, file: &str) -> Result<Option<Destination>, String> {
+fn report_file(reporter: &mut Reporter, name: &str, text: &str, diagnostics: &[Diagnostic]) {
+    reporter.diagnostics(&SourceFile { name, text }, diagnostics);
+}
+
+/// Where the mission's output goes, prepared before anything is compiled; None for `--check`:
+/// `-o`, else standard output for the readable forms and `STEM.bin` beside the mission for the
+/// binary, never a terminal for the binary.
+fn destination(cli: &Cli, file: &str, inputs: &[&str]) -> Result<Option<Output>, Stop> {
     if cli.check {
         return Ok(None);
     }
     let binary = cli.emit.is_none();
-    let destination = match cli.output.as_deref() {
-        Some("-") => Destination::Stdout,
-        Some(path) => Destination::File(PathBuf::from(path)),
-        None if !binary => Destination::Stdout,
+    let output = match cli.output.as_deref() {
+        Some(name) => Output::prepare(name, inputs)?,
+        None if !binary => Output::stdout(),
         None if file == "-" => {
             return Err(
                 "the mission comes from standard input: name the binary with `-o FILE` \
                  (`-o -` for standard output)"
-                    .to_string(),
+                    .into(),
             );
         }
-        None => Destination::File(Path::new(file).with_extension("bin")),
+        None => Output::prepare_path(&Path::new(file).with_extension("bin"), inputs)?,
     };
-    if binary && matches!(destination, Destination::Stdout) && std::io::stdout().is_terminal() {
+    if binary && output.is_terminal() {
         return Err(
-            "refusing to write the binary to a terminal; name a file with `-o FILE`".to_string(),
+            "refusing to write the binary to a terminal; name a file with `-o FILE`".into(),
         );
     }
-    Ok(Some(destination))
+    Ok(Some(output))
 }
 
-fn summary(verb: &str, errors: usize, warnings: usize) -> String {
-    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+/// The summary line after a mission's findings: `what` is "the mission" or its name.
+fn summary(verb: &str, what: &str, errors: usize, warnings: usize) -> (Level, String) {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
     match (errors, warnings) {
-        (0, w) => format!("warning: {} emitted", plural(w, "warning")),
-        (e, 0) => format!(
-            "error: could not {verb} the mission: {}",
-            plural(e, "error")
+        (0, w) if what == "the mission" => {
+            (Level::Warning, format!("{} emitted", plural(w, "warning")))
+        }
+        (0, w) => (
+            Level::Warning,
+            format!("{what}: {} emitted", plural(w, "warning")),
         ),
-        (e, w) => format!(
-            "error: could not {verb} the mission: {}, {}",
-            plural(e, "error"),
-            plural(w, "warning")
+        (e, 0) => (
+            Level::Error,
+            format!("could not {verb} {what}: {}", plural(e, "error")),
+        ),
+        (e, w) => (
+            Level::Error,
+            format!(
+                "could not {verb} {what}: {}, {}",
+                plural(e, "error"),
+                plural(w, "warning")
+            ),
         ),
     }
 }
 
 /// Reads the mission, refusing more than the size limit without reading it all.
-fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), String> {
+fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), Stop> {
     let cap = limits.max_file_bytes as u64 + 1;
     let mut bytes = Vec::new();
     if file == "-" {
@@ -445,25 +679,5 @@ fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), String> 
             .read_to_end(&mut bytes)
             .map_err(|e| format!("cannot read `{file}`: {e}"))?;
         Ok((file.to_string(), bytes))
-    }
-}
-
-fn emit(cli: &Cli, file: &SourceFile, diagnostics: &[Diagnostic]) -> Result<(), String> {
-    match cli.error_format {
-        ErrorFormat::Json => {
-            let mut err = std::io::stderr().lock();
-            err.write_all(render::json_line(file, diagnostics).as_bytes())
-                .map_err(|e| e.to_string())
-        }
-        ErrorFormat::Human => {
-            let choice = match cli.color {
-                Color::Always => ColorChoice::Always,
-                Color::Never => ColorChoice::Never,
-                Color::Auto if std::io::stderr().is_terminal() => ColorChoice::Auto,
-                Color::Auto => ColorChoice::Never,
-            };
-            let mut out = StandardStream::stderr(choice);
-            render::write_human(&mut out, file, diagnostics).map_err(|e| e.to_string())
-        }
     }
 }

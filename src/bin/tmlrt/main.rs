@@ -10,40 +10,72 @@
 #[path = "../../common.rs"]
 mod common;
 mod observed;
-
-use common::{same_file, write_file, write_stdout};
 mod sim;
 mod trace;
 mod world;
 
-use clap::Parser;
+use common::generate;
+use common::report::{Level, Reporter};
+use common::{Color, Output, OutputError, write_stdout};
+
+use clap::{ArgGroup, CommandFactory, Parser, ValueHint};
 use observed::Observed;
 use std::cell::RefCell;
 use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use tml_runtime::program::Outcome;
 use tml_runtime::script::{Script, ScriptedVehicle};
 use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_sim::plot::Format;
 use trace::{Finish, Here, Tracer, round};
 
 /// The largest mission binary or script read.
 const MAX_FILE_BYTES: u64 = 64 << 20;
 
 #[derive(Parser)]
-#[command(name = "tmlrt", version, about = "The TML mission runtime", long_about = None)]
+#[command(
+    name = "tmlrt",
+    version,
+    about = "The TML mission runtime",
+    long_about = None,
+    override_usage = "tmlrt <MISSION> --script <FILE> [OPTIONS]\n       \
+                      tmlrt <MISSION> --sim [OPTIONS]\n       \
+                      tmlrt <MISSION> --disasm\n       \
+                      tmlrt --generate <KIND>"
+)]
+#[command(group(
+    ArgGroup::new("mode")
+        .required(true)
+        .args(["script", "sim", "disasm", "generate"])
+))]
 struct Cli {
     /// The compiled mission (`tmlc mission.xml -o mission.bin`).
-    file: String,
+    #[arg(
+        value_name = "MISSION",
+        required_unless_present = "generate",
+        value_hint = ValueHint::FilePath
+    )]
+    file: Option<String>,
     /// Run against the scripted vehicle of FILE (TOML, docs/script.md).
-    #[arg(long, value_name = "FILE", required_unless_present_any = ["disasm", "sim"])]
+    #[arg(long, value_name = "FILE", value_hint = ValueHint::FilePath)]
     script: Option<String>,
-    /// Write the run's events as JSON lines to FILE (atomically); `-` is standard output (the
-    /// summary then goes to standard error).
-    #[arg(long, value_name = "FILE", conflicts_with = "disasm")]
+    /// Write the run's events as JSON lines to FILE (atomically, or as they happen through a
+    /// device or pipe); `-` is standard output (the summary then goes to standard error).
+    #[arg(
+        long,
+        value_name = "FILE",
+        value_hint = ValueHint::FilePath,
+        conflicts_with = "disasm"
+    )]
     trace: Option<String>,
-    /// Stop after N steps if the mission has not ended (exit 4).
-    #[arg(long, value_name = "N", default_value_t = 100_000, requires = "script")]
+    /// With `--script`: stop after N steps if the mission has not ended (exit 4).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 100_000,
+        conflicts_with_all = ["sim", "disasm"]
+    )]
     max_steps: u64,
     /// Print the disassembly of the verified file instead of running it.
     #[arg(long, conflicts_with_all = ["script", "sim"])]
@@ -52,13 +84,26 @@ struct Cli {
     #[arg(long, conflicts_with = "script")]
     sim: bool,
     /// With `--sim`: the world to fly in (TOML, docs/world.md).
-    #[arg(long, value_name = "FILE", requires = "sim")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        value_hint = ValueHint::FilePath,
+        requires = "sim",
+        conflicts_with_all = ["script", "disasm"]
+    )]
     world: Option<String>,
     /// With `--sim`: the seed of the simulator's randomness.
     #[arg(long, value_name = "N", default_value_t = 0, requires = "sim")]
     seed: u64,
-    /// With `--sim`: draw the flight from above into FILE, an SVG (atomically).
-    #[arg(long, value_name = "FILE.svg", requires = "sim")]
+    /// With `--sim`: draw the flight from above into FILE, an SVG (`.svg`) or a PNG image
+    /// (`.png`), as its extension says.
+    #[arg(
+        long,
+        value_name = "FILE",
+        value_hint = ValueHint::FilePath,
+        requires = "sim",
+        conflicts_with_all = ["script", "disasm"]
+    )]
     plot: Option<String>,
     /// With `--sim`: fly at wall-clock speed (the output is the same).
     #[arg(long, requires = "sim")]
@@ -77,6 +122,14 @@ struct Cli {
     /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
     #[arg(long, requires = "sim")]
     no_flight_checks: bool,
+    /// When to colour messages, a broken world's diagnostics and help: `auto` on a terminal
+    /// unless `NO_COLOR` is set (`CLICOLOR_FORCE` forces it).
+    #[arg(long, value_enum, value_name = "WHEN", default_value_t = Color::Auto)]
+    color: Color,
+    /// Print a man page (`man`) or a shell's completions (`complete-bash`, `complete-zsh`,
+    /// `complete-fish`, `complete-powershell`, `complete-elvish`) for tmlrt.
+    #[arg(long, value_enum, value_name = "KIND", exclusive = true)]
+    generate: Option<generate::Kind>,
 }
 
 fn main() -> ExitCode {
@@ -84,20 +137,19 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
+    let color = cli.color.on_stderr();
     match run(&cli) {
         Ok(code) => code,
         Err(Failure::Usage(message)) => {
-            let _ = writeln!(std::io::stderr(), "error: {message}");
+            common::report::message(color, Level::Error, &message);
             ExitCode::from(2)
         }
         Err(Failure::Refused(message)) => {
-            let _ = writeln!(std::io::stderr(), "error: {message}");
+            common::report::message(color, Level::Error, &message);
             ExitCode::from(1)
         }
-        Err(Failure::Diagnosed(rendered)) => {
-            let _ = std::io::stderr().write_all(rendered.as_bytes());
-            ExitCode::from(2)
-        }
+        Err(Failure::Reported) => ExitCode::from(2),
+        Err(Failure::Closed) => ExitCode::SUCCESS,
     }
 }
 
@@ -106,8 +158,10 @@ enum Failure {
     Usage(String),
     /// The bytecode refused: exit 1.
     Refused(String),
-    /// A broken input whose diagnostics are rendered already: exit 2.
-    Diagnosed(String),
+    /// A broken input whose diagnostics are written already: exit 2.
+    Reported,
+    /// The reader of an output went away (a broken pipe): a quiet end, exit 0.
+    Closed,
 }
 
 impl From<String> for Failure {
@@ -116,12 +170,47 @@ impl From<String> for Failure {
     }
 }
 
+impl From<OutputError> for Failure {
+    fn from(e: OutputError) -> Self {
+        match e {
+            OutputError::Closed => Failure::Closed,
+            OutputError::Failed(message) => Failure::Usage(message),
+        }
+    }
+}
+
 fn run(cli: &Cli) -> Result<ExitCode, Failure> {
-    let bytes = read(&cli.file, "mission binary")?;
+    if let Some(kind) = cli.generate {
+        write_stdout(&generate::generate(kind, Cli::command()))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let file = cli.file.as_deref().ok_or("no mission given".to_string())?;
+    // Every output is checked before the work starts.
+    let mut inputs = vec![file];
+    inputs.extend(cli.script.as_deref());
+    inputs.extend(cli.world.as_deref());
+    let trace = cli
+        .trace
+        .as_deref()
+        .map(|t| Output::prepare(t, &inputs))
+        .transpose()?;
+    let plot = cli
+        .plot
+        .as_deref()
+        .map(|p| plot_output(p, &inputs))
+        .transpose()?;
+    if let (Some(t), Some((p, _))) = (&trace, &plot)
+        && t.same_as(p)
+    {
+        return Err("`--trace` and `--plot` name the same file"
+            .to_string()
+            .into());
+    }
+    let bytes = read(file, "mission binary")?;
     let verified = tml_runtime::load(&bytes).map_err(|e| {
         Failure::Refused(format!(
-            "`{}` refused at byte offset {}: {}",
-            cli.file, e.offset, e.reason
+            "`{file}` refused at byte offset {}: {}",
+            e.offset, e.reason
         ))
     })?;
     if cli.disasm {
@@ -129,10 +218,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
         return Ok(ExitCode::SUCCESS);
     }
     if cli.sim {
-        return fly(cli, &verified);
+        return fly(cli, &verified, sim::Outputs { trace, plot });
     }
     let Some(script_path) = cli.script.as_deref() else {
-        return Err("nothing to run against: give `--script FILE`"
+        return Err("nothing to run against: give `--script FILE` or `--sim`"
             .to_string()
             .into());
     };
@@ -141,16 +230,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
         .map_err(|e| format!("cannot read script `{script_path}`: not UTF-8: {e}"))?;
     let program = verified.program();
     let script = Script::parse(&text, program).map_err(|e| format!("{script_path}:{e}"))?;
-    let trace_to = match cli.trace.as_deref() {
-        None => None,
-        Some("-") => Some(None),
-        Some(path) => Some(Some(output(path, "trace", &[&cli.file, script_path])?)),
-    };
 
-    let tracer = RefCell::new(Tracer::new(program, trace_to.is_some()));
+    let mut trace = trace;
+    let tracer = RefCell::new(Tracer::new(program, trace.is_some()));
     let mut inner = script.vehicle();
-    let mut stdout = std::io::stdout().lock();
-    let streaming = matches!(trace_to, Some(None));
     let mut machine = Machine::new(&verified);
     let mut last = 0;
     for step in 0..=cli.max_steps {
@@ -172,11 +255,8 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
         };
         let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
         let result = machine.step(&mut vehicle, &mut sink);
-        if streaming {
-            tracer
-                .borrow_mut()
-                .flush(&mut stdout)
-                .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+        if let Some(out) = &mut trace {
+            tracer.borrow_mut().flush(out).map_err(|e| out.error(e))?;
         }
         if result != StepResult::Running {
             break;
@@ -186,18 +266,13 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     if tracer.finish.is_none() {
         tracer.end(Finish::StepLimit);
     }
-    match &trace_to {
-        Some(None) => tracer
-            .flush(&mut stdout)
-            .and_then(|()| stdout.flush())
-            .map_err(|e| format!("cannot write the trace to standard output: {e}"))?,
-        Some(Some(path)) => {
-            write_file(path, tracer.out.as_deref().unwrap_or_default())?;
-        }
-        None => {}
+    let trace_on_stdout = trace.as_ref().is_some_and(Output::is_stdout);
+    if let Some(mut out) = trace {
+        tracer.flush(&mut out).map_err(|e| out.error(e))?;
+        out.finish()?;
     }
     let summary = summary(&tracer, &script, &inner, last);
-    if streaming {
+    if trace_on_stdout {
         let _ = std::io::stderr().write_all(summary.as_bytes());
     } else {
         write_stdout(summary.as_bytes())?;
@@ -209,56 +284,49 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     }))
 }
 
-/// An output file's path, refused when it names one of the run's inputs.
-fn output(path: &str, what: &str, inputs: &[&str]) -> Result<PathBuf, String> {
-    let path = PathBuf::from(path);
-    if inputs
-        .iter()
-        .any(|input| same_file(Path::new(input), &path))
-    {
-        return Err(format!(
-            "`{}` is an input of the run; refusing to write the {what} over it",
-            path.display()
-        ));
-    }
-    Ok(path)
+/// `--plot FILE`: its format from its extension, and the output prepared.
+fn plot_output(path: &str, inputs: &[&str]) -> Result<(Output, Format), Failure> {
+    let extension = Path::new(path)
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("");
+    let format = Format::of_extension(extension).ok_or_else(|| {
+        format!(
+            "`--plot {path}`: the plot is an SVG (`.svg`) or a PNG image (`.png`), by its extension"
+        )
+    })?;
+    Ok((Output::prepare(path, inputs)?, format))
 }
 
 /// `--sim`: reads the world and the options, then flies.
-fn fly(cli: &Cli, verified: &tml_runtime::Verified) -> Result<ExitCode, Failure> {
-    let world = world::load(cli.world.as_deref()).map_err(|r| match r {
-        world::Refusal::Unreadable(message) => Failure::Usage(message),
-        world::Refusal::Broken(rendered) => Failure::Diagnosed(rendered),
-    })?;
-    let mut inputs = vec![cli.file.as_str()];
-    inputs.extend(cli.world.as_deref());
-    let trace = match cli.trace.as_deref() {
-        None => None,
-        Some("-") => Some(None),
-        Some(path) => Some(Some(output(path, "trace", &inputs)?)),
+fn fly(
+    cli: &Cli,
+    verified: &tml_runtime::Verified,
+    outputs: sim::Outputs,
+) -> Result<ExitCode, Failure> {
+    let world = match world::load(cli.world.as_deref()) {
+        Ok(w) => w,
+        Err(world::Refusal::Unreadable(message)) => return Err(Failure::Usage(message)),
+        Err(world::Refusal::Broken { text, errors }) => {
+            let mut reporter = Reporter::new(false, cli.color);
+            world::report(
+                &mut reporter,
+                cli.world.as_deref().unwrap_or(""),
+                &text,
+                &errors,
+            );
+            reporter.finish();
+            return Err(Failure::Reported);
+        }
     };
-    let plot = cli
-        .plot
-        .as_deref()
-        .map(|p| output(p, "plot", &inputs))
-        .transpose()?;
-    if let (Some(Some(t)), Some(p)) = (&trace, &plot)
-        && (t == p || same_file(t, p))
-    {
-        return Err("`--trace` and `--plot` name the same file"
-            .to_string()
-            .into());
-    }
     let opts = sim::Options {
         seed: cli.seed,
-        trace,
-        plot,
         realtime: cli.realtime,
         max_ticks: sim::ticks(cli.max_time, "`--max-time`")?,
         sample_ticks: sim::ticks(cli.sample_every, "`--sample-every`")?,
         flight_checks: !cli.no_flight_checks,
     };
-    sim::run(verified, &world, &opts).map(ExitCode::from)
+    sim::run(verified, &world, &opts, outputs).map(ExitCode::from)
 }
 
 /// A number as people read it: at most three decimals, no trailing zeros.

@@ -6,12 +6,11 @@
 //! only to pace `--realtime`, which changes no output.
 
 use super::{Failure, num};
-use crate::common::{write_file, write_stdout};
+use crate::common::{Output, write_stdout};
 use crate::observed::Observed;
 use crate::trace::{Finish, Here, SampleState, Tracer, VehicleFault};
 use std::cell::RefCell;
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
@@ -23,9 +22,6 @@ use tml_sim::{Sim, SimFaultKind};
 /// How to fly.
 pub struct Options {
     pub seed: u64,
-    /// `None`: no trace; `Some(None)`: to standard output; else to the file.
-    pub trace: Option<Option<PathBuf>>,
-    pub plot: Option<PathBuf>,
     pub realtime: bool,
     /// Ticks after which a mission that has not ended is stopped.
     pub max_ticks: u64,
@@ -33,6 +29,13 @@ pub struct Options {
     pub sample_ticks: u64,
     /// Whether the simulator refuses infeasible actions before they start.
     pub flight_checks: bool,
+}
+
+/// What the flight writes besides its progress and summary, prepared before it starts.
+pub struct Outputs {
+    /// The trace, written as the flight goes (held until the end for a regular file).
+    pub trace: Option<Output>,
+    pub plot: Option<(Output, plot::Format)>,
 }
 
 /// Simulated seconds as whole ticks: `what` must be a positive, finite duration of at least
@@ -64,38 +67,41 @@ struct Flight<'p> {
 
 /// Flies the mission; the exit code is the script mode's (0 completed, 3 aborted, 4 anything
 /// else).
-pub fn run(verified: &Verified, world: &World, opts: &Options) -> Result<u8, Failure> {
-    let streaming = matches!(opts.trace, Some(None));
-    let mut progress: Box<dyn Write> = if streaming {
-        Box::new(std::io::stderr())
+pub fn run(
+    verified: &Verified,
+    world: &World,
+    opts: &Options,
+    outputs: Outputs,
+) -> Result<u8, Failure> {
+    let Outputs { mut trace, plot } = outputs;
+    // The progress goes where the summary goes: beside a trace on standard output, to stderr.
+    let streaming = trace.as_ref().is_some_and(Output::is_stdout);
+    let mut progress = if streaming {
+        Progress::Stderr
     } else {
-        Box::new(std::io::stdout())
+        Progress::Stdout(Output::stdout())
     };
-    let flight = fly(verified, world, opts, &mut *progress)?;
+    let flight = fly(verified, world, opts, &mut progress, trace.as_mut())?;
     let Flight {
         mut tracer,
         sim,
         path,
         marks,
     } = flight;
-    if let Some(Some(file)) = &opts.trace {
-        write_file(file, tracer.out.as_deref().unwrap_or_default())?;
-    } else if streaming {
-        let mut stdout = std::io::stdout().lock();
-        tracer
-            .flush(&mut stdout)
-            .and_then(|()| stdout.flush())
-            .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+    if let Some(mut out) = trace {
+        tracer.flush(&mut out).map_err(|e| out.error(e))?;
+        out.finish()?;
     }
-    if let Some(file) = &opts.plot {
+    if let Some((out, format)) = plot {
         let scene = Scene {
             world,
             title: title(&tracer, world),
             path,
             marks: merge(marks),
         };
-        let svg = plot::svg(&scene).map_err(|e| format!("cannot plot the flight: {e}"))?;
-        write_file(file, svg.as_bytes())?;
+        let bytes =
+            plot::draw(&scene, format).map_err(|e| format!("cannot plot the flight: {e}"))?;
+        out.commit(&bytes)?;
     }
     let summary = summary(&tracer, &sim);
     if streaming {
@@ -116,11 +122,11 @@ fn fly<'p>(
     verified: &'p Verified,
     world: &World,
     opts: &Options,
-    progress: &mut dyn Write,
+    progress: &mut Progress,
+    mut trace: Option<&mut Output>,
 ) -> Result<Flight<'p>, Failure> {
     let program = verified.program();
-    let streaming = matches!(opts.trace, Some(None));
-    let mut tracer = Tracer::new(program, opts.trace.is_some());
+    let mut tracer = Tracer::new(program, trace.is_some());
     tracer.progress = Some(String::new());
     let tracer = RefCell::new(tracer);
     let mut sim = Sim::new(world, program, opts.seed);
@@ -129,7 +135,6 @@ fn fly<'p>(
     let mut reasons = Reasons::of(verified);
     let (mut path, mut marks) = (Vec::new(), Vec::new());
     let clock = opts.realtime.then(Instant::now);
-    let mut stdout = std::io::stdout();
     loop {
         let tick = sim.ticks();
         let state = sim.state();
@@ -192,12 +197,11 @@ fn fly<'p>(
             marks.push(mark(at, &t.event_name(event), MarkKind::Event));
         }
         if let Some(p) = &mut t.progress {
-            let _ = progress.write_all(p.as_bytes());
+            progress.write(p.as_bytes())?;
             p.clear();
         }
-        if streaming {
-            t.flush(&mut stdout)
-                .map_err(|e| format!("cannot write the trace to standard output: {e}"))?;
+        if let Some(out) = trace.as_deref_mut() {
+            t.flush(out).map_err(|e| out.error(e))?;
         }
         if ended || result != StepResult::Running {
             break;
@@ -211,13 +215,36 @@ fn fly<'p>(
     if path.last() != Some(&[sim.state().pos[0], sim.state().pos[1]]) {
         path.push([sim.state().pos[0], sim.state().pos[1]]);
     }
-    let _ = progress.flush();
+    progress.write(b"")?;
     Ok(Flight {
         tracer: tracer.into_inner(),
         sim,
         path,
         marks,
     })
+}
+
+/// Where the progress lines go: standard output, or standard error beside a trace on standard
+/// output (where a failed write does not stop the flight).
+enum Progress {
+    Stdout(Output),
+    Stderr,
+}
+
+impl Progress {
+    /// Writes and flushes `text`.
+    fn write(&mut self, text: &[u8]) -> Result<(), Failure> {
+        match self {
+            Progress::Stdout(out) => out
+                .write_all(text)
+                .and_then(|()| out.flush())
+                .map_err(|e| out.error(e).into()),
+            Progress::Stderr => {
+                let _ = std::io::stderr().write_all(text);
+                Ok(())
+            }
+        }
+    }
 }
 
 /// Sleeps until `simulated` seconds of wall-clock time have passed since `start`.

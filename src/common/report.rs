@@ -1,0 +1,185 @@
+//! What the binaries tell people on standard error: diagnostics (codespan-reporting's rendering,
+//! or JSON lines for tools), one-line messages (`error: ...`), and after errors the line that
+//! points at `tmlc --explain`, as rustc does. Colour follows `--color`, and by default the
+//! conventions clap's own output follows too (`NO_COLOR`, `CLICOLOR_FORCE`, `CLICOLOR`, a
+//! terminal), so that help, usage errors and diagnostics are coloured alike.
+
+use clap::ValueEnum;
+use codespan_reporting::term::termcolor::{self, ColorSpec, StandardStream, WriteColor};
+use std::ffi::OsString;
+use std::io::{IsTerminal, Write};
+use tml_compiler::codes::Code;
+use tml_compiler::diagnostic::Diagnostic;
+use tml_compiler::render::{self, SourceFile};
+
+/// When to colour what is written for people.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, ValueEnum)]
+pub enum Color {
+    /// On a terminal, unless `NO_COLOR` is set (or `CLICOLOR=0`); always with `CLICOLOR_FORCE`.
+    #[default]
+    Auto,
+    Always,
+    Never,
+}
+
+impl Color {
+    /// The last `--color` the raw arguments give (before `--`), for clap's own help and errors,
+    /// which are written before the arguments are parsed; `Auto` when none or a bad one.
+    pub fn given(args: &[OsString]) -> Color {
+        let mut color = Color::Auto;
+        let mut args = args.iter().skip(1).map(|a| a.to_str().unwrap_or(""));
+        while let Some(arg) = args.next() {
+            let value = match arg {
+                "--" => break,
+                "--color" => args.next().unwrap_or(""),
+                _ => match arg.strip_prefix("--color=") {
+                    Some(v) => v,
+                    None => continue,
+                },
+            };
+            if let Ok(c) = Color::from_str(value, false) {
+                color = c;
+            }
+        }
+        color
+    }
+
+    pub fn clap(self) -> clap::ColorChoice {
+        match self {
+            Color::Auto => clap::ColorChoice::Auto,
+            Color::Always => clap::ColorChoice::Always,
+            Color::Never => clap::ColorChoice::Never,
+        }
+    }
+
+    /// Whether to colour a stream that is (or is not) a terminal: `--color always|never` as
+    /// given; `auto` as clap decides (anstream's rules), so both agree.
+    pub fn colours(self, terminal: bool) -> bool {
+        match self {
+            Color::Always => true,
+            Color::Never => false,
+            Color::Auto => {
+                let clicolor = anstyle_query::clicolor();
+                if anstyle_query::no_color() {
+                    false
+                } else if anstyle_query::clicolor_force() {
+                    true
+                } else if clicolor == Some(false) {
+                    false
+                } else {
+                    terminal
+                        && (anstyle_query::term_supports_color()
+                            || clicolor == Some(true)
+                            || anstyle_query::is_ci())
+                }
+            }
+        }
+    }
+
+    /// Whether standard error is coloured.
+    pub fn on_stderr(self) -> bool {
+        self.colours(std::io::stderr().is_terminal())
+    }
+}
+
+/// The kind of a one-line message, which colours its prefix as codespan-reporting colours a
+/// diagnostic's header.
+#[derive(Clone, Copy)]
+#[allow(dead_code)] // tmlrt writes errors only
+pub enum Level {
+    Error,
+    Warning,
+    Note,
+}
+
+/// Writes `level: text` on standard error.
+pub fn message(color: bool, level: Level, text: &str) {
+    let (word, fg) = match level {
+        Level::Error => ("error", termcolor::Color::Red),
+        Level::Warning => ("warning", termcolor::Color::Yellow),
+        Level::Note => ("note", termcolor::Color::Green),
+    };
+    let mut err = stderr(color);
+    let spec = ColorSpec::new()
+        .set_fg(Some(fg))
+        .set_bold(true)
+        .set_intense(true)
+        .clone();
+    let _ = err.set_color(&spec);
+    let _ = write!(err, "{word}");
+    let _ = err.reset();
+    let _ = writeln!(err, ": {text}");
+}
+
+fn stderr(color: bool) -> StandardStream {
+    StandardStream::stderr(if color {
+        termcolor::ColorChoice::Always
+    } else {
+        termcolor::ColorChoice::Never
+    })
+}
+
+/// Renders the diagnostics of a run, for people or as JSON lines, and remembers the codes of
+/// its errors for the closing line that [`Reporter::finish`] writes.
+pub struct Reporter {
+    json: bool,
+    color: bool,
+    /// The code of every error reported, in order of first appearance.
+    codes: Vec<Code>,
+}
+
+impl Reporter {
+    pub fn new(json: bool, color: Color) -> Reporter {
+        Reporter {
+            json,
+            color: !json && color.on_stderr(),
+            codes: Vec::new(),
+        }
+    }
+
+    #[allow(dead_code)] // by tmlc only
+    pub fn color(&self) -> bool {
+        self.color
+    }
+
+    /// Writes the diagnostics found in `file`.
+    pub fn diagnostics(&mut self, file: &SourceFile, diagnostics: &[Diagnostic]) {
+        for d in diagnostics.iter().filter(|d| d.is_error()) {
+            if !self.codes.contains(&d.code) {
+                self.codes.push(d.code);
+            }
+        }
+        if self.json {
+            let _ = std::io::stderr()
+                .lock()
+                .write_all(render::json_line(file, diagnostics).as_bytes());
+        } else {
+            let mut err = stderr(self.color);
+            let _ = render::write_human(&mut err, file, diagnostics);
+        }
+    }
+
+    /// A one-line message, for people only.
+    pub fn message(&self, level: Level, text: &str) {
+        if !self.json {
+            message(self.color, level, text);
+        }
+    }
+
+    /// After errors, for people: where to read more about the first error's code.
+    pub fn finish(&self) {
+        let Some(first) = self.codes.first().filter(|_| !self.json) else {
+            return;
+        };
+        let which = if self.codes.len() == 1 {
+            "this error"
+        } else {
+            "an error"
+        };
+        let mut err = stderr(self.color);
+        let _ = err.set_color(ColorSpec::new().set_bold(true));
+        let _ = write!(err, "for more about {which}, try `tmlc --explain {first}`");
+        let _ = err.reset();
+        let _ = writeln!(err);
+    }
+}
