@@ -251,3 +251,73 @@ fn crowded_labels_give_the_same_bytes_twice() {
     assert_labels_apart_and_inside(&w, &s);
     assert!(first.contains("opacity=\"0.7\""), "no leader line drawn");
 }
+
+/// The PNG's size and its pixels as RGB rows, decoded.
+fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().expect("a PNG header");
+    let mut pixels = vec![0; reader.output_buffer_size().expect("a size")];
+    let info = reader.next_frame(&mut pixels).expect("the image decodes");
+    assert_eq!(
+        (info.color_type, info.bit_depth),
+        (png::ColorType::Rgb, png::BitDepth::Eight)
+    );
+    pixels.truncate(info.buffer_size());
+    (info.width, info.height, pixels)
+}
+
+/// How many pixels of rows `rows` are dark (text or lines, not the white ground or the grid).
+fn dark_pixels(width: u32, pixels: &[u8], rows: std::ops::Range<u32>) -> usize {
+    let row = width as usize * 3;
+    pixels[rows.start as usize * row..rows.end as usize * row]
+        .chunks(3)
+        .filter(|p| p.iter().all(|&c| c < 128))
+        .count()
+}
+
+#[test]
+fn the_png_is_a_png_of_the_svgs_size() {
+    let w = default_world();
+    let bytes = png(&scene(&w)).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "the PNG signature");
+    let (width, height, pixels) = decode_png(&bytes);
+    let layout = canvas::Layout::of(&w.bounds);
+    assert_eq!((width, height), (layout.width, layout.height));
+    let svg = svg(&scene(&w)).unwrap();
+    assert!(
+        svg.contains(&format!("width=\"{width}\" height=\"{height}\"")),
+        "the SVG has the same size"
+    );
+    assert_eq!(pixels.len(), (width * height * 3) as usize);
+    assert_eq!(bytes, png(&scene(&w)).unwrap(), "the same bytes twice");
+    assert_eq!(draw(&scene(&w), Format::Png).unwrap(), bytes);
+}
+
+#[test]
+fn the_png_draws_its_text_with_the_embedded_font() {
+    let w = default_world();
+    let titled = scene(&w);
+    let untitled = Scene {
+        title: String::new(),
+        ..scene(&w)
+    };
+    let (width, _, with) = decode_png(&png(&titled).unwrap());
+    let (_, _, without) = decode_png(&png(&untitled).unwrap());
+    // The band at the top, above the axes and their labels, holds the title and nothing else.
+    let band = 0..canvas::Layout::of(&w.bounds).plot_area().y0 as u32 - 8;
+    assert_eq!(dark_pixels(width, &without, band.clone()), 0);
+    let letters = dark_pixels(width, &with, band);
+    assert!(letters > 200, "{letters} dark pixels for the title");
+    // The path's colour is there too.
+    let blue = with.chunks(3).filter(|p| *p == [0x1E, 0x5A, 0xC8]).count();
+    assert!(blue > 100, "{blue} pixels of the path");
+}
+
+#[test]
+fn formats_by_extension() {
+    assert_eq!(Format::of_extension("svg"), Some(Format::Svg));
+    assert_eq!(Format::of_extension("PNG"), Some(Format::Png));
+    for other in ["jpg", "", "svgz", "png "] {
+        assert_eq!(Format::of_extension(other), None, "{other:?}");
+    }
+}
