@@ -705,3 +705,224 @@ fn a_project_file_picks_the_profile_and_its_errors_stop_tmlc() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Runs tmlc with the colour variables cleared, then `env` set.
+fn tmlc_env(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_tmlc"));
+    command
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(Stdio::null());
+    for var in ["NO_COLOR", "CLICOLOR", "CLICOLOR_FORCE"] {
+        command.env_remove(var);
+    }
+    command.envs(env.iter().copied());
+    command.output().unwrap()
+}
+
+/// Three missions in a fresh folder: clean, with two errors, with one warning.
+fn three_missions(test: &str) -> (std::path::PathBuf, [String; 3]) {
+    let dir = temp_dir(test);
+    let clean = std::fs::read_to_string("missions/search_5_1.xml").unwrap();
+    let mut paths = Vec::new();
+    for (name, text) in [
+        ("clean.xml", &clean[..]),
+        ("broken.xml", BROKEN),
+        ("warns.xml", WARNS),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        paths.push(path.to_string_lossy().into_owned());
+    }
+    (dir, paths.try_into().unwrap())
+}
+
+#[test]
+fn several_missions_are_checked_each_under_its_name() {
+    let (dir, [clean, broken, warns]) = three_missions("several");
+    let o = tmlc(&["--check", &clean, &broken, &warns], None);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        !err.contains("clean.xml"),
+        "a clean mission is silent: {err}"
+    );
+    let order = [
+        format!("{broken}:2:"),
+        format!("{broken}:3:"),
+        format!("error: could not check `{broken}`: 2 errors"),
+        format!("{warns}:2:"),
+        format!("warning: `{warns}`: 1 warning emitted"),
+        "for more about an error, try `tmlc --explain TML0304`".to_string(),
+    ];
+    let mut at = 0;
+    for part in &order {
+        let found = err[at..].find(part.as_str());
+        assert!(found.is_some(), "{part:?} after byte {at} of\n{err}");
+        at += found.unwrap() + part.len();
+    }
+    assert_eq!(err.matches("note: no `--world` given").count(), 1, "{err}");
+    // All clean: silent, 0; warnings denied: 1.
+    let o = tmlc(&["--check", &clean, "missions/imav2016.xml"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty());
+    let o = tmlc(&["--check", &clean, &warns, "-D", "warnings"], None);
+    assert_eq!(o.status.code(), Some(1));
+    // JSON lines name each file.
+    let o = tmlc(&["--check", "--error-format=json", &broken, &warns], None);
+    let files: Vec<String> = stderr(&o)
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["file"].to_string())
+        .collect();
+    assert_eq!(files, [&broken, &broken, &warns].map(|f| format!("{f:?}")));
+    // A file that cannot be read is an I/O problem (2), and the others are still reported.
+    let o = tmlc(&["--check", "no/such.xml", &broken], None);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("cannot read `no/such.xml`"), "{err}");
+    assert!(
+        err.contains(&format!("could not check `{broken}`")),
+        "{err}"
+    );
+    // A second file is a file, even when it is named like a subcommand.
+    let o = tmlc(&["--check", &clean, "lsp"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot read `lsp`"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn several_missions_compile_each_beside_itself() {
+    let (dir, [clean, broken, warns]) = three_missions("several-bin");
+    let o = tmlc(&[&clean, &broken, &warns], None);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!("could not compile `{broken}`")));
+    load(&std::fs::read(dir.join("clean.bin")).unwrap());
+    load(&std::fs::read(dir.join("warns.bin")).unwrap());
+    assert!(
+        !dir.join("broken.bin").exists(),
+        "nothing for a mission with errors"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn several_missions_have_no_single_output() {
+    let (dir, [clean, _, warns]) = three_missions("several-usage");
+    let other = dir.join("clean.tml");
+    std::fs::copy(&clean, &other).unwrap();
+    let other = other.to_str().unwrap();
+    for (args, says) in [
+        (
+            &[&clean[..], &warns, "-o", "x.bin"][..],
+            "`-o` names the output of one mission",
+        ),
+        (
+            &[&clean, &warns, "-o", "-"],
+            "`-o` names the output of one mission",
+        ),
+        (
+            &[&clean, &warns, "--emit=ir"],
+            "`--emit` writes one mission's form",
+        ),
+        (&["-", "-", "--check"], "more than once"),
+        (&[&clean, other], "would both be compiled into"),
+    ] {
+        let o = tmlc(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(says) && !err.contains("subcommand"),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(
+        !dir.join("clean.bin").exists(),
+        "refused before anything is compiled"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn errors_end_with_where_to_read_more() {
+    let last = |o: &Output| stderr(o).lines().last().unwrap_or("").to_string();
+    let o = tmlc(&["-", "--check"], Some(BROKEN.as_bytes()));
+    assert_eq!(
+        last(&o),
+        "for more about an error, try `tmlc --explain TML0304`"
+    );
+    let one = "<mission name=\"m\"><task name=\"t\"><action name=\"LANDD\"/></task></mission>";
+    let o = tmlc(&["-", "--check"], Some(one.as_bytes()));
+    assert_eq!(
+        last(&o),
+        "for more about this error, try `tmlc --explain TML0200`"
+    );
+    let o = tmlc(&["--explain", "TML0200"], None);
+    assert_eq!(o.status.code(), Some(0), "the code named is explained");
+    for (args, input) in [
+        (&["-", "--check"][..], WARNS),
+        (&["-", "--check", "--error-format=json"], BROKEN),
+        (&["missions/search_5_1.xml", "--check"], ""),
+    ] {
+        let o = tmlc(args, Some(input.as_bytes()));
+        assert!(
+            !stderr(&o).contains("--explain"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn colour_follows_the_flag_then_the_environment() {
+    const ESC: &str = "\x1b[";
+    let broken = "missions/broken/TML0200_unknown_action.xml";
+    let cases: [(&[&str], &[(&str, &str)], bool); 8] = [
+        (&["--color=always"], &[], true),
+        (&["--color", "always"], &[("NO_COLOR", "1")], true),
+        (&["--color=never"], &[("CLICOLOR_FORCE", "1")], false),
+        (&[], &[], false),
+        (&[], &[("CLICOLOR_FORCE", "1")], true),
+        (&[], &[("CLICOLOR_FORCE", "1"), ("NO_COLOR", "1")], false),
+        (&["--color=always", "--color=never"], &[], false),
+        (
+            &["--color=auto"],
+            &[("CLICOLOR_FORCE", "1"), ("CLICOLOR", "0")],
+            true,
+        ),
+    ];
+    for (flags, env, coloured) in cases {
+        // Diagnostics and the lines after them.
+        let o = tmlc_env(&[&[broken, "--check"], flags].concat(), env);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert_eq!(
+            stderr(&o).contains(ESC),
+            coloured,
+            "{flags:?} {env:?}: {}",
+            stderr(&o)
+        );
+        // A message, clap's usage errors and its help.
+        let o = tmlc_env(&[&["no/such.xml", "--check"], flags].concat(), env);
+        assert_eq!(
+            stderr(&o).contains(ESC),
+            coloured,
+            "{flags:?} {env:?}: {}",
+            stderr(&o)
+        );
+        let o = tmlc_env(&[&["--bogus"], flags].concat(), env);
+        assert_eq!(o.status.code(), Some(2));
+        assert_eq!(stderr(&o).contains(ESC), coloured, "{flags:?} {env:?}");
+        let o = tmlc_env(&[&["--help"], flags].concat(), env);
+        assert_eq!(stdout(&o).contains(ESC), coloured, "{flags:?} {env:?}");
+    }
+    let o = tmlc_env(
+        &[broken, "--check", "--color=always", "--error-format=json"],
+        &[],
+    );
+    assert!(!stderr(&o).contains(ESC), "JSON lines are never coloured");
+}
+
+#[test]
+fn man_page_and_completions_come_from_the_arguments() {
+    support::generated::check(env!("CARGO_BIN_EXE_tmlc"), "tmlc", &["lsp", "schema"]);
+}

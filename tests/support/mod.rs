@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod generated;
+
 use std::path::{Path, PathBuf};
 use tml_compiler::check::{self, Checked};
 use tml_compiler::limits::Limits;

@@ -91,7 +91,13 @@ struct Cli {
     error_format: ErrorFormat,
     /// When to colour diagnostics, messages and help: `auto` on a terminal unless `NO_COLOR` is
     /// set (`CLICOLOR_FORCE` forces it).
-    #[arg(long, value_enum, value_name = "WHEN", default_value_t = Color::Auto)]
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WHEN",
+        default_value_t = Color::Auto,
+        overrides_with = "color"
+    )]
     color: Color,
     /// `-D warnings` makes warnings count as errors.
     #[arg(short = 'D', value_name = "LINT")]

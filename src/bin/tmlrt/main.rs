@@ -124,7 +124,13 @@ struct Cli {
     no_flight_checks: bool,
     /// When to colour messages, a broken world's diagnostics and help: `auto` on a terminal
     /// unless `NO_COLOR` is set (`CLICOLOR_FORCE` forces it).
-    #[arg(long, value_enum, value_name = "WHEN", default_value_t = Color::Auto)]
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WHEN",
+        default_value_t = Color::Auto,
+        overrides_with = "color"
+    )]
     color: Color,
     /// Print a man page (`man`) or a shell's completions (`complete-bash`, `complete-zsh`,
     /// `complete-fish`, `complete-powershell`, `complete-elvish`) for tmlrt.
