@@ -298,31 +298,108 @@ fn traces_are_deterministic_and_go_to_standard_output() {
     }
 }
 
-#[test]
-fn a_closed_pipe_is_not_a_panic() {
-    let dir = temp_dir("pipe");
-    let bin = compile(&dir, "imav", "missions/imav2016.xml", &[]);
+/// Runs tmlrt with its standard output a pipe whose reader is gone before anything is written:
+/// the status, and standard error.
+fn with_closed_stdout(args: &[&str]) -> (Option<i32>, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_tmlrt"))
-        .args([
-            &bin[..],
-            "--script",
-            "missions/scripts/imav2016_items.toml",
-            "--trace",
-            "-",
-        ])
+        .args(args)
         .current_dir(root())
+        .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     drop(child.stdout.take());
     let o = child.wait_with_output().unwrap();
-    assert!(
-        matches!(o.status.code(), Some(0 | 2)),
-        "{:?} {}",
-        o.status,
-        text(&o.stderr)
+    (o.status.code(), text(&o.stderr))
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let dir = temp_dir("pipe");
+    let bin = compile(&dir, "imav", "missions/imav2016.xml", &[]);
+    let script = "missions/scripts/imav2016_items.toml";
+    // Everything tmlrt writes on standard output: the trace, the progress and summary, the
+    // disassembly, the man page.
+    for args in [
+        &[&bin[..], "--script", script, "--trace", "-"][..],
+        &[&bin, "--script", script],
+        &[&bin, "--sim", "--trace", "-"],
+        &[&bin, "--sim", "--trace", "/dev/stdout"],
+        &[&bin, "--sim"],
+        &["--disasm", &bin],
+        &["--generate", "man"],
+    ] {
+        let (code, err) = with_closed_stdout(args);
+        assert_eq!(code, Some(0), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn usage_errors_say_what_is_missing() {
+    let dir = temp_dir("usage-words");
+    let bin = compile(&dir, "search", "missions/search_5_1.xml", &[]);
+    let script = "missions/scripts/search_5_1_found.toml";
+    for (args, says) in [
+        (&[&bin[..]][..], &["--script", "--sim", "--disasm"][..]),
+        (&[], &["--script", "--sim", "<MISSION>"]),
+        (&["--sim"], &["<MISSION>"]),
+        (
+            &[&bin, "--sim", "--max-steps", "5"],
+            &["'--max-steps <N>'", "'--sim'"],
+        ),
+        (
+            &[&bin, "--script", script, "--world", "w.toml"],
+            &["'--world <FILE>'", "'--script <FILE>'"],
+        ),
+        (
+            &[&bin, "--script", script, "--plot", "p.svg"],
+            &["'--plot <FILE>'"],
+        ),
+        (&[&bin, "--sim", "--disasm"], &["'--disasm'", "'--sim'"]),
+    ] {
+        let o = tmlrt(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = text(&o.stderr);
+        for word in says {
+            assert!(err.contains(word), "{args:?}: no {word} in {err}");
+        }
+        assert!(
+            !err.contains("required arguments were not provided:\n  --script"),
+            "{args:?}: --script alone is not what is missing: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_broken_world_ends_with_where_to_read_more_in_colour_when_asked() {
+    let dir = temp_dir("world-colour");
+    let bin = compile(&dir, "search", "missions/search_5_1.xml", &[]);
+    let world = "missions/broken/worlds/TML0901_misspelt_key.toml";
+    let o = tmlrt(&[&bin, "--sim", "--world", world, "--color=never"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(!err.contains('\x1b'), "{err}");
+    assert_eq!(
+        err.lines().last(),
+        Some("for more about this error, try `tmlc --explain TML0901`"),
+        "{err}"
     );
+    let o = tmlrt(&[&bin, "--sim", "--world", world, "--color=always"]);
+    assert!(text(&o.stderr).contains("\x1b["), "{}", text(&o.stderr));
+    let o = tmlrt(&["--help", "--color=always"]);
+    assert!(text(&o.stdout).contains("\x1b["));
+    let o = tmlrt(&["missing.bin", "--sim", "--color=always"]);
+    assert!(
+        text(&o.stderr).contains("\x1b["),
+        "a plain message is coloured too"
+    );
+}
+
+#[test]
+fn man_page_and_completions_come_from_the_arguments() {
+    support::generated::check(env!("CARGO_BIN_EXE_tmlrt"), "tmlrt", &[]);
 }
 
 #[test]
@@ -437,5 +514,35 @@ fn disassembly_and_usage() {
     assert!(
         tml_runtime::load(&std::fs::read(&bin).unwrap()).is_ok(),
         "the input is intact"
+    );
+}
+
+#[test]
+fn a_png_plot_is_a_png_of_the_svgs_size() {
+    let dir = temp_dir("png");
+    let bin = compile(&dir, "search", "missions/search_5_1.xml", &[]);
+    let (png, svg) = (dir.join("flight.PNG"), dir.join("flight.svg"));
+    for path in [&png, &svg] {
+        let o = tmlrt(&[&bin, "--sim", "--plot", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    }
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "not an SVG under a PNG's name"
+    );
+    let decoder = png::Decoder::new(std::io::Cursor::new(&bytes[..]));
+    let mut reader = decoder.read_info().expect("a PNG header");
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).expect("it decodes");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    let size = format!("width=\"{}\" height=\"{}\"", info.width, info.height);
+    assert!(svg.contains(&size), "{size} in {}", &svg[..200]);
+    let o = tmlrt(&[&bin, "--sim", "--plot", png.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(
+        std::fs::read(&png).unwrap() == bytes,
+        "the same bytes twice"
     );
 }
