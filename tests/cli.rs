@@ -877,7 +877,9 @@ fn errors_end_with_where_to_read_more() {
 fn colour_follows_the_flag_then_the_environment() {
     const ESC: &str = "\x1b[";
     let broken = "missions/broken/TML0200_unknown_action.xml";
-    let cases: [(&[&str], &[(&str, &str)], bool); 8] = [
+    // The flags, the environment, and whether that colours.
+    type Case<'a> = (&'a [&'a str], &'a [(&'a str, &'a str)], bool);
+    let cases: [Case; 8] = [
         (&["--color=always"], &[], true),
         (&["--color", "always"], &[("NO_COLOR", "1")], true),
         (&["--color=never"], &[("CLICOLOR_FORCE", "1")], false),

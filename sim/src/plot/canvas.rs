@@ -59,7 +59,7 @@ pub fn draw<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     {
         root.fill(&WHITE).map_err(fail)?;
-        title(&root, layout, &scene.title)?;
+        title(root, layout, &scene.title)?;
         let mut chart = ChartBuilder::on(root)
             .margin_top(TOP - 10)
             .margin_right(RIGHT)

@@ -396,10 +396,13 @@ struct Session<'c> {
     profile: Option<Rc<Profile>>,
     world: Option<Rc<World>>,
     /// By project file: its profile and world, or None when it has problems (reported).
-    projects: BTreeMap<PathBuf, Option<(Rc<Profile>, Option<Rc<World>>)>>,
+    projects: BTreeMap<PathBuf, Option<Setup>>,
     /// Whether the note on checking without a world was written.
     noted_world: bool,
 }
+
+/// The profile and world a mission is compiled with.
+type Setup = (Rc<Profile>, Option<Rc<World>>);
 
 /// One mission read and compiled, with the profile it was compiled against.
 struct Mission {
@@ -482,7 +485,7 @@ impl<'c> Session<'c> {
 
     /// The profile and world for `file`: those the command line gives, else those of the
     /// nearest `tml.toml` above the mission, else the built-in profile and no world.
-    fn setup(&mut self, file: &str) -> Option<(Rc<Profile>, Option<Rc<World>>)> {
+    fn setup(&mut self, file: &str) -> Option<Setup> {
         if let (Some(p), Some(w)) = (&self.profile, &self.world) {
             return Some((p.clone(), Some(w.clone())));
         }

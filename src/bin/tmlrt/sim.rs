@@ -76,12 +76,10 @@ pub fn run(
     let Outputs { mut trace, plot } = outputs;
     // The progress goes where the summary goes: beside a trace on standard output, to stderr.
     let streaming = trace.as_ref().is_some_and(Output::is_stdout);
-    let mut progress = if streaming {
-        Progress::Stderr
-    } else {
-        Progress::Stdout(Output::stdout())
+    let progress = Progress {
+        on_stderr: streaming,
     };
-    let flight = fly(verified, world, opts, &mut progress, trace.as_mut())?;
+    let flight = fly(verified, world, opts, &progress, trace.as_mut())?;
     let Flight {
         mut tracer,
         sim,
@@ -122,7 +120,7 @@ fn fly<'p>(
     verified: &'p Verified,
     world: &World,
     opts: &Options,
-    progress: &mut Progress,
+    progress: &Progress,
     mut trace: Option<&mut Output>,
 ) -> Result<Flight<'p>, Failure> {
     let program = verified.program();
@@ -226,24 +224,21 @@ fn fly<'p>(
 
 /// Where the progress lines go: standard output, or standard error beside a trace on standard
 /// output (where a failed write does not stop the flight).
-enum Progress {
-    Stdout(Output),
-    Stderr,
+struct Progress {
+    on_stderr: bool,
 }
 
 impl Progress {
     /// Writes and flushes `text`.
-    fn write(&mut self, text: &[u8]) -> Result<(), Failure> {
-        match self {
-            Progress::Stdout(out) => out
-                .write_all(text)
-                .and_then(|()| out.flush())
-                .map_err(|e| out.error(e).into()),
-            Progress::Stderr => {
-                let _ = std::io::stderr().write_all(text);
-                Ok(())
-            }
+    fn write(&self, text: &[u8]) -> Result<(), Failure> {
+        if self.on_stderr {
+            let _ = std::io::stderr().write_all(text);
+            return Ok(());
         }
+        let mut out = Output::stdout();
+        out.write_all(text)
+            .and_then(|()| out.flush())
+            .map_err(|e| out.error(e).into())
     }
 }
 
