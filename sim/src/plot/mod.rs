@@ -4,18 +4,18 @@
 //! The input is a plain [`Scene`], so a plot needs no simulator. One drawing goes to two
 //! plotters backends: [`svg`], which writes text as `<text>` elements with a font family for the
 //! viewer to pick, and [`png`], a bitmap whose text is rasterized from a font embedded in the
-//! binary (Noto Sans, `font`), so that a machine without fonts draws the same labels. Label
+//! binary (`bitmap`), so that a machine without fonts draws the same labels. Label
 //! placement never measures text (`placement`), so both show one layout, and the bytes of
 //! either depend only on the scene.
 
+mod bitmap;
 mod canvas;
-mod font;
 mod layers;
 mod placement;
 mod style;
 
 use crate::world::World;
-use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{IntoDrawingArea, SVGBackend};
 
 /// What to draw.
 #[derive(Debug, Clone)]
@@ -84,7 +84,6 @@ pub fn draw(scene: &Scene, format: Format) -> Result<Vec<u8>, PlotError> {
 /// The scene as an SVG document; the same scene always gives the same bytes.
 pub fn svg(scene: &Scene) -> Result<String, PlotError> {
     check_finite(scene)?;
-    font::register()?;
     let layout = canvas::Layout::of(&scene.world.bounds);
     let mut out = String::new();
     {
@@ -100,12 +99,11 @@ pub fn svg(scene: &Scene) -> Result<String, PlotError> {
 /// the same bytes.
 pub fn png(scene: &Scene) -> Result<Vec<u8>, PlotError> {
     check_finite(scene)?;
-    font::register()?;
     let layout = canvas::Layout::of(&scene.world.bounds);
     let (w, h) = (layout.width, layout.height);
     let mut pixels = vec![0u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+        let root = bitmap::Bitmap::new(&mut pixels, (w, h))?.into_drawing_area();
         canvas::draw(&root, &layout, scene)?;
         root.present().map_err(canvas::fail)?;
     }
