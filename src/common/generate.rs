@@ -10,7 +10,7 @@ use std::io::Write;
 /// What `--generate` writes to standard output.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
 pub enum Kind {
-    /// The man page (roff), every subcommand's options included.
+    /// The man page (roff) on standard output.
     Man,
     /// Completions for Bash.
     CompleteBash,

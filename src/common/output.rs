@@ -404,6 +404,7 @@ fn refuse_input(name: &str, target: &Metadata, inputs: &[&str]) -> Result<(), St
             });
         }
     }
+    #[cfg(not(unix))]
     let _ = (name, target, inputs);
     Ok(())
 }
@@ -505,4 +506,57 @@ pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String>
         ));
     }
     write_file(path, bytes)
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+    use std::ffi::OsStr;
+
+    #[test]
+    fn descriptor_paths_and_whose_they_are() {
+        let me = std::process::id();
+        let at = |folder: &str, file: &str| descriptor_path(Path::new(folder), OsStr::new(file));
+        assert_eq!(at(&format!("/proc/{me}/fd"), "1"), Some((true, 1)));
+        assert_eq!(
+            at(&format!("/proc/{me}/task/{me}/fd"), "63"),
+            Some((true, 63))
+        );
+        assert_eq!(at("/dev/fd", "3"), Some((true, 3)));
+        assert_eq!(at("/proc/1/fd", "2"), Some((false, 2)));
+        assert_eq!(at(&format!("/proc/{me}/fd"), "x"), None);
+        assert_eq!(at(&format!("/proc/{me}/fdinfo"), "1"), None);
+        assert_eq!(at(&format!("/proc/{me}"), "1"), None);
+        assert_eq!(at("/tmp/fd", "1"), None);
+    }
+
+    #[test]
+    fn a_new_file_is_prepared_and_written_atomically() {
+        let dir = std::env::temp_dir().join(format!("tml-output-unit-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("out.txt");
+        let out = Output::prepare_path(&target, &[]).unwrap();
+        assert!(!target.exists(), "nothing is written when prepared");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "the probe is gone"
+        );
+        out.commit(b"one").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"one");
+        let input = target.to_str().unwrap();
+        let refused = Output::prepare_path(&target, &[input]).err().unwrap();
+        assert!(refused.contains("is an input"), "{refused}");
+        write_file(&target, b"two").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"two");
+        assert!(
+            rewrite(&target, b"one", b"three").is_err(),
+            "it changed meanwhile"
+        );
+        rewrite(&target, b"two", b"three").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"three");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

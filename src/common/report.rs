@@ -15,10 +15,12 @@ use tml_compiler::render::{self, SourceFile};
 /// When to colour what is written for people.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default, ValueEnum)]
 pub enum Color {
-    /// On a terminal, unless `NO_COLOR` is set (or `CLICOLOR=0`); always with `CLICOLOR_FORCE`.
+    /// On a terminal unless `NO_COLOR` is set (or `CLICOLOR=0`); always with `CLICOLOR_FORCE`.
     #[default]
     Auto,
+    /// Always, whatever the environment says.
     Always,
+    /// Never.
     Never,
 }
 
@@ -181,5 +183,38 @@ impl Reporter {
         let _ = write!(err, "for more about {which}, try `tmlc --explain {first}`");
         let _ = err.reset();
         let _ = writeln!(err);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn given(args: &[&str]) -> Color {
+        let args: Vec<OsString> = std::iter::once("tmlc")
+            .chain(args.iter().copied())
+            .map(OsString::from)
+            .collect();
+        Color::given(&args)
+    }
+
+    #[test]
+    fn the_last_color_before_a_double_dash_is_given() {
+        assert_eq!(given(&[]), Color::Auto);
+        assert_eq!(given(&["--color=always"]), Color::Always);
+        assert_eq!(given(&["--color", "never", "m.xml"]), Color::Never);
+        assert_eq!(given(&["--color=never", "--color=always"]), Color::Always);
+        assert_eq!(given(&["--color=purple"]), Color::Auto);
+        assert_eq!(given(&["--color"]), Color::Auto);
+        assert_eq!(given(&["--", "--color=always"]), Color::Auto);
+        assert_eq!(given(&["--colorful"]), Color::Auto);
+    }
+
+    #[test]
+    fn always_and_never_ignore_the_terminal() {
+        for terminal in [false, true] {
+            assert!(Color::Always.colours(terminal));
+            assert!(!Color::Never.colours(terminal));
+        }
     }
 }

@@ -89,8 +89,7 @@ struct Cli {
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
-    /// When to colour diagnostics, messages and help: `auto` on a terminal unless `NO_COLOR` is
-    /// set (`CLICOLOR_FORCE` forces it).
+    /// When to colour diagnostics, messages and help.
     #[arg(
         long,
         value_enum,
@@ -108,8 +107,7 @@ struct Cli {
     /// Print the built-in vehicle profile (a starting point for `--profile`).
     #[arg(long, conflicts_with = "files")]
     print_profile: bool,
-    /// Print a man page (`man`) or a shell's completions (`complete-bash`, `complete-zsh`,
-    /// `complete-fish`, `complete-powershell`, `complete-elvish`) for tmlc.
+    /// Print tmlc's man page or a shell's completions, made from these options.
     #[arg(long, value_enum, value_name = "KIND", exclusive = true)]
     generate: Option<generate::Kind>,
 }

@@ -122,8 +122,7 @@ struct Cli {
     /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
     #[arg(long, requires = "sim")]
     no_flight_checks: bool,
-    /// When to colour messages, a broken world's diagnostics and help: `auto` on a terminal
-    /// unless `NO_COLOR` is set (`CLICOLOR_FORCE` forces it).
+    /// When to colour messages, a broken world's diagnostics and help.
     #[arg(
         long,
         value_enum,
@@ -132,8 +131,7 @@ struct Cli {
         overrides_with = "color"
     )]
     color: Color,
-    /// Print a man page (`man`) or a shell's completions (`complete-bash`, `complete-zsh`,
-    /// `complete-fish`, `complete-powershell`, `complete-elvish`) for tmlrt.
+    /// Print tmlrt's man page or a shell's completions, made from these options.
     #[arg(long, value_enum, value_name = "KIND", exclusive = true)]
     generate: Option<generate::Kind>,
 }
