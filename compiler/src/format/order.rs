@@ -7,6 +7,11 @@
 //! a group (the order of an event's actions is its meaning, and the first `<repeat>` of two is
 //! the one that counts). Where the checker reads something it does not understand (an unknown
 //! or misplaced element, an argument outside any action, text, another dialect) nothing moves.
+//!
+//! Nor does anything move where it would renumber the memory labels: the checker numbers them
+//! in the order it first meets them, which is the state machine's table of labels. So the
+//! children that name a label (a `label=` in them) keep their order among themselves, or, where
+//! the language's order would change it, nothing moves in that parent and TML0114 stays.
 
 use super::tree::{Kind, NodeId, Tree};
 use std::borrow::Cow;
@@ -85,6 +90,8 @@ struct Unit {
     start: usize,
     end: usize,
     rank: Option<u8>,
+    /// An element of it names a memory label.
+    labels: bool,
 }
 
 /// The children in the order they are printed: in the language's order where they may move,
@@ -105,6 +112,14 @@ pub(super) fn ordered<'c>(
         .all(|w| w[0].rank.unwrap_or(u8::MAX) <= w[1].rank.unwrap_or(u8::MAX));
     if in_order {
         return Cow::Borrowed(children);
+    }
+    // The units that name labels, in their written order, must stay in it.
+    let mut previous = 0;
+    for rank in units.iter().filter(|u| u.labels).filter_map(|u| u.rank) {
+        if rank < previous {
+            return Cow::Borrowed(children);
+        }
+        previous = rank;
     }
     let head = units.first().map_or(children.len(), |u| u.start);
     let mut units = units;
@@ -145,6 +160,7 @@ fn units(tree: &Tree, children: &[NodeId], context: Context) -> Option<Vec<Unit>
                 if name == "argument" && context.adopts_arguments() {
                     let last = units.last_mut().filter(|_| adopting)?;
                     last.end = i + 1;
+                    last.labels |= element.labels;
                     pending = None;
                     continue;
                 }
@@ -154,6 +170,7 @@ fn units(tree: &Tree, children: &[NodeId], context: Context) -> Option<Vec<Unit>
                     start: pending.take().unwrap_or(i),
                     end: i + 1,
                     rank: Some(rank),
+                    labels: element.labels,
                 });
             }
         }
@@ -163,6 +180,7 @@ fn units(tree: &Tree, children: &[NodeId], context: Context) -> Option<Vec<Unit>
             start,
             end: children.len(),
             rank: None,
+            labels: false,
         });
     }
     Some(units)

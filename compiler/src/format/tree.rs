@@ -28,6 +28,8 @@ pub(super) struct Element {
     pub children: Vec<NodeId>,
     /// Written `<x/>`, as opposed to `<x></x>`.
     pub self_closed: bool,
+    /// It or an element inside it has a `label` attribute (names a memory label).
+    pub labels: bool,
 }
 
 pub(super) struct Node {
@@ -158,6 +160,7 @@ pub(super) fn read(source: &str) -> Result<Tree<'_>, Unreadable> {
                 })?;
                 r.tree.nodes[open as usize].span.end = after as u32;
                 r.breaks = 0;
+                r.labels_up(open);
             }
             Event::Text(_) | Event::GeneralRef(_) | Event::CData(_) => {
                 let (start, indent) = r.text.map_or((before, r.line.1), |(s, _, i)| (s, i));
@@ -296,22 +299,38 @@ impl<'a> Reading<'a> {
             });
         }
         let attributes = first..self.tree.attributes.len() as u32;
+        let labels = self.tree.attributes[first as usize..]
+            .iter()
+            .any(|a| &source[a.name.range()] == "label");
         let id = self.push(
             Kind::Element(Element {
                 name,
                 attributes,
                 children: Vec::new(),
                 self_closed,
+                labels,
             }),
             Span::new(before, after),
         );
         if self.stack.is_empty() && self.tree.root.is_none() {
             self.tree.root = Some(id);
         }
-        if !self_closed {
+        if self_closed {
+            self.labels_up(id);
+        } else {
             self.stack.push(id);
         }
         Ok(())
+    }
+
+    /// Tells the parent of a closed element that a label stands inside it.
+    fn labels_up(&mut self, closed: NodeId) {
+        let labels = matches!(&self.tree.nodes[closed as usize].kind, Kind::Element(e) if e.labels);
+        if let (true, Some(&parent)) = (labels, self.stack.last())
+            && let Kind::Element(e) = &mut self.tree.nodes[parent as usize].kind
+        {
+            e.labels = true;
+        }
     }
 }
 

@@ -6,6 +6,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod fmt;
 
 use common::{read_text, same_file, write_file, write_stdout};
 
@@ -103,6 +104,8 @@ enum Command {
         #[arg(short = 'o', value_name = "FILE")]
         output: Option<String>,
     },
+    /// Lay missions out in the canonical layout, in place (`docs/formatting.md`).
+    Fmt(fmt::Args),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -184,6 +187,7 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
             }
             return Ok(ExitCode::SUCCESS);
         }
+        Some(Command::Fmt(args)) => return fmt::run(args),
         None => {}
     }
     if let Some(code) = &cli.explain {

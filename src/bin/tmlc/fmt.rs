@@ -1,0 +1,245 @@
+//! `tmlc fmt`: missions in the canonical layout (`docs/formatting.md`), rewritten in place as
+//! rustfmt rewrites Rust; `--check` writes nothing and shows what would change.
+//!
+//! Only files whose layout changes are rewritten, each atomically and only if it still holds
+//! what was read (`common::rewrite`). A file that is not well-formed XML is reported with the
+//! checker's diagnostics and left as it is; the others are formatted all the same.
+
+use crate::common::{rewrite, write_stdout};
+use crate::{Color, ErrorFormat};
+use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
+use std::io::{IsTerminal, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use tml_compiler::diagnostic::Diagnostic;
+use tml_compiler::format;
+use tml_compiler::limits::Limits;
+use tml_compiler::render::{self, SourceFile};
+use tml_compiler::syntax;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Mission files to format in place, or folders: every `.xml` file under them (names that
+    /// start with `.` and links inside them are skipped). `-` reads standard input and writes
+    /// the formatted mission to standard output.
+    #[arg(value_name = "FILE", required = true)]
+    files: Vec<String>,
+    /// Write nothing: print a unified diff of each file that is not formatted, and exit with 1
+    /// if there is one.
+    #[arg(long)]
+    check: bool,
+    /// How diagnostics are written on standard error.
+    #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
+    error_format: ErrorFormat,
+    /// When to colour human-readable diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// What became of one file, from the best to the worst; the run's exit code is the worst's.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Outcome {
+    /// Formatted already.
+    Unchanged,
+    /// Rewritten (or, with `--check`, not formatted: a diff was shown).
+    Changed,
+    /// Not well-formed XML (or too large, or not UTF-8): reported, left as it is.
+    Refused,
+    /// It could not be read or written.
+    Failed,
+}
+
+pub fn run(args: &Args) -> Result<ExitCode, String> {
+    if args.files.iter().filter(|f| *f == "-").count() > 1 {
+        return Err("`-` (standard input) is given more than once".to_string());
+    }
+    let mut worst = Outcome::Unchanged;
+    for file in &args.files {
+        let outcome = if file == "-" {
+            stdin(args)
+        } else {
+            let path = Path::new(file);
+            if path.is_dir() {
+                let mut worst_here = Outcome::Unchanged;
+                for path in walk(path) {
+                    let outcome = match path {
+                        Ok(path) => in_place(args, &path),
+                        Err(message) => failed(&message),
+                    };
+                    worst_here = worst_here.max(outcome);
+                }
+                worst_here
+            } else {
+                in_place(args, path)
+            }
+        };
+        worst = worst.max(outcome);
+    }
+    Ok(match worst {
+        Outcome::Unchanged => ExitCode::SUCCESS,
+        Outcome::Changed if !args.check => ExitCode::SUCCESS,
+        Outcome::Changed | Outcome::Refused => ExitCode::from(1),
+        Outcome::Failed => ExitCode::from(2),
+    })
+}
+
+fn failed(message: &str) -> Outcome {
+    let _ = writeln!(std::io::stderr(), "error: {message}");
+    Outcome::Failed
+}
+
+fn stdin(args: &Args) -> Outcome {
+    let mut bytes = Vec::new();
+    let cap = Limits::DEFAULT.max_file_bytes as u64 + 1;
+    if let Err(e) = std::io::stdin().take(cap).read_to_end(&mut bytes) {
+        return failed(&format!("cannot read standard input: {e}"));
+    }
+    let name = "<stdin>";
+    let Some((text, formatted)) = formatted(args, name, &bytes) else {
+        return Outcome::Refused;
+    };
+    let changed = formatted != text;
+    let written = if args.check {
+        if !changed {
+            return Outcome::Unchanged;
+        }
+        write_stdout(diff(name, text, &formatted).as_bytes())
+    } else {
+        write_stdout(formatted.as_bytes())
+    };
+    match written {
+        Err(message) => failed(&message),
+        Ok(()) if changed => Outcome::Changed,
+        Ok(()) => Outcome::Unchanged,
+    }
+}
+
+fn in_place(args: &Args, path: &Path) -> Outcome {
+    let name = path.display().to_string();
+    // Through a link to the file it names, so that the link stays a link.
+    let real = match std::fs::canonicalize(path) {
+        Ok(real) => real,
+        Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
+    };
+    match std::fs::metadata(&real) {
+        Ok(m) if m.is_file() => {}
+        Ok(_) => return failed(&format!("`{name}` is not a regular file; left as it is")),
+        Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
+    }
+    let bytes = match read_capped(&real) {
+        Ok(bytes) => bytes,
+        Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
+    };
+    let Some((text, formatted)) = formatted(args, &name, &bytes) else {
+        return Outcome::Refused;
+    };
+    if formatted == text {
+        return Outcome::Unchanged;
+    }
+    let written = if args.check {
+        write_stdout(diff(&name, text, &formatted).as_bytes())
+    } else {
+        rewrite(&real, &bytes, formatted.as_bytes())
+    };
+    match written {
+        Ok(()) => Outcome::Changed,
+        Err(message) => failed(&message),
+    }
+}
+
+/// The file, refusing more than the size limit without reading it all.
+fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(Limits::DEFAULT.max_file_bytes as u64 + 1)
+        .read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
+/// The text and its formatted form, or `None` once the reasons it cannot be formatted are
+/// reported.
+fn formatted<'b>(args: &Args, name: &str, bytes: &'b [u8]) -> Option<(&'b str, String)> {
+    let result = syntax::decode(bytes, &Limits::DEFAULT)
+        .map_err(|d| vec![*d])
+        .and_then(|text| format::format(text).map(|out| (text, out)));
+    match result {
+        Ok(done) => Some(done),
+        Err(diagnostics) => {
+            let text = String::from_utf8_lossy(bytes);
+            report(args, name, &text, &diagnostics);
+            None
+        }
+    }
+}
+
+fn report(args: &Args, name: &str, text: &str, diagnostics: &[Diagnostic]) {
+    let file = SourceFile { name, text };
+    let mut err = std::io::stderr();
+    match args.error_format {
+        ErrorFormat::Json => {
+            let _ = err.write_all(render::json_line(&file, diagnostics).as_bytes());
+        }
+        ErrorFormat::Human => {
+            let choice = match args.color {
+                Color::Always => ColorChoice::Always,
+                Color::Never => ColorChoice::Never,
+                Color::Auto if err.is_terminal() => ColorChoice::Auto,
+                Color::Auto => ColorChoice::Never,
+            };
+            let _ = render::write_human(&mut StandardStream::stderr(choice), &file, diagnostics);
+            let n = diagnostics.len();
+            let plural = if n == 1 { "" } else { "s" };
+            let _ = writeln!(
+                err,
+                "error: could not format `{name}`: {n} error{plural}; it is left as it is"
+            );
+        }
+    }
+}
+
+/// A unified diff from the file to its formatted form, as `diff -u` and `git apply` read it.
+fn diff(name: &str, old: &str, new: &str) -> String {
+    similar::TextDiff::from_lines(old, new)
+        .unified_diff()
+        .context_radius(3)
+        .header(
+            &format!("{name}\t(original)"),
+            &format!("{name}\t(formatted)"),
+        )
+        .to_string()
+}
+
+/// The `.xml` files under `dir`, in name order, depth first; names that start with `.` and links
+/// are skipped. An unreadable folder is an error in its place.
+fn walk(dir: &Path) -> Vec<Result<PathBuf, String>> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let entries = match std::fs::read_dir(&dir) {
+            Ok(entries) => entries,
+            Err(e) => {
+                out.push(Err(format!("cannot read folder `{}`: {e}", dir.display())));
+                continue;
+            }
+        };
+        let mut entries: Vec<_> = entries.filter_map(Result::ok).collect();
+        entries.sort_by_key(|e| e.file_name());
+        let mut folders = Vec::new();
+        for entry in entries {
+            if entry.file_name().to_string_lossy().starts_with('.') {
+                continue;
+            }
+            let path = entry.path();
+            match entry.file_type() {
+                Ok(t) if t.is_dir() => folders.push(path),
+                Ok(t) if t.is_file() && path.extension().is_some_and(|e| e == "xml") => {
+                    out.push(Ok(path))
+                }
+                _ => {}
+            }
+        }
+        // Files of a folder first, then its folders in name order.
+        stack.extend(folders.into_iter().rev());
+    }
+    out
+}
