@@ -596,6 +596,67 @@ proptest! {
     }
 }
 
+/// Bits of XML, well-formed or not, that an edit inserts.
+const SNIPPETS: &[&str] = &[
+    "<!-- c -->",
+    "<!--\n  two\n    lines -->",
+    "\n\n",
+    "\r\n",
+    "\t",
+    " ",
+    "<x/>",
+    "<skill name=\"AVOID_OBSTACLES\"/>",
+    "<condition parameter=\"BATTERY_CHARGE_PERCENTAGE\" comparison=\"less than\" value=\"9\"/>",
+    "<action name=\"LAND\"></action>",
+    "<argument name=\"duration\" value=\"1\"/>",
+    "words",
+    "&amp;",
+    "&#233;",
+    "<?pi data?>",
+    "<![CDATA[x]]>",
+    "'",
+    "\"",
+    "<",
+    ">",
+    "</task>",
+    "<task name=\"n\">",
+    "\u{feff}",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Whatever the edits make of a mission, the formatter refuses it as the checker does, or
+    /// formats it to a fixed point that means the same.
+    #[test]
+    fn edited_missions_are_refused_or_formatted_to_a_fixed_point(
+        file in 0usize..1000,
+        edits in prop::collection::vec((any::<prop::sample::Index>(), 0..SNIPPETS.len()), 1..5),
+    ) {
+        let files = xml_files(&root().join("missions"));
+        let mut text = std::fs::read_to_string(&files[file % files.len()]).unwrap_or_default();
+        for (at, snippet) in edits {
+            let mut at = at.index(text.len() + 1);
+            while !text.is_char_boundary(at) {
+                at -= 1;
+            }
+            text.insert_str(at, SNIPPETS[snippet]);
+        }
+        let profile = Profile::builtin();
+        match format(&text) {
+            Err(diagnostics) => {
+                let checked = check::check_source(&text, &profile, &Limits::DEFAULT);
+                prop_assert_eq!(diagnostics, checked.diagnostics);
+            }
+            Ok(out) => {
+                let again = format(&out);
+                prop_assert_eq!(again.as_ref(), Ok(&out), "from:\n{}", text);
+                assert_same_meaning(&text, &text, &out, &profile);
+            }
+        }
+    }
+}
+
 // `tmlc fmt` as a process.
 
 const MESSY: &str = "<mission name='m'>\n<task name=\"t\">\n      <action name=\"LAND\"/>\n<skill name=\"AVOID_OBSTACLES\" />\n</task></mission>";
@@ -684,6 +745,67 @@ fn check_prints_a_diff_writes_nothing_and_exits_1() {
     let o = tmlc(&dir, &["fmt", "--check", "tidy.xml"], None);
     assert_eq!(o.status.code(), Some(0));
     assert!(o.stdout.is_empty() && o.stderr.is_empty());
+}
+
+/// `old` with a unified diff applied (hunks in order, as `patch` applies them).
+fn patch(old: &str, diff: &str) -> String {
+    let old: Vec<&str> = old.split_inclusive('\n').collect();
+    let mut out = String::new();
+    let mut at = 0;
+    let mut lines = diff.split_inclusive('\n').skip(2).peekable();
+    while let Some(header) = lines.next() {
+        let start: usize = header
+            .trim_start_matches("@@ -")
+            .split([',', ' '])
+            .next()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("not a hunk: {header}"));
+        let start = start.saturating_sub(1);
+        out.extend(old[at..start].iter().copied());
+        at = start;
+        while let Some(line) = lines.next_if(|l| !l.starts_with("@@")) {
+            let text = &line[1..];
+            let text = match lines.next_if(|l| l.starts_with("\\ No newline")) {
+                Some(_) => text.strip_suffix('\n').unwrap(),
+                None => text,
+            };
+            match line.as_bytes()[0] {
+                b' ' => {
+                    assert_eq!(old[at], text);
+                    out.push_str(text);
+                    at += 1;
+                }
+                b'-' => {
+                    assert_eq!(old[at], text);
+                    at += 1;
+                }
+                b'+' => out.push_str(text),
+                _ => panic!("not a diff line: {line}"),
+            }
+        }
+    }
+    out.extend(old[at..].iter().copied());
+    out
+}
+
+#[test]
+fn the_diff_of_check_applies_small_or_large() {
+    let dir = temp_dir("tml-fmt", "diff");
+    // A one-line mission of 5000 tasks (23,000 lines formatted): one hunk, at once.
+    let large = generate::mission(5000)
+        .text
+        .replace("\n  ", "")
+        .replace('\n', "");
+    for (name, mission) in [("small.xml", MESSY), ("large.xml", large.as_str())] {
+        write(&dir, name, mission);
+        let o = tmlc(&dir, &["fmt", "--check", name], None);
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+        assert_eq!(
+            patch(mission, &text(&o.stdout)),
+            canonical(mission),
+            "{name}"
+        );
+    }
 }
 
 #[test]

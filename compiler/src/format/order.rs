@@ -101,7 +101,9 @@ pub(super) fn ordered<'c>(
     children: &'c [NodeId],
     context: Context,
 ) -> Cow<'c, [NodeId]> {
-    if matches!(context, Context::Other | Context::EventHandling) {
+    if matches!(context, Context::Other | Context::EventHandling)
+        || in_order(tree, children, context)
+    {
         return Cow::Borrowed(children);
     }
     let Some(units) = units(tree, children, context) else {
@@ -131,6 +133,28 @@ pub(super) fn ordered<'c>(
         out.extend_from_slice(&children[u.start..u.end]);
     }
     Cow::Owned(out)
+}
+
+/// Whether nothing would move: the elements stand in the language's order already, or one of
+/// them may not move (which [`units`] would find too). The common case, found without
+/// allocating.
+fn in_order(tree: &Tree, children: &[NodeId], context: Context) -> bool {
+    let mut highest = 0;
+    for &id in children {
+        if tree.element(id).is_none() {
+            continue;
+        }
+        let name = tree.name(id);
+        if name == "argument" {
+            continue;
+        }
+        match context.rank(name) {
+            Some(rank) if rank < highest => return false,
+            Some(rank) => highest = rank,
+            None => return true,
+        }
+    }
+    true
 }
 
 /// The children cut into units, after the comments on the parent's start tag line; `None` when

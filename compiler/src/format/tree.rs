@@ -88,9 +88,9 @@ impl Tree<'_> {
     }
 }
 
-/// The XML white space characters.
+/// White space between nodes, as the parser takes it (it ignores text of nothing else).
 pub(super) fn is_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\r' | b'\n')
+    b.is_ascii_whitespace()
 }
 
 /// Where reading stopped, for a text the parser found well formed but this reader did not (a
