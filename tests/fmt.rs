@@ -946,6 +946,26 @@ fn a_link_named_is_followed_and_stays_a_link() {
     );
 }
 
+#[cfg(unix)]
+#[test]
+fn a_rewritten_file_keeps_its_permissions_and_a_read_only_one_is_left_alone() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("tml-fmt", "permissions");
+    let private = write(&dir, "private.xml", MESSY);
+    std::fs::set_permissions(&private, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let o = tmlc(&dir, &["fmt", "private.xml"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(read(&private), canonical(MESSY));
+    let mode = std::fs::metadata(&private).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    let locked = write(&dir, "locked.xml", MESSY);
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o444)).unwrap();
+    let o = tmlc(&dir, &["fmt", "locked.xml"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("read-only"), "{}", text(&o.stderr));
+    assert_eq!(read(&locked), MESSY);
+}
+
 #[test]
 fn crlf_and_bom_are_kept_through_the_file() {
     let dir = temp_dir("tml-fmt", "crlf");

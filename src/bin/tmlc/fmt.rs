@@ -121,11 +121,11 @@ fn in_place(args: &Args, path: &Path) -> Outcome {
         Ok(real) => real,
         Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
     };
-    match std::fs::metadata(&real) {
-        Ok(m) if m.is_file() => {}
+    let metadata = match std::fs::metadata(&real) {
+        Ok(m) if m.is_file() => m,
         Ok(_) => return failed(&format!("`{name}` is not a regular file; left as it is")),
         Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
-    }
+    };
     let bytes = match read_capped(&real) {
         Ok(bytes) => bytes,
         Err(e) => return failed(&format!("cannot read `{name}`: {e}")),
@@ -138,8 +138,14 @@ fn in_place(args: &Args, path: &Path) -> Outcome {
     }
     let written = if args.check {
         write_stdout(diff(&name, text, &formatted).as_bytes())
+    } else if metadata.permissions().readonly() {
+        Err(format!("`{name}` is read-only; left as it is"))
     } else {
-        rewrite(&real, &bytes, formatted.as_bytes())
+        // The new file is made with the default permissions: give it back the old ones.
+        rewrite(&real, &bytes, formatted.as_bytes()).and_then(|()| {
+            std::fs::set_permissions(&real, metadata.permissions())
+                .map_err(|e| format!("cannot restore the permissions of `{name}`: {e}"))
+        })
     };
     match written {
         Ok(()) => Outcome::Changed,
