@@ -57,6 +57,7 @@ pub fn format_range(text: &str, range: Span) -> Result<Vec<Edit>, Vec<Diagnostic
                 &selection.items,
                 selection.depth,
                 selection.parent,
+                selection.handling_before,
             ),
         ),
         None => (

@@ -29,15 +29,22 @@ impl<'t, 'a> Printer<'t, 'a> {
         if self.tree.bom {
             self.out.push('\u{feff}');
         }
-        self.sequence(&self.tree.top, 0, None, true);
+        self.sequence(&self.tree.top, 0, None, true, false);
         self.out.push_str(self.newline);
         self.out
     }
 
     /// Siblings at `depth` from the start of a line (its indentation included), children of an
-    /// element read as `parent` (`None` at the top of the file): the text that replaces them when a range is formatted.
-    pub fn siblings(mut self, items: &[NodeId], depth: usize, parent: Option<Context>) -> String {
-        self.sequence(items, depth, parent, true);
+    /// element read as `parent` (`None` at the top of the file), after an `<event_handling>` if
+    /// `handling_before`: the text that replaces them when a range is formatted.
+    pub fn siblings(
+        mut self,
+        items: &[NodeId],
+        depth: usize,
+        parent: Option<Context>,
+        handling_before: bool,
+    ) -> String {
+        self.sequence(items, depth, parent, true, handling_before);
         self.out
     }
 
@@ -53,16 +60,17 @@ impl<'t, 'a> Printer<'t, 'a> {
 
     /// Siblings, each on a line of its own but the comments that end the line before them.
     /// `parent` is `None` at the top of the file; `at_start` says that nothing is written yet on
-    /// the current line (else it holds the parent's start tag).
+    /// the current line (else it holds the parent's start tag); `handling_seen`, that an
+    /// `<event_handling>` came before them.
     fn sequence(
         &mut self,
         items: &[NodeId],
         depth: usize,
         parent: Option<Context>,
         at_start: bool,
+        mut handling_seen: bool,
     ) {
         let tree = self.tree;
-        let mut handling_seen = false;
         let mut own_line = false;
         for (k, &id) in items.iter().enumerate() {
             let node = tree.node(id);
@@ -146,7 +154,7 @@ impl<'t, 'a> Printer<'t, 'a> {
         }
         self.out.push('>');
         let children = order::ordered(tree, &element.children, context);
-        self.sequence(&children, depth + 1, Some(context), false);
+        self.sequence(&children, depth + 1, Some(context), false, false);
         self.newline();
         self.indent(depth);
         self.line_depth = depth;

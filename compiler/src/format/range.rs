@@ -12,6 +12,9 @@ pub(super) struct Selection {
     pub items: Vec<NodeId>,
     pub depth: usize,
     pub parent: Option<Context>,
+    /// An `<event_handling>` stands before them among their siblings (so none of them is the
+    /// first, the one the checker reads).
+    pub handling_before: bool,
     /// The source they replace: from the start of the first one's line to the end of the last.
     pub span: Span,
 }
@@ -111,6 +114,7 @@ pub(super) fn select(tree: &Tree, range: Span) -> Option<Selection> {
                 items: level.siblings[first..=last].to_vec(),
                 depth: path.len() - 1,
                 parent: level.parent,
+                handling_before: handling_before(tree, &level.siblings[..first]),
                 span: Span::new(start - before.len(), end),
             });
         }
@@ -138,11 +142,13 @@ fn context_of(tree: &Tree, level: &Level) -> Context {
     let id = level.siblings[level.index];
     match level.parent {
         None => Context::root(tree, id),
-        Some(parent) => {
-            let handling_before = level.siblings[..level.index]
-                .iter()
-                .any(|&n| tree.name(n) == "event_handling");
-            parent.child(tree.name(id), !handling_before)
-        }
+        Some(parent) => parent.child(
+            tree.name(id),
+            !handling_before(tree, &level.siblings[..level.index]),
+        ),
     }
+}
+
+fn handling_before(tree: &Tree, siblings: &[NodeId]) -> bool {
+    siblings.iter().any(|&n| tree.name(n) == "event_handling")
 }
