@@ -7,7 +7,7 @@
 //! instructions (which move with the element they precede), the XML declaration, attribute
 //! values byte for byte, text (an error in TML, still the author's), the BOM and the line
 //! breaks. Children move only into the order the language writes them in, and only where the
-//! checker gives their order no meaning ([`order`]).
+//! checker gives their order no meaning (`order`).
 //!
 //! A file that is not well-formed XML is refused with the parser's diagnostics, as the checker
 //! gives them; a file with TML errors in well-formed XML is formatted. Everything here is linear
