@@ -9,6 +9,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod fmt;
 
 use common::generate;
 use common::report::{Level, Reporter};
@@ -128,6 +129,8 @@ enum Command {
         #[arg(short = 'o', value_name = "FILE", value_hint = ValueHint::FilePath)]
         output: Option<String>,
     },
+    /// Lay missions out in the canonical layout, in place (`docs/formatting.md`).
+    Fmt(fmt::Args),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -205,6 +208,7 @@ fn run(cli: &Cli) -> Result<u8, Stop> {
         Some(Command::Schema { profile, output }) => {
             schema(cli, profile.as_deref(), output.as_deref())
         }
+        Some(Command::Fmt(args)) => fmt::run(args),
         None => missions(cli),
     }
 }

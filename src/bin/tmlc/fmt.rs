@@ -1,0 +1,310 @@
+//! `tmlc fmt`: missions in the canonical layout (`docs/formatting.md`), rewritten in place as
+//! rustfmt rewrites Rust; `--check` writes nothing and shows what would change.
+//!
+//! Only files whose layout changes are rewritten, each atomically and only if it still holds
+//! what was read (`common::rewrite`). A file that is not well-formed XML is reported with the
+//! checker's diagnostics and left as it is; the others are formatted all the same.
+
+use crate::common::report::{Level, Reporter};
+use crate::common::{Color, OutputError, rewrite, write_stdout};
+use crate::{CLEAN, ERRORS, ErrorFormat, Stop, TROUBLE};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use tml_compiler::diagnostic::Diagnostic;
+use tml_compiler::format;
+use tml_compiler::limits::Limits;
+use tml_compiler::render::SourceFile;
+use tml_compiler::syntax;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Mission files to format in place, or folders: every `.xml` file under them (names that
+    /// start with `.` and links inside them are skipped). `-` reads standard input and writes
+    /// the formatted mission to standard output.
+    #[arg(value_name = "FILE", required = true)]
+    files: Vec<String>,
+    /// Write nothing: print a unified diff of each file that is not formatted, and exit with 1
+    /// if there is one.
+    #[arg(long)]
+    check: bool,
+    /// How diagnostics are written on standard error.
+    #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
+    error_format: ErrorFormat,
+    /// When to colour human-readable diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// What became of one file, from the best to the worst; the run's exit code is the worst's.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Outcome {
+    /// Formatted already.
+    Unchanged,
+    /// Rewritten (or, with `--check`, not formatted: a diff was shown).
+    Changed,
+    /// Not well-formed XML (or too large, or not UTF-8): reported, left as it is.
+    Refused,
+    /// It could not be read or written.
+    Failed,
+}
+
+pub fn run(args: &Args) -> Result<u8, Stop> {
+    if args.files.iter().filter(|f| *f == "-").count() > 1 {
+        return Err("`-` (standard input) is given more than once".into());
+    }
+    let mut run = Run {
+        args,
+        reporter: Reporter::new(args.error_format == ErrorFormat::Json, args.color),
+    };
+    let mut worst = Outcome::Unchanged;
+    for file in &args.files {
+        let outcome = if file == "-" {
+            run.stdin()?
+        } else {
+            let path = Path::new(file);
+            if path.is_dir() {
+                let mut worst_here = Outcome::Unchanged;
+                for path in walk(path) {
+                    let outcome = match path {
+                        Ok(path) => run.in_place(&path)?,
+                        Err(message) => run.failed(&message),
+                    };
+                    worst_here = worst_here.max(outcome);
+                }
+                worst_here
+            } else {
+                run.in_place(path)?
+            }
+        };
+        worst = worst.max(outcome);
+    }
+    run.reporter.finish();
+    Ok(match worst {
+        Outcome::Unchanged => CLEAN,
+        Outcome::Changed if !args.check => CLEAN,
+        Outcome::Changed | Outcome::Refused => ERRORS,
+        Outcome::Failed => TROUBLE,
+    })
+}
+
+/// One `tmlc fmt`: its flags and what it has reported.
+struct Run<'a> {
+    args: &'a Args,
+    reporter: Reporter,
+}
+
+impl Run<'_> {
+    fn failed(&self, message: &str) -> Outcome {
+        crate::common::report::message(self.args.color.on_stderr(), Level::Error, message);
+        Outcome::Failed
+    }
+
+    /// What a write to standard output came to: a closed pipe ends the run quietly.
+    fn written(&self, written: Result<(), OutputError>) -> Result<(), Stop> {
+        written.map_err(Stop::from)
+    }
+
+    fn stdin(&mut self) -> Result<Outcome, Stop> {
+        let mut bytes = Vec::new();
+        let cap = Limits::DEFAULT.max_file_bytes as u64 + 1;
+        if let Err(e) = std::io::stdin().take(cap).read_to_end(&mut bytes) {
+            return Ok(self.failed(&format!("cannot read standard input: {e}")));
+        }
+        let name = "<stdin>";
+        let Some((text, formatted)) = self.formatted(name, &bytes) else {
+            return Ok(Outcome::Refused);
+        };
+        let changed = formatted != text;
+        if self.args.check {
+            if changed {
+                self.written(write_stdout(diff(name, text, &formatted).as_bytes()))?;
+            }
+        } else {
+            self.written(write_stdout(formatted.as_bytes()))?;
+        }
+        Ok(if changed {
+            Outcome::Changed
+        } else {
+            Outcome::Unchanged
+        })
+    }
+
+    fn in_place(&mut self, path: &Path) -> Result<Outcome, Stop> {
+        let name = path.display().to_string();
+        // Through a link to the file it names, so that the link stays a link.
+        let real = match std::fs::canonicalize(path) {
+            Ok(real) => real,
+            Err(e) => return Ok(self.failed(&format!("cannot read `{name}`: {e}"))),
+        };
+        let metadata = match std::fs::metadata(&real) {
+            Ok(m) if m.is_file() => m,
+            Ok(_) => {
+                return Ok(self.failed(&format!("`{name}` is not a regular file; left as it is")));
+            }
+            Err(e) => return Ok(self.failed(&format!("cannot read `{name}`: {e}"))),
+        };
+        let bytes = match read_capped(&real) {
+            Ok(bytes) => bytes,
+            Err(e) => return Ok(self.failed(&format!("cannot read `{name}`: {e}"))),
+        };
+        let Some((text, formatted)) = self.formatted(&name, &bytes) else {
+            return Ok(Outcome::Refused);
+        };
+        if formatted == text {
+            return Ok(Outcome::Unchanged);
+        }
+        if self.args.check {
+            self.written(write_stdout(diff(&name, text, &formatted).as_bytes()))?;
+            return Ok(Outcome::Changed);
+        }
+        if metadata.permissions().readonly() {
+            return Ok(self.failed(&format!("`{name}` is read-only; left as it is")));
+        }
+        Ok(match rewrite(&real, &bytes, formatted.as_bytes()) {
+            Ok(()) => Outcome::Changed,
+            Err(message) => self.failed(&message),
+        })
+    }
+
+    /// The text and its formatted form, or `None` once the reasons it cannot be formatted are
+    /// reported.
+    fn formatted<'b>(&mut self, name: &str, bytes: &'b [u8]) -> Option<(&'b str, String)> {
+        let result = syntax::decode(bytes, &Limits::DEFAULT)
+            .map_err(|d| vec![*d])
+            .and_then(|text| format::format(text).map(|out| (text, out)));
+        match result {
+            Ok(done) => Some(done),
+            Err(diagnostics) => {
+                let text = String::from_utf8_lossy(bytes);
+                self.report(name, &text, &diagnostics);
+                None
+            }
+        }
+    }
+
+    fn report(&mut self, name: &str, text: &str, diagnostics: &[Diagnostic]) {
+        self.reporter
+            .diagnostics(&SourceFile { name, text }, diagnostics);
+        let n = diagnostics.len();
+        let plural = if n == 1 { "" } else { "s" };
+        self.reporter.message(
+            Level::Error,
+            &format!("could not format `{name}`: {n} error{plural}; it is left as it is"),
+        );
+    }
+}
+
+/// The file, refusing more than the size limit without reading it all.
+fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(Limits::DEFAULT.max_file_bytes as u64 + 1)
+        .read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
+/// Changed lines (old and new, after the lines both share at the start and the end) past which
+/// the diff is one hunk: Myers' algorithm takes time (old + new) × distance, which for unrelated
+/// texts of this size is a fraction of a second, and grows with the square.
+const MAX_DIFFED_LINES: usize = 16_384;
+
+/// A unified diff from the file to its formatted form, as `diff -u` writes it and `patch` and
+/// `git apply` read it; past [`MAX_DIFFED_LINES`] one hunk replaces the changed part whole.
+fn diff(name: &str, old: &str, new: &str) -> String {
+    let (old_header, new_header) = (
+        format!("{name}\t(original)"),
+        format!("{name}\t(formatted)"),
+    );
+    let old_lines: Vec<&str> = old.split_inclusive('\n').collect();
+    let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
+    let prefix = old_lines
+        .iter()
+        .zip(&new_lines)
+        .take_while(|(a, b)| a == b)
+        .count();
+    let suffix = old_lines[prefix..]
+        .iter()
+        .rev()
+        .zip(new_lines[prefix..].iter().rev())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let changed = old_lines.len() + new_lines.len() - 2 * (prefix + suffix);
+    if changed <= MAX_DIFFED_LINES {
+        return similar::TextDiff::from_lines(old, new)
+            .unified_diff()
+            .context_radius(3)
+            .header(&old_header, &new_header)
+            .to_string();
+    }
+    let before = prefix.min(3);
+    let after = suffix.min(3);
+    let start = prefix - before;
+    let (old_end, new_end) = (
+        old_lines.len() - suffix + after,
+        new_lines.len() - suffix + after,
+    );
+    let range = |count: usize| match count {
+        0 => format!("{start},0"),
+        n => format!("{},{n}", start + 1),
+    };
+    let mut out = format!(
+        "--- {old_header}\n+++ {new_header}\n@@ -{} +{} @@\n",
+        range(old_end - start),
+        range(new_end - start)
+    );
+    let mut line = |mark: char, text: &str| {
+        out.push(mark);
+        out.push_str(text);
+        if !text.ends_with('\n') {
+            out.push_str("\n\\ No newline at end of file\n");
+        }
+    };
+    for text in &old_lines[start..prefix] {
+        line(' ', text);
+    }
+    for text in &old_lines[prefix..old_lines.len() - suffix] {
+        line('-', text);
+    }
+    for text in &new_lines[prefix..new_lines.len() - suffix] {
+        line('+', text);
+    }
+    for text in &old_lines[old_lines.len() - suffix..old_end] {
+        line(' ', text);
+    }
+    out
+}
+
+/// The `.xml` files under `dir`, in name order, depth first; names that start with `.` and links
+/// are skipped. An unreadable folder is an error in its place.
+fn walk(dir: &Path) -> Vec<Result<PathBuf, String>> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let entries = match std::fs::read_dir(&dir) {
+            Ok(entries) => entries,
+            Err(e) => {
+                out.push(Err(format!("cannot read folder `{}`: {e}", dir.display())));
+                continue;
+            }
+        };
+        let mut entries: Vec<_> = entries.filter_map(Result::ok).collect();
+        entries.sort_by_key(|e| e.file_name());
+        let mut folders = Vec::new();
+        for entry in entries {
+            if entry.file_name().to_string_lossy().starts_with('.') {
+                continue;
+            }
+            let path = entry.path();
+            match entry.file_type() {
+                Ok(t) if t.is_dir() => folders.push(path),
+                Ok(t) if t.is_file() && path.extension().is_some_and(|e| e == "xml") => {
+                    out.push(Ok(path))
+                }
+                _ => {}
+            }
+        }
+        // Files of a folder first, then its folders in name order.
+        stack.extend(folders.into_iter().rev());
+    }
+    out
+}
