@@ -71,7 +71,8 @@ pub fn compile_bytes_in(
     feasibility: Feasibility<'_>,
 ) -> Compiled {
     let checked = check::check_bytes(bytes, profile, limits);
-    middle(checked, profile, limits, options, feasibility)
+    let source = std::str::from_utf8(bytes).unwrap_or_default();
+    middle(checked, source, profile, limits, options, feasibility)
 }
 
 /// [`compile_source`] with the feasibility checks of `feasibility`.
@@ -83,11 +84,12 @@ pub fn compile_source_in(
     feasibility: Feasibility<'_>,
 ) -> Compiled {
     let checked = check::check_source(source, profile, limits);
-    middle(checked, profile, limits, options, feasibility)
+    middle(checked, source, profile, limits, options, feasibility)
 }
 
 fn middle(
     checked: Checked,
+    source: &str,
     profile: &Profile,
     limits: &Limits,
     options: Options,
@@ -108,11 +110,13 @@ fn middle(
     diagnostics.extend(analysis::analyse(&module, profile, limits));
     // On the unoptimized machine, whose actions are the source's one for one.
     if !diagnostics.iter().any(Diagnostic::is_error) {
-        diagnostics.extend(match feasibility {
+        let mut found = match feasibility {
             Feasibility::Off => Vec::new(),
             Feasibility::WithoutWorld => feasibility::check_without_world(&module, profile),
             Feasibility::In(world) => feasibility::check(&module, profile, world),
-        });
+        };
+        feasibility::attach_fixes(&mut found, source, profile, limits);
+        diagnostics.extend(found);
     }
     if options.optimize {
         opt::optimize(&mut module, profile);

@@ -2,8 +2,9 @@
 //!
 //! Every pass reports problems as [`Diagnostic`] values and goes on; nothing prints. A diagnostic
 //! has one primary span (the exact element, attribute name or attribute value at fault),
-//! secondary labels, notes, help lines and machine-applicable suggestions. The renderers in
-//! [`crate::render`] turn them into text for people and JSON lines for tools.
+//! secondary labels, notes, help lines and suggestions (edits, with how sure they are). The
+//! renderers in [`crate::render`] turn them into text for people and JSON lines for tools;
+//! [`crate::fix`] applies the sure ones.
 
 use crate::codes::Code;
 use crate::span::Span;
@@ -29,6 +30,9 @@ pub struct Label {
 pub enum Applicability {
     /// Applying it gives the meaning the author most likely intended; tools may apply it unasked.
     MachineApplicable,
+    /// The edits leave something for the author to write, such as the value of an argument
+    /// added for them: each such part is an edit's `placeholder`. Never applied unasked.
+    HasPlaceholders,
     /// A likely fix that a person should confirm (for example a "did you mean" name).
     MaybeIncorrect,
 }
@@ -37,6 +41,25 @@ pub enum Applicability {
 pub struct Edit {
     pub span: Span,
     pub replacement: String,
+    /// The parts of `replacement` the author is to write, in order, as byte offsets into
+    /// `replacement` (not into the file); what each holds now is a default, often nothing.
+    pub placeholders: Vec<std::ops::Range<usize>>,
+}
+
+impl Edit {
+    /// Replaces the text under `span` (inserts at it when it is empty).
+    pub fn new(span: Span, replacement: impl Into<String>) -> Edit {
+        Edit {
+            span,
+            replacement: replacement.into(),
+            placeholders: Vec::new(),
+        }
+    }
+
+    /// Inserts `text` at the byte offset `at`.
+    pub fn insert(at: usize, text: impl Into<String>) -> Edit {
+        Edit::new(Span::new(at, at), text)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -115,14 +138,7 @@ impl Diagnostic {
         replacement: impl Into<String>,
         applicability: Applicability,
     ) -> Self {
-        self.with_suggestion(
-            message,
-            vec![Edit {
-                span,
-                replacement: replacement.into(),
-            }],
-            applicability,
-        )
+        self.with_suggestion(message, vec![Edit::new(span, replacement)], applicability)
     }
 
     pub fn with_suggestion(

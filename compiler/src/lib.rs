@@ -6,7 +6,8 @@
 //! state machine ([`ir::Module`]), [`analysis`] checks it as a graph, [`opt`] optimizes it,
 //! [`interp`] executes it (the reference semantics) and [`back`] emits it as a
 //! `tml_runtime::Program`. [`compile`] runs them in order, up to the optimizer. Nothing here
-//! prints; [`render`] turns diagnostics into text or JSON lines.
+//! prints; [`render`] turns diagnostics into text or JSON lines, and [`fix`] applies their sure
+//! suggestions.
 
 pub mod analysis;
 pub mod back;
@@ -15,6 +16,7 @@ pub mod codes;
 pub mod compile;
 pub mod diagnostic;
 pub mod feasibility;
+pub mod fix;
 pub mod interp;
 pub mod ir;
 pub mod limits;

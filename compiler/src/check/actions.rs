@@ -5,6 +5,7 @@ use super::labels::{LabelUse, UseKind};
 use super::{Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::fix::indent::{self, Child, Place};
 use crate::mission::{Action, ArgValue, Argument, LabelId};
 use crate::profile::{self, ActionId, ArgType, Found, LabelUse as LabelRule};
 use crate::span::Span;
@@ -95,7 +96,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 arguments.push(argument);
             }
         }
-        self.required_arguments(def, &present, name_span);
+        self.required_arguments(el, def, &present, name_span);
         Some(Action {
             action: id,
             span: self.doc.element(el).span,
@@ -116,16 +117,25 @@ impl<'d, 'a> Checker<'d, 'a> {
         }
     }
 
+    /// TML0206 for a D0 action name, with the fix that renames it and adds the arguments the old
+    /// name implied (those the action does not give already).
     fn legacy_action(&mut self, el: ElementId, written: &str, def: &profile::Action, l: usize) {
-        let element = self.doc.element(el);
         let name_span = self
             .attr(el, "name")
             .map(|a| a.value_span)
-            .unwrap_or(element.name_span);
-        let legacy = &def.legacy[l];
-        let args: String = legacy
+            .unwrap_or(self.doc.element(el).name_span);
+        let given: Vec<usize> = self
+            .doc
+            .children(el)
+            .filter(|&c| self.name(c) == "argument")
+            .filter_map(|c| self.attr(c, "name"))
+            .filter_map(|a| def.find_argument(a.value.trim()))
+            .map(|f| f.id() as usize)
+            .collect();
+        let args: Vec<String> = def.legacy[l]
             .set
             .iter()
+            .filter(|(i, _)| !given.contains(i))
             .map(|(i, v)| {
                 format!(
                     "<argument name=\"{}\" value=\"{v}\"/>",
@@ -133,39 +143,21 @@ impl<'d, 'a> Checker<'d, 'a> {
                 )
             })
             .collect();
-        let (edits, form) = if args.is_empty() {
-            (
-                vec![Edit {
-                    span: name_span,
-                    replacement: def.name.clone(),
-                }],
-                format!("`{}`", def.name),
-            )
-        } else if element.self_closing {
-            let text = format!("<action name=\"{}\">{args}</action>", def.name);
-            (
-                vec![Edit {
-                    span: element.span,
-                    replacement: text.clone(),
-                }],
-                format!("`{text}`"),
-            )
+        let mut edits = vec![Edit::new(name_span, def.name.clone())];
+        let form = if args.is_empty() {
+            format!("`{}`", def.name)
         } else {
-            let after_tag = element.start_tag.end_point();
-            (
-                vec![
-                    Edit {
-                        span: name_span,
-                        replacement: def.name.clone(),
-                    },
-                    Edit {
-                        span: after_tag,
-                        replacement: args.clone(),
-                    },
-                ],
-                format!("`{}` with {args}", def.name),
-            )
+            let children: Vec<Child> = args.iter().map(|a| Child::new(a)).collect();
+            edits.push(indent::insert_children(
+                self.doc,
+                self.layout(),
+                el,
+                Place::First,
+                &children,
+            ));
+            format!("`{}` with `{}`", def.name, args.concat())
         };
+        edits.sort_by_key(|e| e.span.start);
         self.report(
             Diagnostic::warning(
                 codes::DEPRECATED_D0,
@@ -241,16 +233,10 @@ impl<'d, 'a> Checker<'d, 'a> {
             ),
             Found::Legacy(_, l) => {
                 value_is_label = arg.legacy[l].value_is_label;
-                let mut edits = vec![Edit {
-                    span: name_span,
-                    replacement: arg.name.clone(),
-                }];
+                let mut edits = vec![Edit::new(name_span, arg.name.clone())];
                 let mut form = format!("`name=\"{}\"`", arg.name);
                 if value_is_label && let Some(v) = value_attr {
-                    edits.push(Edit {
-                        span: v.name_span,
-                        replacement: "label".to_string(),
-                    });
+                    edits.push(Edit::new(v.name_span, "label"));
                     form = format!("`name=\"{}\" label=\"{}\"`", arg.name, v.value.trim());
                 }
                 self.report(
@@ -563,31 +549,86 @@ impl<'d, 'a> Checker<'d, 'a> {
         self.report(d);
     }
 
-    fn required_arguments(&mut self, def: &profile::Action, given: &[(usize, Span)], span: Span) {
+    fn required_arguments(
+        &mut self,
+        el: ElementId,
+        def: &profile::Action,
+        given: &[(usize, Span)],
+        span: Span,
+    ) {
         let has = |i: usize| given.iter().any(|g| g.0 == i);
         for (i, arg) in def.arguments.iter().enumerate() {
             if arg.required && arg.default.is_none() && !has(i) {
-                self.report(
-                    Diagnostic::error(
-                        codes::MISSING_ARGUMENT,
-                        format!("action `{}` needs the argument `{}`", def.name, arg.name),
-                        span,
-                    )
-                    .with_help(format!(
-                        "add <argument name=\"{}\" value=\"...\"/>{}",
-                        arg.name,
-                        arg.unit
-                            .as_deref()
-                            .map(|u| format!(" (in {u})"))
-                            .unwrap_or_default()
-                    )),
+                let d = Diagnostic::error(
+                    codes::MISSING_ARGUMENT,
+                    format!("action `{}` needs the argument `{}`", def.name, arg.name),
+                    span,
                 );
+                let d = self.with_arguments(d, el, def, &[i]);
+                self.report(d);
             }
         }
-        self.one_of(def, given, span);
+        self.one_of(el, def, given, span);
     }
 
-    fn one_of(&mut self, def: &profile::Action, given: &[(usize, Span)], span: Span) {
+    /// `d` with the suggestion that adds the arguments `args` to the action `el`, each with its
+    /// value (or label) left for the author to write.
+    fn with_arguments(
+        &self,
+        d: Diagnostic,
+        el: ElementId,
+        def: &profile::Action,
+        args: &[usize],
+    ) -> Diagnostic {
+        let texts: Vec<(String, usize)> = args
+            .iter()
+            .map(|&i| {
+                let arg = &def.arguments[i];
+                let attribute = if arg.label == LabelRule::Write {
+                    "label"
+                } else {
+                    "value"
+                };
+                let text = format!("<argument name=\"{}\" {attribute}=\"\"/>", arg.name);
+                let value = text.len() - "\"/>".len();
+                (text, value)
+            })
+            .collect();
+        let children: Vec<Child> = texts
+            .iter()
+            .map(|(text, value)| Child {
+                text,
+                placeholders: std::iter::once(*value..*value).collect(),
+            })
+            .collect();
+        let edit = indent::insert_children(self.doc, self.layout(), el, Place::Last, &children);
+        let names: Vec<String> = args
+            .iter()
+            .map(|&i| {
+                let arg = &def.arguments[i];
+                let unit = arg.unit.as_deref().map(|u| format!(" (in {u})"));
+                format!("`{}`{}", arg.name, unit.unwrap_or_default())
+            })
+            .collect();
+        let what = if args.len() == 1 {
+            "its value"
+        } else {
+            "their values"
+        };
+        d.with_suggestion(
+            format!("add {} and write {what}", names.join(" and ")),
+            vec![edit],
+            Applicability::HasPlaceholders,
+        )
+    }
+
+    fn one_of(
+        &mut self,
+        el: ElementId,
+        def: &profile::Action,
+        given: &[(usize, Span)],
+        span: Span,
+    ) {
         if def.one_of.is_empty() {
             return;
         }
@@ -631,37 +672,42 @@ impl<'d, 'a> Checker<'d, 'a> {
                     .map(describe)
                     .collect::<Vec<_>>()
                     .join(", or ");
-                self.report(
-                    Diagnostic::error(
-                        codes::MISSING_ARGUMENT,
-                        format!("action `{}` needs {options}", def.name),
-                        span,
-                    )
-                    .with_help(format!(
-                        "add <argument name=\"{}\" value=\"...\"/>",
-                        def.arguments[def.one_of[0][0]].name
-                    )),
+                let mut d = Diagnostic::error(
+                    codes::MISSING_ARGUMENT,
+                    format!("action `{}` needs {options}", def.name),
+                    span,
                 );
+                // One suggestion per alternative, of the arguments it cannot do without.
+                for alt in &def.one_of {
+                    let needed: Vec<usize> = alt
+                        .iter()
+                        .copied()
+                        .filter(|&i| def.arguments[i].default.is_none())
+                        .collect();
+                    let args = if needed.is_empty() {
+                        &alt[..1]
+                    } else {
+                        &needed
+                    };
+                    d = self.with_arguments(d, el, def, args);
+                }
+                self.report(d);
             }
             Some(alt) => {
                 for &i in &def.one_of[alt] {
                     if !given.iter().any(|g| g.0 == i) && def.arguments[i].default.is_none() {
-                        self.report(
-                            Diagnostic::error(
-                                codes::MISSING_ARGUMENT,
-                                format!(
-                                    "action `{}` needs `{}` together with {}",
-                                    def.name,
-                                    def.arguments[i].name,
-                                    describe(&def.one_of[alt])
-                                ),
-                                span,
-                            )
-                            .with_help(format!(
-                                "add <argument name=\"{}\" value=\"...\"/>",
-                                def.arguments[i].name
-                            )),
+                        let d = Diagnostic::error(
+                            codes::MISSING_ARGUMENT,
+                            format!(
+                                "action `{}` needs `{}` together with {}",
+                                def.name,
+                                def.arguments[i].name,
+                                describe(&def.one_of[alt])
+                            ),
+                            span,
                         );
+                        let d = self.with_arguments(d, el, def, &[i]);
+                        self.report(d);
                     }
                 }
             }

@@ -203,20 +203,14 @@ impl<'a> Checker<'_, 'a> {
             ),
             Found::Legacy(_, l) => {
                 let legacy = &def.legacy[l];
-                let mut edits = vec![Edit {
-                    span: pspan,
-                    replacement: def.name.clone(),
-                }];
+                let mut edits = vec![Edit::new(pspan, def.name.clone())];
                 let mut form = format!("`{}`", def.name);
                 if let Some(c) = comparison_attr {
                     let folded = crate::profile::names_fold(&c.value);
                     if let Some((old, new)) =
                         legacy.comparisons.iter().find(|(old, _)| *old == folded)
                     {
-                        edits.push(Edit {
-                            span: c.value_span,
-                            replacement: new.clone(),
-                        });
+                        edits.push(Edit::new(c.value_span, new.clone()));
                         form = format!("`{}` with comparison `{new}`", def.name);
                         remapped = Some((old.clone(), new.clone()));
                     }

@@ -3,6 +3,7 @@
 use super::{Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::fix::indent::{self, Child, Place};
 use crate::mission::{Event, Mode, Termination};
 use crate::span::Span;
 use crate::syntax::ElementId;
@@ -105,42 +106,10 @@ impl<'a> Checker<'_, 'a> {
         });
     }
 
-    /// Adds `<termination mode="CONTINUE"/>` as the event's last child, on a line of its own
-    /// when the closing tag stands on its own line.
+    /// Adds `<termination mode="CONTINUE"/>` as the event's last child.
     fn termination_edit(&self, el: ElementId) -> Edit {
-        let termination = "<termination mode=\"CONTINUE\"/>";
-        let element = self.doc.element(el);
-        let source = self.doc.source;
-        let end = element.span.end as usize;
-        if element.self_closing {
-            return Edit {
-                span: Span::new(end - 2, end),
-                replacement: format!(">{termination}</event>"),
-            };
-        }
-        let close = source[..end].rfind("</").unwrap_or(end);
-        let indent_of = |at: usize| {
-            let line = source[..at].rfind('\n').map_or(0, |i| i + 1);
-            (line, &source[line..at])
-        };
-        let (line, indent) = indent_of(close);
-        if !indent.chars().all(char::is_whitespace) {
-            return Edit {
-                span: Span::new(close, close),
-                replacement: termination.to_string(),
-            };
-        }
-        let child_indent = self
-            .doc
-            .children(el)
-            .last()
-            .map(|child| indent_of(self.doc.element(child).span.start as usize).1)
-            .filter(|i| i.chars().all(char::is_whitespace))
-            .map_or_else(|| format!("{indent}  "), str::to_string);
-        Edit {
-            span: Span::new(line, line),
-            replacement: format!("{child_indent}{termination}\n"),
-        }
+        let termination = Child::new("<termination mode=\"CONTINUE\"/>");
+        indent::insert_children(self.doc, self.layout(), el, Place::Last, &[termination])
     }
 
     fn termination(&mut self, el: ElementId) -> Option<Termination> {
@@ -206,6 +175,13 @@ impl<'a> Checker<'_, 'a> {
                 .find(|(m, _)| *m == mode)
                 .map(|(_, s)| *s)
                 .unwrap_or(written);
+            // The element and `step` renamed; the mode (its case fixed by TML0205) and any
+            // `task` stay as written.
+            let mut edits = vec![
+                Edit::new(element.name_span, "termination"),
+                Edit::new(attr.name_span, "mode"),
+            ];
+            edits.extend(self.end_name_span(el).map(|s| Edit::new(s, "termination")));
             let replacement = format!("<termination mode=\"{spelling}\"/>");
             self.report(
                 Diagnostic::warning(
@@ -213,10 +189,9 @@ impl<'a> Checker<'_, 'a> {
                     format!("`<ending step=\"{written}\">` is the D0 form of `{replacement}`"),
                     element.name_span,
                 )
-                .with_replacement(
+                .with_suggestion(
                     format!("write `{replacement}`"),
-                    element.span,
-                    replacement,
+                    edits,
                     Applicability::MachineApplicable,
                 ),
             );

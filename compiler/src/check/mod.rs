@@ -16,6 +16,7 @@ mod tasks;
 
 use crate::codes;
 use crate::diagnostic::{self, Applicability, Diagnostic};
+use crate::fix::indent::Layout;
 use crate::limits::Limits;
 use crate::mission::{Event, Label, LabelId, Mission, Task, TaskId};
 use crate::profile::Profile;
@@ -113,6 +114,8 @@ pub(crate) struct Checker<'d, 'a> {
     events: Vec<Event>,
     /// Spans of attributes reported as empty, start to end.
     empty_values: std::collections::BTreeMap<u32, u32>,
+    /// The file's indentation, read once a suggestion inserts lines.
+    layout: std::cell::OnceCell<Layout<'a>>,
 }
 
 impl<'d, 'a> Checker<'d, 'a> {
@@ -129,7 +132,24 @@ impl<'d, 'a> Checker<'d, 'a> {
             label_uses: Vec::new(),
             events: Vec::new(),
             empty_values: Default::default(),
+            layout: std::cell::OnceCell::new(),
         }
+    }
+
+    fn layout(&self) -> &Layout<'a> {
+        self.layout.get_or_init(|| Layout::of(self.doc.source))
+    }
+
+    /// The name in the end tag of an element that is not self-closed.
+    fn end_name_span(&self, el: ElementId) -> Option<Span> {
+        let element = self.doc.element(el);
+        if element.self_closing {
+            return None;
+        }
+        let end = element.span.end as usize;
+        let open = self.doc.source[..end].rfind("</")? + 2;
+        let span = Span::new(open, open + element.name.len());
+        (self.doc.text(span) == element.name).then_some(span)
     }
 
     /// Records a diagnostic, unless it falls inside an attribute already reported as empty:
@@ -227,10 +247,10 @@ impl<'d, 'a> Checker<'d, 'a> {
             )
             .with_suggestion(
                 format!("add `{attribute}=\"{example}\"`"),
-                vec![diagnostic::Edit {
-                    span: at,
-                    replacement: format!(" {attribute}=\"{example}\""),
-                }],
+                vec![diagnostic::Edit::new(
+                    at,
+                    format!(" {attribute}=\"{example}\""),
+                )],
                 Applicability::MaybeIncorrect,
             ),
         );

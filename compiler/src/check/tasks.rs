@@ -3,6 +3,7 @@
 use super::{Adopted, Checker, Site};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::fix::indent::{self, Child, Place};
 use crate::mission::{Body, Mission, Repeat, SkillUse, Task, TaskId};
 use crate::profile::{Found, SkillId};
 use crate::span::Span;
@@ -262,8 +263,8 @@ impl<'a> Checker<'_, 'a> {
             }
         }
         for (action, adopted) in &out {
-            if let Some(last) = adopted.last() {
-                self.adopted_arguments(*action, adopted[0], *last, adopted.len());
+            if !adopted.is_empty() {
+                self.adopted_arguments(*action, adopted);
             }
         }
         out
@@ -283,10 +284,7 @@ impl<'a> Checker<'_, 'a> {
         };
         let name = doc.attribute(argument, "name")?.value.trim().to_string();
         let value = |el: ElementId| doc.attribute(el, "value").map(|a| a.value.to_string());
-        let removal = Edit {
-            span: whole_lines(doc.source, doc.element(argument).span),
-            replacement: String::new(),
-        };
+        let removal = Edit::new(whole_lines(doc.source, doc.element(argument).span), "");
         let twin = doc.children(action).find(|&c| {
             doc.element(c).name == "argument"
                 && doc
@@ -303,38 +301,44 @@ impl<'a> Checker<'_, 'a> {
             let message = format!("remove it: the action already has its `{name}`");
             return Some((message, vec![removal], applicability));
         }
-        let tag = doc.element(action).start_tag;
-        let indent = indent_of(doc.source, tag);
         let text = doc.text(doc.element(argument).span);
-        let insertion = if doc.element(action).self_closing {
-            Edit {
-                span: Span::new(tag.end as usize - 2, tag.end as usize),
-                replacement: format!(">\n{indent}  {text}\n{indent}</action>"),
-            }
-        } else {
-            Edit {
-                span: tag.end_point(),
-                replacement: format!("\n{indent}  {text}"),
-            }
-        };
+        let insertion =
+            indent::insert_children(doc, self.layout(), action, Place::Last, &[Child::new(text)]);
         let mut edits = vec![removal, insertion];
         edits.sort_by_key(|e| e.span.start);
         let message = "move the argument inside the action".to_string();
         Some((message, edits, Applicability::MachineApplicable))
     }
 
-    fn adopted_arguments(
-        &mut self,
-        action: ElementId,
-        first: ElementId,
-        last: ElementId,
-        count: usize,
-    ) {
+    /// TML0113, with the fix that opens the action, indents the arguments one level deeper where
+    /// each begins its line, and closes the action after them.
+    fn adopted_arguments(&mut self, action: ElementId, adopted: &[ElementId]) {
+        let (first, last) = (adopted[0], adopted[adopted.len() - 1]);
         let tag = self.doc.element(action).start_tag;
         let close = Span::new(tag.end as usize - 2, tag.end as usize);
-        let after = self.doc.element(last).span.end_point();
-        let indent = indent_of(self.doc.source, tag);
-        let what = if count == 1 {
+        let after = self.doc.element(last).span.end as usize;
+        let layout = self.layout();
+        let own_lines = layout.begins_line(tag.start as usize)
+            && adopted
+                .iter()
+                .all(|&a| layout.begins_line(self.doc.element(a).span.start as usize));
+        let mut edits = vec![Edit::new(close, ">")];
+        let closing = if own_lines {
+            edits.extend(
+                layout
+                    .lines_after(tag.end as usize, after)
+                    .map(|line| Edit::insert(line, layout.unit())),
+            );
+            format!(
+                "{}{}</action>",
+                layout.eol(),
+                layout.indent_of(tag.start as usize)
+            )
+        } else {
+            "</action>".to_string()
+        };
+        edits.push(Edit::insert(after, closing));
+        let what = if adopted.len() == 1 {
             "an <argument> stands"
         } else {
             "<argument>s stand"
@@ -350,16 +354,7 @@ impl<'a> Checker<'_, 'a> {
             .with_note("the argument is taken as this action's, as the author surely meant")
             .with_suggestion(
                 "move the argument inside the action",
-                vec![
-                    Edit {
-                        span: close,
-                        replacement: ">".to_string(),
-                    },
-                    Edit {
-                        span: after,
-                        replacement: format!("\n{indent}</action>"),
-                    },
-                ],
+                edits,
                 Applicability::MachineApplicable,
             ),
         );
@@ -402,8 +397,41 @@ impl<'a> Checker<'_, 'a> {
             Some(found) => SkillId(found.id()),
         };
         let canonical = self.profile.skill(id).name.clone();
-        match found {
-            Some(Found::Case(..)) => self.report(
+        if legacy_element || matches!(found, Some(Found::Legacy(..))) {
+            // The element and the name, each only where it is not D1 already, so that nothing
+            // else the author wrote in it is touched.
+            let element = self.doc.element(el);
+            let mut edits = Vec::new();
+            if legacy_element {
+                edits.push(Edit::new(element.name_span, "skill"));
+                edits.extend(self.end_name_span(el).map(|s| Edit::new(s, "skill")));
+            }
+            if !matches!(found, Some(Found::Current(_))) {
+                edits.push(Edit::new(span, canonical.clone()));
+            }
+            edits.sort_by_key(|e| e.span.start);
+            let replacement = format!("<skill name=\"{canonical}\"/>");
+            self.report(
+                Diagnostic::warning(
+                    codes::DEPRECATED_D0,
+                    format!(
+                        "`<{} name=\"{written}\">` is the D0 form of `{replacement}`",
+                        element.name
+                    ),
+                    if legacy_element {
+                        element.name_span
+                    } else {
+                        span
+                    },
+                )
+                .with_suggestion(
+                    format!("write `{replacement}`"),
+                    edits,
+                    Applicability::MachineApplicable,
+                ),
+            );
+        } else if let Some(Found::Case(..)) = found {
+            self.report(
                 Diagnostic::warning(
                     codes::NAME_CASE,
                     format!("skill `{written}` is spelt `{canonical}`"),
@@ -415,34 +443,7 @@ impl<'a> Checker<'_, 'a> {
                     canonical.clone(),
                     Applicability::MachineApplicable,
                 ),
-            ),
-            Some(Found::Legacy(..)) | Some(Found::Current(_))
-                if legacy_element || matches!(found, Some(Found::Legacy(..))) =>
-            {
-                let element = self.doc.element(el);
-                let replacement = format!("<skill name=\"{canonical}\"/>");
-                self.report(
-                    Diagnostic::warning(
-                        codes::DEPRECATED_D0,
-                        format!(
-                            "`<{} name=\"{written}\">` is the D0 form of `{replacement}`",
-                            element.name
-                        ),
-                        if legacy_element {
-                            element.name_span
-                        } else {
-                            span
-                        },
-                    )
-                    .with_replacement(
-                        format!("write `{replacement}`"),
-                        element.span,
-                        replacement,
-                        Applicability::MachineApplicable,
-                    ),
-                );
-            }
-            _ => {}
+            );
         }
         Some(SkillUse { skill: id, span })
     }
@@ -516,17 +517,6 @@ impl<'a> Checker<'_, 'a> {
             ),
         );
     }
-}
-
-/// The white space that starts the line `span` begins on.
-fn indent_of(source: &str, span: Span) -> String {
-    let line_start = source[..span.start as usize]
-        .rfind('\n')
-        .map_or(0, |i| i + 1);
-    source[line_start..span.start as usize]
-        .chars()
-        .take_while(|c| c.is_whitespace())
-        .collect()
 }
 
 /// `span` widened to its whole lines, with the line break, when nothing else stands on them.

@@ -24,6 +24,15 @@ pub struct Checker<'a> {
     relaxed: (Vec<bool>, Limits),
 }
 
+/// The profile's obstacle-avoiding skill, the one that plans legs around obstacles.
+pub fn avoidance(profile: &Profile) -> Option<SkillId> {
+    profile
+        .skills
+        .iter()
+        .position(|s| s.name == "AVOID_OBSTACLES")
+        .map(|i| SkillId(i as u32))
+}
+
 /// Which findings an action may draw.
 #[derive(Debug, Clone, Copy)]
 pub struct Checks {
@@ -52,11 +61,7 @@ impl<'a> Checker<'a> {
             relaxed: (vec![false; present.len()], relaxed),
             present,
             limits,
-            avoid: profile
-                .skills
-                .iter()
-                .position(|s| s.name == "AVOID_OBSTACLES")
-                .map(|i| SkillId(i as u32)),
+            avoid: avoidance(profile),
         }
     }
 

@@ -13,6 +13,7 @@
 //! graph checks' TML0801 already: it has no code here.
 
 mod action;
+mod fixes;
 mod handlers;
 mod limits;
 mod motion;
@@ -23,6 +24,7 @@ pub mod world;
 #[cfg(test)]
 mod tests;
 
+pub use fixes::attach as attach_fixes;
 pub use limits::limits;
 
 use crate::diagnostic::{self, Diagnostic};

@@ -40,6 +40,10 @@ pub fn to_json(file: &SourceFile, index: &LineIndex, d: &Diagnostic) -> Value {
             "edits": s.edits.iter().map(|e| {
                 let mut map = position(index, e.span);
                 map.insert("replacement".into(), json!(e.replacement));
+                if !e.placeholders.is_empty() {
+                    let parts = e.placeholders.iter().map(|p| json!({"byte_start": p.start, "byte_end": p.end}));
+                    map.insert("placeholders".into(), parts.collect());
+                }
                 Value::Object(map)
             }).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),

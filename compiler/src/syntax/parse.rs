@@ -2,7 +2,8 @@
 
 use super::{Attribute, Document, Element, ElementId, Link};
 use crate::codes;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::fix::indent::Layout;
 use crate::limits::Limits;
 use crate::span::Span;
 use quick_xml::errors::{Error as XmlError, SyntaxError};
@@ -436,7 +437,7 @@ impl<'a> Parser<'a, '_> {
                     format!("write `\"{value}\"`"),
                     value_span,
                     format!("\"{value}\""),
-                    crate::diagnostic::Applicability::MachineApplicable,
+                    Applicability::MachineApplicable,
                 );
             } else {
                 d = d.with_help("write the value in double quotes, as in name=\"value\"");
@@ -488,17 +489,11 @@ impl<'a> Parser<'a, '_> {
             );
             if let Some(open) = self.stack.last() {
                 let element = self.doc.element(open.id);
-                d = d
-                    .with_label(
-                        element.name_span,
-                        format!("`<{}>` is open here", element.name),
-                    )
-                    .with_replacement(
-                        format!("close `<{}>` instead", element.name),
-                        name_span,
-                        element.name,
-                        crate::diagnostic::Applicability::MaybeIncorrect,
-                    );
+                d = d.with_label(
+                    element.name_span,
+                    format!("`<{}>` is open here", element.name),
+                );
+                d = self.misspelt_end_tag(d, name, span, name_span);
             } else {
                 d = d.with_help("remove it");
             }
@@ -522,7 +517,18 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here is not closed", element.name),
                 );
             }
-            d = d.with_help(format!("add `</{}>` before this tag", innermost.name));
+            let unclosed: Vec<ElementId> = self.stack[depth + 1..].iter().map(|o| o.id).collect();
+            let (edits, sure) = self.closes(&unclosed, span.start as usize);
+            let what = self.close_tags(&unclosed);
+            d = d.with_suggestion(
+                format!("close {what} before this tag"),
+                edits,
+                if sure {
+                    Applicability::MachineApplicable
+                } else {
+                    Applicability::MaybeIncorrect
+                },
+            );
             self.fatal(d);
         }
         while self.stack.len() > depth {
@@ -533,6 +539,133 @@ impl<'a> Parser<'a, '_> {
             self.root_closed = true;
         }
         true
+    }
+
+    /// `d` with the fix of a closing tag that matches no open element: its name written as the
+    /// open element's it is a slip of (surely, for the innermost one; the inner ones closed
+    /// before it otherwise), else as the innermost's.
+    fn misspelt_end_tag(
+        &self,
+        d: Diagnostic,
+        name: &str,
+        span: Span,
+        name_span: Span,
+    ) -> Diagnostic {
+        let innermost_first: Vec<&str> = self
+            .stack
+            .iter()
+            .rev()
+            .map(|o| self.doc.element(o.id).name)
+            .collect();
+        let meant = crate::suggest::closest(name, innermost_first.iter().copied())
+            .and_then(|m| innermost_first.iter().position(|n| *n == m));
+        match meant {
+            Some(0) | None => {
+                let open = innermost_first[0];
+                d.with_replacement(
+                    format!("close `<{open}>` instead"),
+                    name_span,
+                    open,
+                    if meant.is_some() {
+                        Applicability::MachineApplicable
+                    } else {
+                        Applicability::MaybeIncorrect
+                    },
+                )
+            }
+            Some(k) => {
+                let open = innermost_first[k];
+                let inner: Vec<ElementId> = self.stack[self.stack.len() - k..]
+                    .iter()
+                    .map(|o| o.id)
+                    .collect();
+                let (mut edits, _) = self.closes(&inner, span.start as usize);
+                edits.push(Edit::new(name_span, open));
+                let what = self.close_tags(&inner);
+                d.with_suggestion(
+                    format!("close {what}, then `<{open}>`"),
+                    edits,
+                    Applicability::MaybeIncorrect,
+                )
+            }
+        }
+    }
+
+    /// `</a>`, `</a> and </b>`, ... for elements given outermost first, in the order they close.
+    fn close_tags(&self, unclosed: &[ElementId]) -> String {
+        let tags: Vec<String> = unclosed
+            .iter()
+            .rev()
+            .map(|&id| format!("`<{}>`", self.doc.element(id).name))
+            .collect();
+        tags.join(", then ")
+    }
+
+    /// The edits that close `unclosed` (outermost first) by `at` (a closing tag, or the end of
+    /// the text): each where the indentation says its content ends, at the first line after
+    /// its start tag indented no deeper than it, on a line of its own at its indentation. True
+    /// when the indentation says each ends right before `at`, which begins its line: where the
+    /// parser took it to end.
+    fn closes(&self, unclosed: &[ElementId], at: usize) -> (Vec<Edit>, bool) {
+        let layout = Layout::of(self.source);
+        let width = |offset: usize| layout.indent_of(offset).chars().count();
+        // The end of a text that does not end its last line: the closes go on a new line.
+        let new_line = at == self.source.len() && !layout.begins_line(at);
+        let at_line = new_line || layout.begins_line(at);
+        let line_of_at = if new_line { at } else { layout.line_start(at) };
+        let comment = |line: usize| self.source[line..].trim_start().starts_with("<!--");
+        let mut points = Vec::with_capacity(unclosed.len());
+        let mut limit = at;
+        let mut laid_out = true;
+        for &id in unclosed {
+            let start = self.doc.element(id).span.start as usize;
+            let own_line = layout.begins_line(start);
+            let found = own_line
+                .then(|| {
+                    layout.lines_after(start, limit).find(|&line| {
+                        line <= limit && width(line) <= width(start) && !comment(line)
+                    })
+                })
+                .flatten();
+            let point = match found {
+                Some(line) => line,
+                None if at_line && own_line && line_of_at <= limit => line_of_at,
+                None => {
+                    laid_out = false;
+                    at
+                }
+            };
+            if point < start || point > limit {
+                laid_out = false;
+            }
+            limit = point;
+            points.push((point, id));
+        }
+        if !laid_out {
+            points.iter_mut().for_each(|p| p.0 = at);
+        }
+        let sure = laid_out && at_line && points.iter().all(|p| p.0 == line_of_at);
+        // Innermost first at each point: they are inserted together, in closing order.
+        let mut edits: Vec<Edit> = Vec::new();
+        for &(point, id) in points.iter().rev() {
+            let element = self.doc.element(id);
+            let tag = format!("</{}>", element.name);
+            let text = if laid_out && (layout.begins_line(point) || new_line) {
+                let indent = layout.indent_of(element.span.start as usize);
+                format!("{indent}{tag}{}", layout.eol())
+            } else {
+                tag
+            };
+            match edits.iter_mut().find(|e| e.span.start as usize == point) {
+                Some(e) => e.replacement.push_str(&text),
+                None if new_line && point == at => {
+                    edits.push(Edit::insert(point, format!("{}{text}", layout.eol())))
+                }
+                None => edits.push(Edit::insert(point, text)),
+            }
+        }
+        edits.sort_by_key(|e| e.span.start);
+        (edits, sure)
     }
 
     fn text(&mut self, text: &[u8], span: Span) {
@@ -601,7 +734,7 @@ impl<'a> Parser<'a, '_> {
                 "remove the declaration",
                 span,
                 "",
-                crate::diagnostic::Applicability::MachineApplicable,
+                Applicability::MachineApplicable,
             ),
         );
     }
@@ -622,10 +755,14 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here", element.name),
                 );
             }
-            d = d.with_help(format!(
-                "the file may be truncated; close it with `</{}>`",
-                element.name
-            ));
+            let unclosed: Vec<ElementId> = self.stack.iter().map(|o| o.id).collect();
+            let (edits, _) = self.closes(&unclosed, end);
+            let what = self.close_tags(&unclosed);
+            d = d.with_suggestion(
+                format!("the file may be truncated: close {what} at its end"),
+                edits,
+                Applicability::MaybeIncorrect,
+            );
             self.fatal(d);
         } else if self.doc.root.is_none() && self.doc.well_formed {
             self.fatal(

@@ -1,0 +1,357 @@
+//! Applying the sure suggestions: `tmlc --fix` and the language server's "fix all" both call
+//! [`fix`], as `cargo fix` applies rustc's machine-applicable suggestions.
+//!
+//! A round takes the first machine-applicable suggestion of each diagnostic whose edits overlap
+//! none taken before ([`machine_applicable`]), applies them all and checks the result again;
+//! rounds go on until none is left, at most [`MAX_ROUNDS`]. A round is refused, and fixing
+//! stops, when its result reads worse than its input: it no longer parses, or it has more errors
+//! of the earliest kind it has (reading the XML, checking, feasibility). A fix that removes the
+//! last error of one kind and so lets a later check run and find its own errors is progress.
+//! Where the input compiles (warnings only), the result must compile to the very same state
+//! machine: the sure fix of a warning writes out the meaning the compiler already gives the file
+//! (`docs/diagnostics.md`, "tmlc --fix"). A result that does not parse is never given: then
+//! nothing is.
+
+pub mod indent;
+
+use crate::codes::Code;
+use crate::compile::{self, Feasibility, Options};
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::limits::Limits;
+use crate::profile::Profile;
+use crate::span::Span;
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// Rounds after which fixing stops even if fixes are left (each round applies every fix that
+/// does not overlap another, so chains are short).
+pub const MAX_ROUNDS: usize = 16;
+
+/// The edits of one round, and the code of each diagnostic they fix.
+#[derive(Debug, Default)]
+pub struct Selected {
+    /// Sorted by position, none overlapping another.
+    pub edits: Vec<Edit>,
+    pub codes: Vec<Code>,
+}
+
+/// The first machine-applicable suggestion of each diagnostic, in the diagnostics' order,
+/// leaving out one whose edits overlap (or insert at the same place as) one taken before.
+pub fn machine_applicable(diagnostics: &[Diagnostic]) -> Selected {
+    let mut selected = Selected::default();
+    for d in diagnostics {
+        let Some(s) = d
+            .suggestions
+            .iter()
+            .find(|s| s.applicability == Applicability::MachineApplicable)
+        else {
+            continue;
+        };
+        let clashes = s.edits.iter().any(|e| {
+            selected
+                .edits
+                .iter()
+                .any(|t| overlap(e.span, t.span) || e.span == t.span)
+        });
+        if !clashes && !s.edits.is_empty() {
+            selected.edits.extend(s.edits.iter().cloned());
+            selected.codes.push(d.code);
+        }
+    }
+    selected.edits.sort_by_key(|e| (e.span.start, e.span.end));
+    selected
+}
+
+fn overlap(a: Span, b: Span) -> bool {
+    a.start < b.end && b.start < a.end
+}
+
+/// `text` with `edits` (sorted, none overlapping) applied; edits outside the text or cutting a
+/// character are left out.
+pub fn apply(text: &str, edits: &[Edit]) -> String {
+    let mut out = text.to_string();
+    for e in edits.iter().rev() {
+        let (start, end) = (e.span.start as usize, e.span.end as usize);
+        if end <= out.len() && out.is_char_boundary(start) && out.is_char_boundary(end) {
+            out.replace_range(start..end, &e.replacement);
+        }
+    }
+    out
+}
+
+/// Edits that turn `old` into `new`, line by line (a line diff): for an editor, which then
+/// keeps its cursor and marks where nothing changed.
+pub fn edits_between(old: &str, new: &str) -> Vec<Edit> {
+    let diff = similar::TextDiff::from_lines(old, new);
+    let starts = |text: &str| -> Vec<usize> {
+        std::iter::once(0)
+            .chain(text.split_inclusive('\n').scan(0, |at, line| {
+                *at += line.len();
+                Some(*at)
+            }))
+            .collect()
+    };
+    let (old_starts, new_starts) = (starts(old), starts(new));
+    let mut edits = Vec::new();
+    for op in diff.ops() {
+        let (tag, o, n) = op.as_tag_tuple();
+        if tag == similar::DiffTag::Equal {
+            continue;
+        }
+        let span = Span::new(old_starts[o.start], old_starts[o.end]);
+        edits.push(Edit::new(
+            span,
+            &new[new_starts[n.start]..new_starts[n.end]],
+        ));
+    }
+    edits
+}
+
+/// What fixing a text gave.
+#[derive(Debug)]
+pub struct Fixed {
+    /// The text with the fixes applied; the input itself when none was.
+    pub text: String,
+    /// How many fixes were applied, per code.
+    pub applied: BTreeMap<Code, usize>,
+    /// The diagnostics of `text`, as checking gives them.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Why fixing stopped before every sure fix was applied, if it did.
+    pub stopped: Option<Stopped>,
+}
+
+impl Fixed {
+    pub fn count(&self) -> usize {
+        self.applied.values().sum()
+    }
+}
+
+/// Why fixing stopped early.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Stopped {
+    /// A round's result would read worse than its input; its fixes were not applied.
+    Worse { codes: Vec<Code>, why: Worse },
+    /// The fixed text still does not parse, so none of the fixes is given.
+    Unparsed,
+    /// Fixes were still found after [`MAX_ROUNDS`] rounds.
+    Rounds,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Worse {
+    /// The text parsed, and would not.
+    NoLongerParses,
+    /// More errors of the earliest kind there is.
+    MoreErrors { before: usize, after: usize },
+    /// The file compiled and would compile to another state machine: a compiler bug.
+    MeaningChanged,
+}
+
+impl fmt::Display for Stopped {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Stopped::Worse { codes, why } => {
+                let codes: Vec<String> = codes.iter().map(Code::to_string).collect();
+                let why = match why {
+                    Worse::NoLongerParses => "the file would no longer parse".to_string(),
+                    Worse::MoreErrors { before, after } => {
+                        format!("the file would have {after} errors instead of {before}")
+                    }
+                    Worse::MeaningChanged => {
+                        "the state machine would change (a compiler bug: please report it)"
+                            .to_string()
+                    }
+                };
+                write!(
+                    f,
+                    "the fixes of {} were not applied: {why}",
+                    codes.join(", ")
+                )
+            }
+            Stopped::Unparsed => write!(
+                f,
+                "no fix was applied: the file would still not parse; fix its XML first"
+            ),
+            Stopped::Rounds => write!(
+                f,
+                "fixes were still found after {MAX_ROUNDS} rounds; run again to go on"
+            ),
+        }
+    }
+}
+
+/// What checking a text gives, as the rounds compare it.
+struct Reading {
+    diagnostics: Vec<Diagnostic>,
+    /// The state machine as text, when it compiles.
+    machine: Option<String>,
+    parses: bool,
+    /// The earliest kind of error there is (none: `Kind::None`), and how many of it.
+    worst: (Kind, usize),
+    errors: usize,
+}
+
+/// The kinds of error in the order they are found; each runs only when the ones before found
+/// nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Kind {
+    Xml,
+    Check,
+    Feasibility,
+    None,
+}
+
+fn kind(code: Code) -> Kind {
+    match code.0 {
+        0..100 => Kind::Xml,
+        1000..1100 => Kind::Feasibility,
+        _ => Kind::Check,
+    }
+}
+
+/// Checks `text` with `profile`, as `tmlc --check` would with the same profile and world.
+fn read(text: &str, profile: &Profile, limits: &Limits, feasibility: Feasibility) -> Reading {
+    let compiled = compile::compile_source_in(
+        text,
+        profile,
+        limits,
+        Options { optimize: false },
+        feasibility,
+    );
+    let errors = compiled.diagnostics.iter().filter(|d| d.is_error());
+    let first = errors
+        .clone()
+        .map(|d| kind(d.code))
+        .min()
+        .unwrap_or(Kind::None);
+    let count = errors.clone().filter(|d| kind(d.code) == first).count();
+    let parses = first != Kind::Xml || crate::syntax::parse(text, limits).0.well_formed;
+    let errors = errors.count();
+    Reading {
+        machine: compiled
+            .module
+            .as_ref()
+            .map(|m| crate::ir::text::print(m, profile)),
+        diagnostics: compiled.diagnostics,
+        parses,
+        worst: (first, count),
+        errors,
+    }
+}
+
+/// Whether `after` reads worse than `before`, and how.
+fn worse(before: &Reading, after: &Reading) -> Option<Worse> {
+    if before.parses && !after.parses {
+        return Some(Worse::NoLongerParses);
+    }
+    let ((k0, n0), (k1, n1)) = (before.worst, after.worst);
+    if k1 < k0 || (k1 == k0 && n1 > n0) {
+        return Some(Worse::MoreErrors {
+            before: before.errors,
+            after: after.errors,
+        });
+    }
+    if before.machine.is_some() && after.machine != before.machine {
+        return Some(Worse::MeaningChanged);
+    }
+    None
+}
+
+/// Applies every machine-applicable suggestion to `source`, checked with `profile` (and the
+/// feasibility checks of `feasibility`), round after round, as the module's documentation says.
+pub fn fix(
+    source: &str,
+    profile: &Profile,
+    limits: &Limits,
+    feasibility: Feasibility<'_>,
+) -> Fixed {
+    let mut text = source.to_string();
+    let mut reading = read(&text, profile, limits, feasibility);
+    let mut applied: BTreeMap<Code, usize> = BTreeMap::new();
+    let mut stopped = None;
+    for round in 0.. {
+        let selected = machine_applicable(&reading.diagnostics);
+        if selected.edits.is_empty() {
+            break;
+        }
+        if round == MAX_ROUNDS {
+            stopped = Some(Stopped::Rounds);
+            break;
+        }
+        let next_text = apply(&text, &selected.edits);
+        if next_text == text {
+            break;
+        }
+        let next = read(&next_text, profile, limits, feasibility);
+        if let Some(why) = worse(&reading, &next) {
+            let mut codes = selected.codes;
+            codes.sort();
+            codes.dedup();
+            stopped = Some(Stopped::Worse { codes, why });
+            break;
+        }
+        for code in selected.codes {
+            *applied.entry(code).or_default() += 1;
+        }
+        text = next_text;
+        reading = next;
+    }
+    if !reading.parses && text != source {
+        return Fixed {
+            text: source.to_string(),
+            applied: BTreeMap::new(),
+            diagnostics: read(source, profile, limits, feasibility).diagnostics,
+            stopped: Some(Stopped::Unparsed),
+        };
+    }
+    Fixed {
+        text,
+        applied,
+        diagnostics: reading.diagnostics,
+        stopped,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edits_between_two_texts_turn_one_into_the_other() {
+        let cases = [
+            ("a\nb\nc\n", "a\nB\nc\n"),
+            ("a\nb\nc", "a\nb\nc\nd"),
+            ("a\r\nb\r\n", "b\r\n"),
+            ("", "x\n"),
+            ("x\n", ""),
+            ("same\n", "same\n"),
+        ];
+        for (old, new) in cases {
+            let edits = edits_between(old, new);
+            assert_eq!(apply(old, &edits), new, "{old:?} to {new:?}: {edits:?}");
+        }
+        assert!(edits_between("same\n", "same\n").is_empty());
+    }
+
+    #[test]
+    fn overlapping_fixes_wait_for_the_next_round() {
+        let suggest = |d: Diagnostic, start, end, text: &str| {
+            d.with_replacement(
+                "fix",
+                Span::new(start, end),
+                text,
+                Applicability::MachineApplicable,
+            )
+        };
+        let code = crate::codes::NAME_CASE;
+        let diagnostics = [
+            suggest(Diagnostic::warning(code, "a", Span::new(0, 1)), 0, 2, "x"),
+            suggest(Diagnostic::warning(code, "b", Span::new(1, 2)), 1, 3, "y"),
+            suggest(Diagnostic::warning(code, "c", Span::new(4, 5)), 4, 4, "z"),
+            suggest(Diagnostic::warning(code, "d", Span::new(4, 5)), 4, 4, "w"),
+        ];
+        let selected = machine_applicable(&diagnostics);
+        assert_eq!(selected.codes.len(), 2);
+        assert_eq!(apply("abcdef", &selected.edits), "xcdzef");
+    }
+}
