@@ -13,6 +13,11 @@
       <argument name="distance" value="10"/>
     </action>
   </task>
+  <task name="Back to base">
+    <action name="GO_TO_POINT">
+      <argument name="coordinates" label="base"/>
+    </action>
+  </task>
   <task name="Land">
     <action name="LAND"/>
   </task>

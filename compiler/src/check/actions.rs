@@ -235,9 +235,14 @@ impl<'d, 'a> Checker<'d, 'a> {
                 value_is_label = arg.legacy[l].value_is_label;
                 let mut edits = vec![Edit::new(name_span, arg.name.clone())];
                 let mut form = format!("`name=\"{}\"`", arg.name);
+                let mut applicability = Applicability::MachineApplicable;
                 if value_is_label && let Some(v) = value_attr {
                     edits.push(Edit::new(v.name_span, "label"));
                     form = format!("`name=\"{}\" label=\"{}\"`", arg.name, v.value.trim());
+                    // D0 knew no `label`: one written beside it is read as nothing.
+                    if label_attr.is_some() {
+                        applicability = Applicability::MaybeIncorrect;
+                    }
                 }
                 self.report(
                     Diagnostic::warning(
@@ -248,7 +253,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     .with_suggestion(
                         format!("write {form}"),
                         edits,
-                        Applicability::MachineApplicable,
+                        applicability,
                     ),
                 );
             }
@@ -315,6 +320,10 @@ impl<'d, 'a> Checker<'d, 'a> {
             }
             (Some(v), None) => {
                 if arg.label == LabelRule::Write {
+                    // A value that reads as a name is the label meant (surely); a point or a
+                    // number is a value misplaced, and `label` only maybe what is wanted.
+                    let name = value::parse_point(&v.value).is_err()
+                        && value::parse_number(&v.value).is_err();
                     self.report(
                         Diagnostic::error(
                             codes::EXPECTED_LABEL,
@@ -328,9 +337,17 @@ impl<'d, 'a> Checker<'d, 'a> {
                             "write `label`",
                             v.name_span,
                             "label",
-                            Applicability::MachineApplicable,
+                            if name {
+                                Applicability::MachineApplicable
+                            } else {
+                                Applicability::MaybeIncorrect
+                            },
                         ),
                     );
+                    // Read as the label the fix writes, so that its reads are not reported.
+                    if name {
+                        self.label_use(arg, v, site);
+                    }
                     return None;
                 }
                 let value = self.typed_value(

@@ -218,24 +218,35 @@ fn read(text: &str, profile: &Profile, limits: &Limits, feasibility: Feasibility
         Options { optimize: false },
         feasibility,
     );
-    let errors = compiled.diagnostics.iter().filter(|d| d.is_error());
-    let first = errors
-        .clone()
-        .map(|d| kind(d.code))
-        .min()
-        .unwrap_or(Kind::None);
-    let count = errors.clone().filter(|d| kind(d.code) == first).count();
-    let parses = first != Kind::Xml || crate::syntax::parse(text, limits).0.well_formed;
-    let errors = errors.count();
-    Reading {
-        machine: compiled
-            .module
-            .as_ref()
-            .map(|m| crate::ir::text::print(m, profile)),
-        diagnostics: compiled.diagnostics,
-        parses,
-        worst: (first, count),
-        errors,
+    let machine = compiled
+        .module
+        .as_ref()
+        .map(|m| crate::ir::text::print(m, profile));
+    let xml_errors = compiled
+        .diagnostics
+        .iter()
+        .any(|d| d.is_error() && kind(d.code) == Kind::Xml);
+    let parses = !xml_errors || crate::syntax::parse(text, limits).0.well_formed;
+    Reading::new(compiled.diagnostics, machine, parses)
+}
+
+impl Reading {
+    fn new(diagnostics: Vec<Diagnostic>, machine: Option<String>, parses: bool) -> Reading {
+        let errors = diagnostics.iter().filter(|d| d.is_error());
+        let first = errors
+            .clone()
+            .map(|d| kind(d.code))
+            .min()
+            .unwrap_or(Kind::None);
+        let count = errors.clone().filter(|d| kind(d.code) == first).count();
+        let errors = errors.count();
+        Reading {
+            diagnostics,
+            machine,
+            parses,
+            worst: (first, count),
+            errors,
+        }
     }
 }
 
@@ -265,8 +276,12 @@ pub fn fix(
     limits: &Limits,
     feasibility: Feasibility<'_>,
 ) -> Fixed {
+    fix_with(source, |text| read(text, profile, limits, feasibility))
+}
+
+fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
     let mut text = source.to_string();
-    let mut reading = read(&text, profile, limits, feasibility);
+    let mut reading = read(&text);
     let mut applied: BTreeMap<Code, usize> = BTreeMap::new();
     let mut stopped = None;
     for round in 0.. {
@@ -282,7 +297,7 @@ pub fn fix(
         if next_text == text {
             break;
         }
-        let next = read(&next_text, profile, limits, feasibility);
+        let next = read(&next_text);
         if let Some(why) = worse(&reading, &next) {
             let mut codes = selected.codes;
             codes.sort();
@@ -300,7 +315,7 @@ pub fn fix(
         return Fixed {
             text: source.to_string(),
             applied: BTreeMap::new(),
-            diagnostics: read(source, profile, limits, feasibility).diagnostics,
+            diagnostics: read(source).diagnostics,
             stopped: Some(Stopped::Unparsed),
         };
     }
@@ -331,6 +346,110 @@ mod tests {
             assert_eq!(apply(old, &edits), new, "{old:?} to {new:?}: {edits:?}");
         }
         assert!(edits_between("same\n", "same\n").is_empty());
+    }
+
+    /// A checker of made-up texts of words. A word `from>to` is a warning whose sure fix writes
+    /// `to` (where `to` is the last part, `%` is written `<` and `_` a space); `<` does not
+    /// parse; a word with `!` is an error. The state machine is each word's last part (its first
+    /// for a word starting with `=`), without `~`.
+    fn made_up(text: &str) -> Reading {
+        let mut diagnostics = Vec::new();
+        let mut meaning = Vec::new();
+        let mut at = 0;
+        for word in text.split(' ') {
+            let span = Span::new(at, at + word.len());
+            if let Some((_, to)) = word.split_once('>') {
+                let to = if to.contains('>') {
+                    to.to_string()
+                } else {
+                    to.replace('%', "<").replace('_', " ")
+                };
+                diagnostics.push(
+                    Diagnostic::warning(crate::codes::NAME_CASE, "w", span).with_replacement(
+                        "fix",
+                        span,
+                        to,
+                        Applicability::MachineApplicable,
+                    ),
+                );
+            }
+            if word.contains('!') {
+                diagnostics.push(Diagnostic::error(crate::codes::UNKNOWN_ACTION, "e", span));
+            }
+            if word.contains('<') {
+                diagnostics.push(Diagnostic::error(crate::codes::XML_SYNTAX, "x", span));
+            }
+            let part = if word.starts_with('=') {
+                word.split('>').next()
+            } else {
+                word.rsplit('>').next()
+            };
+            meaning.push(part.unwrap_or_default().replace('~', ""));
+            at += word.len() + 1;
+        }
+        let errors = diagnostics.iter().any(Diagnostic::is_error);
+        let machine = (!errors).then(|| meaning.join(" "));
+        Reading::new(diagnostics, machine, !text.contains('<'))
+    }
+
+    fn made_up_fix(source: &str) -> Fixed {
+        fix_with(source, made_up)
+    }
+
+    #[test]
+    fn rounds_go_on_until_nothing_is_left_to_fix() {
+        let fixed = made_up_fix("a>b>c d>e");
+        assert_eq!(fixed.text, "c e");
+        assert_eq!(fixed.count(), 3);
+        assert_eq!(fixed.stopped, None);
+    }
+
+    #[test]
+    fn a_round_that_reads_worse_is_refused_and_the_rounds_before_it_kept() {
+        let fixed = made_up_fix("b>a>%");
+        assert_eq!(fixed.text, "a>%");
+        let worse = |why| {
+            Some(Stopped::Worse {
+                codes: vec![crate::codes::NAME_CASE],
+                why,
+            })
+        };
+        assert_eq!(fixed.stopped, worse(Worse::NoLongerParses));
+        let fixed = made_up_fix("x! a>!_!");
+        assert_eq!(fixed.text, "x! a>!_!");
+        let more = Worse::MoreErrors {
+            before: 2,
+            after: 3,
+        };
+        assert_eq!(fixed.stopped, worse(more));
+        let fixed = made_up_fix("=a>b");
+        assert_eq!(fixed.text, "=a>b");
+        assert_eq!(fixed.stopped, worse(Worse::MeaningChanged));
+        // The same state machine: accepted.
+        assert_eq!(made_up_fix("a>a~").text, "a~");
+    }
+
+    #[test]
+    fn a_fix_of_an_error_may_reveal_errors_of_a_later_kind() {
+        let fixed = made_up_fix("<>x!");
+        assert_eq!(fixed.text, "x!");
+        assert_eq!(fixed.stopped, None);
+    }
+
+    #[test]
+    fn a_text_that_still_does_not_parse_is_not_given() {
+        let fixed = made_up_fix("< a>b");
+        assert_eq!(fixed.text, "< a>b");
+        assert_eq!(fixed.stopped, Some(Stopped::Unparsed));
+        assert!(fixed.applied.is_empty());
+    }
+
+    #[test]
+    fn rounds_are_bounded() {
+        let chain = format!("{}b", "a>".repeat(MAX_ROUNDS + 4));
+        let fixed = made_up_fix(&chain);
+        assert_eq!(fixed.stopped, Some(Stopped::Rounds));
+        assert_eq!(fixed.count(), MAX_ROUNDS);
     }
 
     #[test]

@@ -517,8 +517,23 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here is not closed", element.name),
                 );
             }
-            let unclosed: Vec<ElementId> = self.stack[depth + 1..].iter().map(|o| o.id).collect();
-            let (edits, sure) = self.closes(&unclosed, span.start as usize);
+            // The element the tag was meant for: by its indentation, when it begins its line.
+            let layout = Layout::of(self.source);
+            let at = span.start as usize;
+            let indented = |id: ElementId| {
+                let start = self.doc.element(id).span.start as usize;
+                layout.begins_line(start) && layout.indent_of(start) == layout.indent_of(at)
+            };
+            let meant = self.stack[..=depth]
+                .iter()
+                .rposition(|o| self.doc.element(o.id).name == name && indented(o.id))
+                .filter(|_| layout.begins_line(at));
+            let unclosed: Vec<ElementId> = self.stack[meant.unwrap_or(depth) + 1..]
+                .iter()
+                .map(|o| o.id)
+                .collect();
+            let (edits, laid_out) = self.closes(&unclosed, at);
+            let sure = laid_out && meant.is_some();
             let what = self.close_tags(&unclosed);
             d = d.with_suggestion(
                 format!("close {what} before this tag"),
