@@ -116,6 +116,7 @@ fn a_session_initializes_and_shuts_down_cleanly() {
         "documentSymbolProvider",
         "completionProvider",
         "codeActionProvider",
+        "executeCommandProvider",
     ] {
         assert!(!caps[provider].is_null(), "{provider}: {caps}");
     }
@@ -339,20 +340,7 @@ fn every_quick_fix_on_our_broken_missions_removes_its_finding() {
     client.shutdown();
 }
 
-#[test]
-fn fix_all_applies_every_sure_fix() {
-    let (mut client, dir) = start("fix-all");
-    let uri = mission_url(&dir, "m.xml");
-    let hover = "<action name=\"HOVER\"><argument name=\"duration\" value=\"1\"/></action>";
-    let text = &format!(
-        "<mission name=\"m\">\n  <task name=\"a\">{hover}</task>\n  \
-         <task name=\"b\">{hover}</task>\n</mission>\n"
-    );
-    client.open(&uri, text);
-    assert_eq!(
-        codes(&client.diagnostics(&uri, Some(1))),
-        ["TML0206", "TML0206"]
-    );
+fn fix_all(client: &mut Client, uri: &str) -> Vec<Value> {
     let actions = client
         .request(
             "textDocument/codeAction",
@@ -363,15 +351,200 @@ fn fix_all_applies_every_sure_fix() {
             }),
         )
         .unwrap();
-    let [action] = actions.as_array().unwrap().as_slice() else {
-        panic!("one fix-all action: {actions:#}");
-    };
-    let fixed = apply_edits(
-        text,
-        action["edit"]["changes"][uri.as_str()].as_array().unwrap(),
+    actions.as_array().cloned().unwrap_or_default()
+}
+
+/// "Fix all" is `tmlc --fix`: on every broken mission of ours and every D0 file, the edits it
+/// answers give the text `tml_compiler::fix` gives, and it is offered only where that changes
+/// something.
+#[test]
+fn fix_all_gives_what_tmlc_fix_gives() {
+    let (mut client, dir) = start("fix-all");
+    let mut files = Vec::new();
+    for sub in ["missions/broken", "missions/d0"] {
+        let mut found: Vec<PathBuf> = std::fs::read_dir(support::root().join(sub))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+            .collect();
+        found.sort();
+        files.extend(found);
+    }
+    let (mut offered, mut problems) = (0, Vec::new());
+    for file in &files {
+        let Ok(text) = std::fs::read_to_string(file) else {
+            continue;
+        };
+        let name = file.file_name().unwrap().to_string_lossy().into_owned();
+        let uri = mission_url(&dir, &name);
+        client.open(&uri, &text);
+        let want = tml_compiler::fix::fix(
+            &text,
+            &Profile::builtin(),
+            &Limits::default(),
+            compile::Feasibility::WithoutWorld,
+        );
+        match fix_all(&mut client, &uri).as_slice() {
+            [] if want.text == text => {}
+            [] => problems.push(format!("{name}: no fix-all, and tmlc --fix fixes it")),
+            [action] => {
+                assert_eq!(action["kind"], "source.fixAll.tml");
+                let edits = action["edit"]["changes"][uri.as_str()].as_array().unwrap();
+                let got = apply_edits(&text, edits);
+                if got != want.text {
+                    problems.push(format!(
+                        "{name}: fix-all gives\n{got}\ntmlc --fix\n{}",
+                        want.text
+                    ));
+                }
+                offered += 1;
+            }
+            many => problems.push(format!("{name}: {} fix-all actions", many.len())),
+        }
+        client.notify(
+            "textDocument/didClose",
+            json!({"textDocument": {"uri": uri}}),
+        );
+    }
+    println!("fix-all offered on {offered} of {} files", files.len());
+    assert!(offered >= 20, "fix-all offered on {offered} files");
+    assert!(problems.is_empty(), "{}", problems.join("\n\n"));
+    client.shutdown();
+}
+
+/// A client that resolves edits gets "fix all" without its edit, which costs a check per round,
+/// and the edit when it resolves the action; not for a version that is gone.
+#[test]
+fn fix_all_is_computed_when_the_client_resolves_it() {
+    let dir = dir("fix-all-resolve");
+    let capabilities =
+        json!({"textDocument": {"codeAction": {"resolveSupport": {"properties": ["edit"]}}}});
+    let (mut client, init) = Client::initialized(&dir, capabilities, Value::Null);
+    assert_eq!(
+        init["capabilities"]["codeActionProvider"]["resolveProvider"],
+        true
     );
-    assert_eq!(fixed.matches("\"WAIT\"").count(), 2, "{fixed}");
-    assert_eq!(count(&fixed, "TML0206"), 0);
+    let text =
+        std::fs::read_to_string(support::root().join("missions/d0/hangar_every_form.xml")).unwrap();
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, &text);
+    let [action] = fix_all(&mut client, &uri).try_into().expect("one fix-all");
+    assert!(action["edit"].is_null(), "{action:#}");
+    let resolved = client
+        .request("codeAction/resolve", action.clone())
+        .unwrap();
+    let edits = resolved["edit"]["changes"][uri.as_str()]
+        .as_array()
+        .unwrap();
+    let want = tml_compiler::fix::fix(
+        &text,
+        &Profile::builtin(),
+        &Limits::default(),
+        compile::Feasibility::WithoutWorld,
+    );
+    assert_eq!(apply_edits(&text, edits), want.text);
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": want.text}]}),
+    );
+    let stale = client.request("codeAction/resolve", action).unwrap_err();
+    assert_eq!(stale["code"], -32801, "ContentModified: {stale}");
+    client.shutdown();
+}
+
+/// The quick fix of TML0301 on `missions/broken/TML0301_missing_argument.xml` for a client with
+/// `capabilities`.
+fn missing_argument_fix(test: &str, capabilities: Value) -> (Client, String, String, Value) {
+    let dir = dir(test);
+    let (mut client, _) = Client::initialized(&dir, capabilities, Value::Null);
+    let text = broken("TML0301_missing_argument.xml");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, &text);
+    let diagnostic = client.diagnostics(&uri, Some(1))[0].clone();
+    assert_eq!(diagnostic["code"], "TML0301");
+    let [action] = code_actions(&mut client, &uri, &diagnostic)
+        .try_into()
+        .expect("one quick fix");
+    assert_eq!(action["isPreferred"], false, "a fix with a value to write");
+    (client, uri, text, action)
+}
+
+const ADDED: &str =
+    "<action name=\"WAIT\">\n      <argument name=\"duration\" value=\"\"/>\n    </action>";
+
+#[test]
+fn a_missing_argument_comes_as_a_snippet_to_clients_that_take_them() {
+    let standard = json!({"workspace": {"workspaceEdit": {"snippetEditSupport": true}}});
+    let experimental = json!({"experimental": {"snippetTextEdit": true}});
+    for (test, capabilities) in [("snippet-3.18", standard), ("snippet-ra", experimental)] {
+        let (client, uri, text, action) = missing_argument_fix(test, capabilities);
+        let change = &action["edit"]["documentChanges"][0];
+        assert_eq!(change["textDocument"]["uri"], uri.as_str());
+        assert_eq!(change["textDocument"]["version"], 1);
+        let [edit] = change["edits"].as_array().unwrap().as_slice() else {
+            panic!("{test}: one edit: {action:#}");
+        };
+        let snippet = match test {
+            "snippet-3.18" => {
+                assert_eq!(edit["snippet"]["kind"], "snippet", "{action:#}");
+                edit["snippet"]["value"].as_str().unwrap()
+            }
+            _ => {
+                assert_eq!(edit["insertTextFormat"], 2, "{action:#}");
+                edit["newText"].as_str().unwrap()
+            }
+        };
+        assert!(snippet.contains("value=\"$1\""), "{test}: {snippet}");
+        let plain = json!([{"range": edit["range"], "newText": snippet.replace("$1", "")}]);
+        let fixed = apply_edits(&text, plain.as_array().unwrap());
+        assert!(fixed.contains(ADDED), "{test}:\n{fixed}");
+        client.shutdown();
+    }
+}
+
+#[test]
+fn a_missing_argument_comes_as_text_with_its_value_selected_for_other_clients() {
+    let shows = json!({"window": {"showDocument": {"support": true}}});
+    let (mut client, uri, text, action) = missing_argument_fix("placeholder-select", shows);
+    let edits = action["edit"]["changes"][uri.as_str()].as_array().unwrap();
+    let fixed = apply_edits(&text, edits);
+    assert!(fixed.contains(ADDED), "{fixed}");
+    let command = &action["command"];
+    assert_eq!(command["command"], "tml.selectPlaceholder");
+    // The editor applies the edit, then runs the command: the server asks it to select the
+    // empty value, between its quotes.
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    );
+    let result = client
+        .request(
+            "workspace/executeCommand",
+            json!({"command": command["command"], "arguments": command["arguments"]}),
+        )
+        .unwrap();
+    assert_eq!(result, Value::Null);
+    // Sent before the command's answer.
+    let asked = |m: &Value| m["method"] == "window/showDocument";
+    let show = match client.seen.iter().position(asked) {
+        Some(i) => client.seen.remove(i),
+        None => client.wait_for(asked),
+    };
+    let selection = &show["params"]["selection"];
+    let value = position_of(&fixed, "\"/>\n    </action>");
+    assert_eq!(selection["start"], value, "{show:#}");
+    assert_eq!(selection["end"], value, "{show:#}");
+    assert_eq!(show["params"]["uri"], uri.as_str());
+    client.send(&json!({"jsonrpc": "2.0", "id": show["id"], "result": {"success": true}}));
+    let unknown = client.request(
+        "workspace/executeCommand",
+        json!({"command": "tml.nothing", "arguments": []}),
+    );
+    assert!(unknown.is_err());
+    client.shutdown();
+    // A client that cannot be asked to select gets the text alone.
+    let (client, _, _, action) = missing_argument_fix("placeholder-plain", json!({}));
+    assert!(action["command"].is_null(), "{action:#}");
     client.shutdown();
 }
 

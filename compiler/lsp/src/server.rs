@@ -64,11 +64,15 @@ pub struct Server {
     flagged: BTreeSet<String>,
     /// Whether the client takes snippets in completions.
     snippets: bool,
+    /// How the client takes code actions' edits with placeholders.
+    fix_client: fixes::Client,
+    /// Requests sent to the client, for their ids.
+    sent: u32,
 }
 
 /// Serves one session on `connection` until `exit`.
 pub fn run(connection: Connection) -> Result<Outcome, String> {
-    let Some((id, params)) = wait_for_initialize(&connection)? else {
+    let Some((id, params, raw)) = wait_for_initialize(&connection)? else {
         return Ok(Outcome::ExitWithoutShutdown);
     };
     let encoding = encoding(&params);
@@ -99,6 +103,8 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         others: BTreeSet::new(),
         flagged: BTreeSet::new(),
         snippets: snippets(&params),
+        fix_client: fixes::Client::from_capabilities(&raw["capabilities"]),
+        sent: 0,
         connection,
     };
     server.respond(Response::new_ok(id, result));
@@ -108,11 +114,11 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
     server.main_loop()
 }
 
-/// The `initialize` request, answering everything before it as the protocol says; `None` if the
-/// client exits first.
+/// The `initialize` request (also as sent, for what lsp-types does not know), answering
+/// everything before it as the protocol says; `None` if the client exits first.
 fn wait_for_initialize(
     connection: &Connection,
-) -> Result<Option<(RequestId, lsp::InitializeParams)>, String> {
+) -> Result<Option<(RequestId, lsp::InitializeParams, Value)>, String> {
     loop {
         let message = connection
             .receiver
@@ -120,8 +126,8 @@ fn wait_for_initialize(
             .map_err(|_| "the client closed the connection before initializing".to_string())?;
         match message {
             Message::Request(r) if r.method == "initialize" => {
-                match serde_json::from_value(r.params) {
-                    Ok(params) => return Ok(Some((r.id, params))),
+                match serde_json::from_value(r.params.clone()) {
+                    Ok(params) => return Ok(Some((r.id, params, r.params))),
                     Err(e) => send(
                         connection,
                         Response::new_err(r.id, ErrorCode::InvalidParams as i32, e.to_string()),
@@ -211,9 +217,14 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
             lsp::CodeActionOptions {
                 code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX, fixes::FIX_ALL]),
+                resolve_provider: Some(true),
                 ..Default::default()
             },
         )),
+        execute_command_provider: Some(lsp::ExecuteCommandOptions {
+            commands: vec![fixes::SELECT.to_string()],
+            ..Default::default()
+        }),
         ..Default::default()
     }
 }
@@ -337,6 +348,16 @@ impl Server {
             "textDocument/definition" => json(self.definition(params(r.params)?)?),
             "textDocument/documentSymbol" => json(self.symbols(params(r.params)?)?),
             "textDocument/codeAction" => json(self.code_actions(params(r.params)?)?),
+            "codeAction/resolve" => json(self.resolve_code_action(params(r.params)?)?),
+            "workspace/executeCommand" => {
+                let show = fixes::select(&params(r.params)?)
+                    .map_err(|why| Failure(ErrorCode::InvalidParams, why))?;
+                self.sent += 1;
+                let id = RequestId::from(format!("tml-{}", self.sent));
+                let method = <lsp::request::ShowDocument as lsp::request::Request>::METHOD;
+                send(&self.connection, Request::new(id, method.to_string(), show));
+                Ok(Value::Null)
+            }
             method => Err(Failure(
                 ErrorCode::MethodNotFound,
                 format!("`{method}` is not served"),
@@ -616,21 +637,58 @@ impl Server {
         Ok(lsp::DocumentSymbolResponse::Nested(symbols))
     }
 
-    fn code_actions(&mut self, p: lsp::CodeActionParams) -> Result<Vec<lsp::CodeAction>, Failure> {
-        let key = p.text_document.uri.as_str().to_string();
-        if self.document(&p.text_document.uri)?.due.is_some() {
+    fn code_actions(&mut self, p: lsp::CodeActionParams) -> Result<Vec<Value>, Failure> {
+        let range = p.range;
+        let only = p.context.only.as_deref();
+        self.with_fix_request(&p.text_document.uri, range, only, |r| {
+            fixes::code_actions(r)
+        })
+    }
+
+    /// A "fix all" offered without its edit, with it: for the version it was offered for.
+    fn resolve_code_action(&mut self, action: lsp::CodeAction) -> Result<lsp::CodeAction, Failure> {
+        let Some((uri, version)) = fixes::fix_all_target(&action) else {
+            return Ok(action);
+        };
+        if self.document(&uri)?.version != version {
+            return Err(Failure(
+                ErrorCode::ContentModified,
+                "the document changed since the fix was offered".to_string(),
+            ));
+        }
+        let range = lsp::Range::default();
+        self.with_fix_request(&uri, range, None, |r| fixes::resolve_fix_all(r, action))
+    }
+
+    /// `f` of the code-action request on the document `uri`, checked first if a check is due.
+    fn with_fix_request<T>(
+        &mut self,
+        uri: &lsp::Uri,
+        range: lsp::Range,
+        only: Option<&[lsp::CodeActionKind]>,
+        f: impl FnOnce(&fixes::Request) -> T,
+    ) -> Result<T, Failure> {
+        let key = uri.as_str().to_string();
+        if self.document(uri)?.due.is_some() {
             self.check(&key);
         }
-        let doc = self.document(&p.text_document.uri)?;
+        let setup = match self.document(uri)?.setup.clone() {
+            Some(setup) => setup,
+            None => self.setups.for_mission(uri::to_path(uri).as_deref()),
+        };
+        let doc = self.document(uri)?;
         let request = fixes::Request {
             uri: &doc.uri,
+            version: doc.version,
             text: &doc.text,
             encoding: self.encoding,
             diagnostics: &doc.diagnostics,
-            range: doc.text.span(p.range, self.encoding),
-            only: p.context.only.as_deref(),
+            setup: &setup,
+            client: self.fix_client,
+            range: doc.text.span(range, self.encoding),
+            only,
         };
-        Ok(fixes::code_actions(&request))
+        Ok(f(&request))
     }
 
     fn respond(&self, response: Response) {
