@@ -6,6 +6,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod fix;
 
 use common::{read_text, same_file, write_file, write_stdout};
 
@@ -37,11 +38,19 @@ use tml_sim::world::{self, World};
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-    /// The mission file; `-` reads standard input.
-    file: Option<String>,
+    /// The mission file; `-` reads standard input. Several only with `--fix`.
+    #[arg(value_name = "FILE")]
+    files: Vec<String>,
     /// Check the mission, graph checks included, and report every problem; write nothing.
     #[arg(long, conflicts_with = "emit")]
     check: bool,
+    /// Apply every machine-applicable suggestion to each FILE, in place (`-`: the fixed text to
+    /// standard output), and report what was fixed and what is left (`docs/diagnostics.md`).
+    #[arg(long, conflicts_with_all = ["check", "emit", "output", "opt_level", "strip"])]
+    fix: bool,
+    /// With `--fix`: print what would change as a unified diff, and write nothing.
+    #[arg(long, requires = "fix")]
+    dry_run: bool,
     /// Write a readable form instead of the binary: `ir` (the state machine as text), `dot` (as
     /// a Graphviz graph) or `asm` (the binary's disassembly).
     #[arg(long, value_enum, value_name = "FORM")]
@@ -81,10 +90,10 @@ struct Cli {
     #[arg(short = 'D', value_name = "LINT")]
     deny: Vec<String>,
     /// Print the long explanation of a diagnostic code, such as TML0001.
-    #[arg(long, value_name = "CODE", conflicts_with_all = ["file", "print_profile"])]
+    #[arg(long, value_name = "CODE", conflicts_with_all = ["files", "print_profile"])]
     explain: Option<String>,
     /// Print the built-in vehicle profile (a starting point for `--profile`).
-    #[arg(long, conflicts_with = "file")]
+    #[arg(long, conflicts_with = "files")]
     print_profile: bool,
 }
 
@@ -204,10 +213,14 @@ fn run(cli: &Cli) -> Result<ExitCode, String> {
         }
     }
     let deny_warnings = !cli.deny.is_empty();
-    let file = cli
-        .file
-        .as_deref()
-        .ok_or("no mission file given; try `tmlc mission.xml --check`")?;
+    if cli.fix {
+        return fix::run(cli, deny_warnings);
+    }
+    let file = match cli.files.as_slice() {
+        [] => return Err("no mission file given; try `tmlc mission.xml --check`".to_string()),
+        [file] => file.as_str(),
+        _ => return Err("one mission at a time (`--fix` takes several)".to_string()),
+    };
     let mission_dir = match file {
         "-" => std::env::current_dir().ok(),
         _ => std::fs::canonicalize(file)
