@@ -238,7 +238,18 @@ impl<'d, 'a> Checker<'d, 'a> {
             element.name_span.end as usize,
             element.name_span.end as usize,
         );
-        let example = if example.is_empty() { "..." } else { example };
+        // Without an example the value is the author's to write: a placeholder.
+        let unknown = example.is_empty() || example == "...";
+        let example = if unknown { "..." } else { example };
+        let text = format!(" {attribute}=\"{example}\"");
+        let mut edit = diagnostic::Edit::new(at, text);
+        let applicability = if unknown {
+            let value = attribute.len() + 3;
+            edit.placeholders.push(value..value + example.len());
+            Applicability::HasPlaceholders
+        } else {
+            Applicability::MaybeIncorrect
+        };
         self.report(
             Diagnostic::error(
                 codes::MISSING_ATTRIBUTE,
@@ -247,11 +258,8 @@ impl<'d, 'a> Checker<'d, 'a> {
             )
             .with_suggestion(
                 format!("add `{attribute}=\"{example}\"`"),
-                vec![diagnostic::Edit::new(
-                    at,
-                    format!(" {attribute}=\"{example}\""),
-                )],
-                Applicability::MaybeIncorrect,
+                vec![edit],
+                applicability,
             ),
         );
     }
