@@ -20,7 +20,7 @@ use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::limits::Limits;
 use crate::profile::Profile;
 use crate::span::Span;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 /// Rounds after which fixing stops even if fixes are left (each round applies every fix that
@@ -39,6 +39,22 @@ pub struct Selected {
 /// leaving out one whose edits overlap (or insert at the same place as) one taken before.
 pub fn machine_applicable(diagnostics: &[Diagnostic]) -> Selected {
     let mut selected = Selected::default();
+    // The spans taken, none overlapping another: sorted by start, they are sorted by end too.
+    let mut taken: BTreeSet<(u32, u32)> = BTreeSet::new();
+    let clashes = |taken: &BTreeSet<(u32, u32)>, e: Span| {
+        if e.is_empty() {
+            taken.contains(&(e.start, e.end))
+                || taken
+                    .range(..(e.start, 0))
+                    .next_back()
+                    .is_some_and(|t| t.1 > e.start)
+        } else {
+            taken
+                .range(..(e.end, 0))
+                .next_back()
+                .is_some_and(|t| t.1 > e.start)
+        }
+    };
     for d in diagnostics {
         let Some(s) = d
             .suggestions
@@ -47,42 +63,45 @@ pub fn machine_applicable(diagnostics: &[Diagnostic]) -> Selected {
         else {
             continue;
         };
-        let clashes = s.edits.iter().any(|e| {
-            selected
-                .edits
-                .iter()
-                .any(|t| overlap(e.span, t.span) || e.span == t.span)
-        });
-        if !clashes && !s.edits.is_empty() {
-            selected.edits.extend(s.edits.iter().cloned());
-            selected.codes.push(d.code);
+        if s.edits.is_empty() || s.edits.iter().any(|e| clashes(&taken, e.span)) {
+            continue;
         }
+        taken.extend(s.edits.iter().map(|e| (e.span.start, e.span.end)));
+        selected.edits.extend(s.edits.iter().cloned());
+        selected.codes.push(d.code);
     }
     selected.edits.sort_by_key(|e| (e.span.start, e.span.end));
     selected
 }
 
-fn overlap(a: Span, b: Span) -> bool {
-    a.start < b.end && b.start < a.end
-}
-
-/// `text` with `edits` (sorted, none overlapping) applied; edits outside the text or cutting a
-/// character are left out.
+/// `text` with `edits` (sorted, none overlapping) applied, in one pass; an edit outside the
+/// text, cutting a character or overlapping the one before is left out.
 pub fn apply(text: &str, edits: &[Edit]) -> String {
-    let mut out = text.to_string();
-    for e in edits.iter().rev() {
+    let mut out = String::with_capacity(text.len());
+    let mut at = 0;
+    for e in edits {
         let (start, end) = (e.span.start as usize, e.span.end as usize);
-        if end <= out.len() && out.is_char_boundary(start) && out.is_char_boundary(end) {
-            out.replace_range(start..end, &e.replacement);
+        let fits = at <= start
+            && start <= end
+            && end <= text.len()
+            && text.is_char_boundary(start)
+            && text.is_char_boundary(end);
+        if fits {
+            out.push_str(&text[at..start]);
+            out.push_str(&e.replacement);
+            at = end;
         }
     }
+    out.push_str(&text[at..]);
     out
 }
 
-/// Edits that turn `old` into `new`, line by line (a line diff): for an editor, which then
-/// keeps its cursor and marks where nothing changed.
+/// Edits that turn `old` into `new`, line by line (a patience diff, fast on the many repeated
+/// lines of a mission): for an editor, which then keeps its cursor where nothing changed.
 pub fn edits_between(old: &str, new: &str) -> Vec<Edit> {
-    let diff = similar::TextDiff::from_lines(old, new);
+    let diff = similar::TextDiff::configure()
+        .algorithm(similar::Algorithm::Patience)
+        .diff_lines(old, new);
     let starts = |text: &str| -> Vec<usize> {
         std::iter::once(0)
             .chain(text.split_inclusive('\n').scan(0, |at, line| {
@@ -472,5 +491,16 @@ mod tests {
         let selected = machine_applicable(&diagnostics);
         assert_eq!(selected.codes.len(), 2);
         assert_eq!(apply("abcdef", &selected.edits), "xcdzef");
+        // At a replacement's ends an insertion fits; inside it, it does not.
+        let diagnostics = [
+            suggest(Diagnostic::warning(code, "a", Span::new(1, 3)), 1, 3, "X"),
+            suggest(Diagnostic::warning(code, "b", Span::new(1, 1)), 1, 1, "<"),
+            suggest(Diagnostic::warning(code, "c", Span::new(3, 3)), 3, 3, ">"),
+            suggest(Diagnostic::warning(code, "d", Span::new(2, 2)), 2, 2, "!"),
+            suggest(Diagnostic::warning(code, "e", Span::new(0, 2)), 0, 2, "?"),
+        ];
+        let selected = machine_applicable(&diagnostics);
+        assert_eq!(selected.codes.len(), 3);
+        assert_eq!(apply("abcdef", &selected.edits), "a<X>def");
     }
 }
