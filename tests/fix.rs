@@ -744,3 +744,77 @@ fn tmlc_fix_usage() {
         "{help}"
     );
 }
+
+/// Mutated missions (bytes cut, lines repeated or dropped, names in another case, quotes and
+/// closing tags lost), one seeded stream: fixing never panics, what it gives parses whenever it
+/// changed anything (and the input did not parse, or did), and fixing it again changes nothing.
+#[test]
+fn fixing_mutated_missions_keeps_its_promises() {
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::{Rng, SeedableRng};
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let mut sources: Vec<String> = xml_files(&root().join("missions"))
+        .iter()
+        .chain(&xml_files(&root().join("missions/d0")))
+        .chain(&xml_files(&root().join("missions/broken")))
+        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .filter(|s| !s.is_empty())
+        .collect();
+    sources.sort();
+    let mut below = |n: usize| (rng.next_u64() % n.max(1) as u64) as usize;
+    let (mut changed, mut cases) = (0, 0);
+    let mut broken = Vec::new();
+    for round in 0..6 {
+        for source in &sources {
+            let lines: Vec<&str> = source.split_inclusive('\n').collect();
+            let i = below(lines.len());
+            let mutated = match (round + below(7)) % 7 {
+                0 => lines
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != i)
+                    .map(|(_, l)| *l)
+                    .collect(),
+                1 => {
+                    let mut v = lines.clone();
+                    v.insert(i, lines[i]);
+                    v.concat()
+                }
+                2 => source.replacen("/>", ">", 1 + below(2)),
+                3 => source.replacen("</task>", "", 1),
+                4 => source.replacen("name=\"", "name=", 1 + below(3)),
+                5 => source
+                    .replace("TAKE_OFF", "take_off")
+                    .replace("LAND\"", "Land\""),
+                _ => {
+                    let at = below(source.len());
+                    let end = (at + below(40)).min(source.len());
+                    let (mut a, mut b) = (at, end);
+                    while !source.is_char_boundary(a) {
+                        a -= 1;
+                    }
+                    while !source.is_char_boundary(b) {
+                        b += 1;
+                    }
+                    format!("{}{}", &source[..a], &source[b..])
+                }
+            };
+            cases += 1;
+            let result = fixed(&mutated);
+            if result.text == mutated {
+                continue;
+            }
+            changed += 1;
+            if !parses(&result.text) {
+                broken.push(format!("does not parse after fixing:\n{}", result.text));
+            }
+            let again = fixed(&result.text);
+            if again.text != result.text {
+                broken.push(format!("fixing twice changes it again:\n{}", result.text));
+            }
+        }
+    }
+    println!("{changed} of {cases} mutated missions changed by fixing");
+    assert!(changed > cases / 10, "only {changed} of {cases} were fixed");
+    assert!(broken.is_empty(), "{}", broken.join("\n\n"));
+}
