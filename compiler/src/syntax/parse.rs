@@ -72,6 +72,8 @@ pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnos
         stack: Vec::new(),
         diagnostics: Vec::new(),
         root_closed: false,
+        layout: std::cell::OnceCell::new(),
+        scan_budget: std::cell::Cell::new(4 * source.len() + 4096),
     };
     if source.len() > limits.max_file_bytes {
         parser.fatal(too_large(source.len(), limits));
@@ -111,6 +113,11 @@ struct Parser<'a, 'l> {
     stack: Vec<Open>,
     diagnostics: Vec<Diagnostic>,
     root_closed: bool,
+    /// The file's indentation, read once a fix needs it.
+    layout: std::cell::OnceCell<Layout<'a>>,
+    /// Bytes the fixes that close elements may still read, so that a file of many unclosed
+    /// elements costs time linear in its size: past it, no such fix is offered.
+    scan_budget: std::cell::Cell<usize>,
 }
 
 impl<'a> Parser<'a, '_> {
@@ -517,33 +524,7 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here is not closed", element.name),
                 );
             }
-            // The element the tag was meant for: by its indentation, when it begins its line.
-            let layout = Layout::of(self.source);
-            let at = span.start as usize;
-            let indented = |id: ElementId| {
-                let start = self.doc.element(id).span.start as usize;
-                layout.begins_line(start) && layout.indent_of(start) == layout.indent_of(at)
-            };
-            let meant = self.stack[..=depth]
-                .iter()
-                .rposition(|o| self.doc.element(o.id).name == name && indented(o.id))
-                .filter(|_| layout.begins_line(at));
-            let unclosed: Vec<ElementId> = self.stack[meant.unwrap_or(depth) + 1..]
-                .iter()
-                .map(|o| o.id)
-                .collect();
-            let (edits, laid_out) = self.closes(&unclosed, at);
-            let sure = laid_out && meant.is_some();
-            let what = self.close_tags(&unclosed);
-            d = d.with_suggestion(
-                format!("close {what} before this tag"),
-                edits,
-                if sure {
-                    Applicability::MachineApplicable
-                } else {
-                    Applicability::MaybeIncorrect
-                },
-            );
+            d = self.close_before(d, name, span, depth);
             self.fatal(d);
         }
         while self.stack.len() > depth {
@@ -554,6 +535,44 @@ impl<'a> Parser<'a, '_> {
             self.root_closed = true;
         }
         true
+    }
+
+    /// `d`, on the closing tag `span` of `name` that closes the open element at `depth` with
+    /// others inside it still open, with the fix that closes them.
+    fn close_before(&self, d: Diagnostic, name: &str, span: Span, depth: usize) -> Diagnostic {
+        // The element the tag was meant for: by its indentation, when it begins its line.
+        let layout = self.layout();
+        let at = span.start as usize;
+        let indented = |id: ElementId| {
+            let start = self.doc.element(id).span.start as usize;
+            layout.begins_line(start) && layout.indent_of(start) == layout.indent_of(at)
+        };
+        let meant = self.stack[..=depth]
+            .iter()
+            .rposition(|o| self.doc.element(o.id).name == name && indented(o.id))
+            .filter(|_| layout.begins_line(at));
+        let unclosed: Vec<ElementId> = self.stack[meant.unwrap_or(depth) + 1..]
+            .iter()
+            .map(|o| o.id)
+            .collect();
+        let Some((edits, laid_out)) = self.closes(&unclosed, at) else {
+            return d;
+        };
+        let sure = laid_out && meant.is_some();
+        let what = self.close_tags(&unclosed);
+        d.with_suggestion(
+            format!("close {what} before this tag"),
+            edits,
+            if sure {
+                Applicability::MachineApplicable
+            } else {
+                Applicability::MaybeIncorrect
+            },
+        )
+    }
+
+    fn layout(&self) -> &Layout<'a> {
+        self.layout.get_or_init(|| Layout::of(self.source))
     }
 
     /// `d` with the fix of a closing tag that matches no open element: its name written as the
@@ -594,7 +613,9 @@ impl<'a> Parser<'a, '_> {
                     .iter()
                     .map(|o| o.id)
                     .collect();
-                let (mut edits, _) = self.closes(&inner, span.start as usize);
+                let Some((mut edits, _)) = self.closes(&inner, span.start as usize) else {
+                    return d;
+                };
                 edits.push(Edit::new(name_span, open));
                 let what = self.close_tags(&inner);
                 d.with_suggestion(
@@ -620,9 +641,15 @@ impl<'a> Parser<'a, '_> {
     /// the text): each where the indentation says its content ends, at the first line after
     /// its start tag indented no deeper than it, on a line of its own at its indentation. True
     /// when the indentation says each ends right before `at`, which begins its line: where the
-    /// parser took it to end.
-    fn closes(&self, unclosed: &[ElementId], at: usize) -> (Vec<Edit>, bool) {
-        let layout = Layout::of(self.source);
+    /// parser took it to end. None when the scan budget is spent.
+    fn closes(&self, unclosed: &[ElementId], at: usize) -> Option<(Vec<Edit>, bool)> {
+        let cost: usize = unclosed
+            .iter()
+            .map(|&id| at.saturating_sub(self.doc.element(id).span.start as usize))
+            .sum();
+        self.scan_budget
+            .set(self.scan_budget.get().checked_sub(cost)?);
+        let layout = self.layout();
         let width = |offset: usize| layout.indent_of(offset).chars().count();
         // The end of a text that does not end its last line: the closes go on a new line.
         let new_line = at == self.source.len() && !layout.begins_line(at);
@@ -680,7 +707,7 @@ impl<'a> Parser<'a, '_> {
             }
         }
         edits.sort_by_key(|e| e.span.start);
-        (edits, sure)
+        Some((edits, sure))
     }
 
     fn text(&mut self, text: &[u8], span: Span) {
@@ -771,13 +798,14 @@ impl<'a> Parser<'a, '_> {
                 );
             }
             let unclosed: Vec<ElementId> = self.stack.iter().map(|o| o.id).collect();
-            let (edits, _) = self.closes(&unclosed, end);
-            let what = self.close_tags(&unclosed);
-            d = d.with_suggestion(
-                format!("the file may be truncated: close {what} at its end"),
-                edits,
-                Applicability::MaybeIncorrect,
-            );
+            if let Some((edits, _)) = self.closes(&unclosed, end) {
+                let what = self.close_tags(&unclosed);
+                d = d.with_suggestion(
+                    format!("the file may be truncated: close {what} at its end"),
+                    edits,
+                    Applicability::MaybeIncorrect,
+                );
+            }
             self.fatal(d);
         } else if self.doc.root.is_none() && self.doc.well_formed {
             self.fatal(
