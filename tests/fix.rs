@@ -746,8 +746,9 @@ fn tmlc_fix_usage() {
 }
 
 /// Mutated missions (bytes cut, lines repeated or dropped, names in another case, quotes and
-/// closing tags lost), one seeded stream: fixing never panics, what it gives parses whenever it
-/// changed anything (and the input did not parse, or did), and fixing it again changes nothing.
+/// closing tags lost), one seeded stream: every placeholder lies in its replacement, fixing never
+/// panics, what it gives parses whenever it changed anything, and fixing it again changes
+/// nothing.
 #[test]
 fn fixing_mutated_missions_keeps_its_promises() {
     use rand_chacha::ChaCha8Rng;
@@ -800,6 +801,19 @@ fn fixing_mutated_missions_keeps_its_promises() {
                 }
             };
             cases += 1;
+            for d in diagnostics(&mutated) {
+                for e in d.suggestions.iter().flat_map(|s| &s.edits) {
+                    let inside = |p: &std::ops::Range<usize>| {
+                        p.start <= p.end
+                            && p.end <= e.replacement.len()
+                            && e.replacement.is_char_boundary(p.start)
+                            && e.replacement.is_char_boundary(p.end)
+                    };
+                    if !e.placeholders.iter().all(inside) {
+                        broken.push(format!("{}: a placeholder outside {e:?}", d.code));
+                    }
+                }
+            }
             let result = fixed(&mutated);
             if result.text == mutated {
                 continue;

@@ -349,15 +349,7 @@ impl Server {
             "textDocument/documentSymbol" => json(self.symbols(params(r.params)?)?),
             "textDocument/codeAction" => json(self.code_actions(params(r.params)?)?),
             "codeAction/resolve" => json(self.resolve_code_action(params(r.params)?)?),
-            "workspace/executeCommand" => {
-                let show = fixes::select(&params(r.params)?)
-                    .map_err(|why| Failure(ErrorCode::InvalidParams, why))?;
-                self.sent += 1;
-                let id = RequestId::from(format!("tml-{}", self.sent));
-                let method = <lsp::request::ShowDocument as lsp::request::Request>::METHOD;
-                send(&self.connection, Request::new(id, method.to_string(), show));
-                Ok(Value::Null)
-            }
+            "workspace/executeCommand" => json(self.execute_command(params(r.params)?)?),
             method => Err(Failure(
                 ErrorCode::MethodNotFound,
                 format!("`{method}` is not served"),
@@ -658,6 +650,16 @@ impl Server {
         }
         let range = lsp::Range::default();
         self.with_fix_request(&uri, range, None, |r| fixes::resolve_fix_all(r, action))
+    }
+
+    /// The one command, [`fixes::SELECT`]: the client is asked to show the selection.
+    fn execute_command(&mut self, p: lsp::ExecuteCommandParams) -> Result<Value, Failure> {
+        let show = fixes::select(&p).map_err(|why| Failure(ErrorCode::InvalidParams, why))?;
+        self.sent += 1;
+        let id = RequestId::from(format!("tml-{}", self.sent));
+        let method = <lsp::request::ShowDocument as lsp::request::Request>::METHOD;
+        send(&self.connection, Request::new(id, method.to_string(), show));
+        Ok(Value::Null)
     }
 
     /// `f` of the code-action request on the document `uri`, checked first if a check is due.
