@@ -133,6 +133,7 @@ const SURELY_FIXED: &[&str] = &[
     "TML0013_mismatched_end_tag.xml",
     "TML0013_unclosed_action.xml",
     "TML0113_argument_after_action.xml",
+    "TML0114_condition_after_action.xml",
     "TML0116_argument_before_action.xml",
     "TML0205_action_case.xml",
     "TML0205_mode_case.xml",
@@ -500,6 +501,32 @@ fn arguments_after_an_action_are_moved_in_one_level_deeper() {
         },
     ];
     check_cases(&cases, Feasibility::WithoutWorld);
+}
+
+#[test]
+fn an_element_out_of_order_moves_before_the_one_it_should_precede() {
+    let cases = [
+        Case {
+            what: "a mission's skill after its first task",
+            code: codes::ELEMENT_ORDER,
+            applicability: SURE,
+            text: "<mission name=\"m\">\n  <task name=\"a\">\n    <action name=\"TAKE_OFF\"/>\n  </task>\n  <skill name=\"AVOID_OBSTACLES\"/>\n  <task name=\"b\">\n    <action name=\"LAND\"/>\n  </task>\n</mission>\n",
+            fixed: "<mission name=\"m\">\n  <skill name=\"AVOID_OBSTACLES\"/>\n  <task name=\"a\">\n    <action name=\"TAKE_OFF\"/>\n  </task>\n  <task name=\"b\">\n    <action name=\"LAND\"/>\n  </task>\n</mission>\n",
+        },
+        Case {
+            what: "inline",
+            code: codes::ELEMENT_ORDER,
+            applicability: SURE,
+            text: "<mission name=\"m\"><task name=\"a\"><action name=\"TAKE_OFF\"/><repeat times=\"2\"/></task></mission>",
+            fixed: "<mission name=\"m\"><task name=\"a\"><repeat times=\"2\"/><action name=\"TAKE_OFF\"/></task></mission>",
+        },
+    ];
+    check_cases(&cases, Feasibility::WithoutWorld);
+    for case in &cases {
+        let after = fixed(case.text);
+        assert_eq!(after.text, case.fixed, "{}", case.what);
+        assert_eq!(machine(case.text, true), machine(&after.text, true));
+    }
 }
 
 #[test]

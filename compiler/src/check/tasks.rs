@@ -496,8 +496,42 @@ impl<'a> Checker<'_, 'a> {
             )
             .with_label(self.doc.element(before).name_span, format!("this `<{other}>` should follow it"))
             .with_note("the order does not change the meaning; TML writes skills, repeat, conditions, then the body")
-            .with_help(format!("move `<{name}>` before `<{other}>`")),
+            .with_suggestion(
+                format!("move `<{name}>` before `<{other}>`"),
+                self.move_before(el, before),
+                Applicability::MachineApplicable,
+            ),
         );
+    }
+
+    /// The edits that move `el` before `target`: on a line of its own at `target`'s
+    /// indentation where both stand on lines of their own, else inline.
+    fn move_before(&self, el: ElementId, target: ElementId) -> Vec<Edit> {
+        let (doc, layout) = (self.doc, self.layout());
+        let span = doc.element(el).span;
+        let at = doc.element(target).span.start as usize;
+        let (start, end) = (span.start as usize, span.end as usize);
+        let text = doc.text(span);
+        if !(layout.begins_line(start) && layout.ends_line(end) && layout.begins_line(at)) {
+            return vec![Edit::insert(at, text), Edit::new(span, "")];
+        }
+        let (from, to) = (layout.indent_of(start), layout.indent_of(at));
+        let mut moved = to.to_string();
+        for (i, line) in text.split_inclusive('\n').enumerate() {
+            match line.strip_prefix(from) {
+                Some(rest) if i > 0 => {
+                    moved.push_str(to);
+                    moved.push_str(rest);
+                }
+                _ => moved.push_str(line),
+            }
+        }
+        moved.push_str(layout.eol());
+        let line = layout.line_start(at);
+        vec![
+            Edit::insert(line, moved),
+            Edit::new(whole_lines(doc.source, span), ""),
+        ]
     }
 
     pub(super) fn duplicate(&mut self, el: ElementId, first: ElementId) {
