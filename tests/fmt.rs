@@ -853,8 +853,7 @@ fn a_file_that_is_not_xml_is_reported_as_check_reports_it_and_left_alone() {
         but_last_line(but_last_line(&check))
     );
     assert!(
-        but_last_line(&fmt)
-            .ends_with("could not format `bad.xml`: 1 error; it is left as it is")
+        but_last_line(&fmt).ends_with("could not format `bad.xml`: 1 error; it is left as it is")
     );
     assert_eq!(
         fmt.trim_end().lines().last(),

@@ -117,8 +117,8 @@ fn changed(text: &str, span: Span, replacement: &str) -> Option<Edit> {
     }
     let start = span.start as usize + prefix;
     let end = span.end as usize - suffix;
-    Some(Edit {
-        span: Span::new(start, end),
-        replacement: new_rest[..new_rest.len() - suffix].to_string(),
-    })
+    Some(Edit::new(
+        Span::new(start, end),
+        &new_rest[..new_rest.len() - suffix],
+    ))
 }

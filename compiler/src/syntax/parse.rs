@@ -2,7 +2,8 @@
 
 use super::{Attribute, Document, Element, ElementId, Link};
 use crate::codes;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::fix::indent::Layout;
 use crate::limits::Limits;
 use crate::span::Span;
 use quick_xml::errors::{Error as XmlError, SyntaxError};
@@ -71,6 +72,8 @@ pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnos
         stack: Vec::new(),
         diagnostics: Vec::new(),
         root_closed: false,
+        layout: std::cell::OnceCell::new(),
+        scan_budget: std::cell::Cell::new(4 * source.len() + 4096),
     };
     if source.len() > limits.max_file_bytes {
         parser.fatal(too_large(source.len(), limits));
@@ -110,6 +113,11 @@ struct Parser<'a, 'l> {
     stack: Vec<Open>,
     diagnostics: Vec<Diagnostic>,
     root_closed: bool,
+    /// The file's indentation, read once a fix needs it.
+    layout: std::cell::OnceCell<Layout<'a>>,
+    /// Bytes the fixes that close elements may still read, so that a file of many unclosed
+    /// elements costs time linear in its size: past it, no such fix is offered.
+    scan_budget: std::cell::Cell<usize>,
 }
 
 impl<'a> Parser<'a, '_> {
@@ -436,7 +444,7 @@ impl<'a> Parser<'a, '_> {
                     format!("write `\"{value}\"`"),
                     value_span,
                     format!("\"{value}\""),
-                    crate::diagnostic::Applicability::MachineApplicable,
+                    Applicability::MachineApplicable,
                 );
             } else {
                 d = d.with_help("write the value in double quotes, as in name=\"value\"");
@@ -488,17 +496,11 @@ impl<'a> Parser<'a, '_> {
             );
             if let Some(open) = self.stack.last() {
                 let element = self.doc.element(open.id);
-                d = d
-                    .with_label(
-                        element.name_span,
-                        format!("`<{}>` is open here", element.name),
-                    )
-                    .with_replacement(
-                        format!("close `<{}>` instead", element.name),
-                        name_span,
-                        element.name,
-                        crate::diagnostic::Applicability::MaybeIncorrect,
-                    );
+                d = d.with_label(
+                    element.name_span,
+                    format!("`<{}>` is open here", element.name),
+                );
+                d = self.misspelt_end_tag(d, name, span, name_span);
             } else {
                 d = d.with_help("remove it");
             }
@@ -522,7 +524,7 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here is not closed", element.name),
                 );
             }
-            d = d.with_help(format!("add `</{}>` before this tag", innermost.name));
+            d = self.close_before(d, name, span, depth);
             self.fatal(d);
         }
         while self.stack.len() > depth {
@@ -533,6 +535,179 @@ impl<'a> Parser<'a, '_> {
             self.root_closed = true;
         }
         true
+    }
+
+    /// `d`, on the closing tag `span` of `name` that closes the open element at `depth` with
+    /// others inside it still open, with the fix that closes them.
+    fn close_before(&self, d: Diagnostic, name: &str, span: Span, depth: usize) -> Diagnostic {
+        // The element the tag was meant for: by its indentation, when it begins its line.
+        let layout = self.layout();
+        let at = span.start as usize;
+        let indented = |id: ElementId| {
+            let start = self.doc.element(id).span.start as usize;
+            layout.begins_line(start) && layout.indent_of(start) == layout.indent_of(at)
+        };
+        let meant = self.stack[..=depth]
+            .iter()
+            .rposition(|o| self.doc.element(o.id).name == name && indented(o.id))
+            .filter(|_| layout.begins_line(at));
+        let unclosed: Vec<ElementId> = self.stack[meant.unwrap_or(depth) + 1..]
+            .iter()
+            .map(|o| o.id)
+            .collect();
+        let Some((edits, laid_out)) = self.closes(&unclosed, at) else {
+            return d;
+        };
+        let sure = laid_out && meant.is_some();
+        let what = self.close_tags(&unclosed);
+        d.with_suggestion(
+            format!("close {what} before this tag"),
+            edits,
+            if sure {
+                Applicability::MachineApplicable
+            } else {
+                Applicability::MaybeIncorrect
+            },
+        )
+    }
+
+    fn layout(&self) -> &Layout<'a> {
+        self.layout.get_or_init(|| Layout::of(self.source))
+    }
+
+    /// `d` with the fix of a closing tag that matches no open element: its name written as the
+    /// open element's it is a slip of (surely, for the innermost one; the inner ones closed
+    /// before it otherwise), else as the innermost's.
+    fn misspelt_end_tag(
+        &self,
+        d: Diagnostic,
+        name: &str,
+        span: Span,
+        name_span: Span,
+    ) -> Diagnostic {
+        let innermost_first: Vec<&str> = self
+            .stack
+            .iter()
+            .rev()
+            .map(|o| self.doc.element(o.id).name)
+            .collect();
+        let meant = crate::suggest::closest(name, innermost_first.iter().copied())
+            .and_then(|m| innermost_first.iter().position(|n| *n == m));
+        match meant {
+            Some(0) | None => {
+                let open = innermost_first[0];
+                d.with_replacement(
+                    format!("close `<{open}>` instead"),
+                    name_span,
+                    open,
+                    if meant.is_some() {
+                        Applicability::MachineApplicable
+                    } else {
+                        Applicability::MaybeIncorrect
+                    },
+                )
+            }
+            Some(k) => {
+                let open = innermost_first[k];
+                let inner: Vec<ElementId> = self.stack[self.stack.len() - k..]
+                    .iter()
+                    .map(|o| o.id)
+                    .collect();
+                let Some((mut edits, _)) = self.closes(&inner, span.start as usize) else {
+                    return d;
+                };
+                edits.push(Edit::new(name_span, open));
+                let what = self.close_tags(&inner);
+                d.with_suggestion(
+                    format!("close {what}, then `<{open}>`"),
+                    edits,
+                    Applicability::MaybeIncorrect,
+                )
+            }
+        }
+    }
+
+    /// `</a>`, `</a> and </b>`, ... for elements given outermost first, in the order they close.
+    fn close_tags(&self, unclosed: &[ElementId]) -> String {
+        let tags: Vec<String> = unclosed
+            .iter()
+            .rev()
+            .map(|&id| format!("`<{}>`", self.doc.element(id).name))
+            .collect();
+        tags.join(", then ")
+    }
+
+    /// The edits that close `unclosed` (outermost first) by `at` (a closing tag, or the end of
+    /// the text): each where the indentation says its content ends, at the first line after
+    /// its start tag indented no deeper than it, on a line of its own at its indentation. True
+    /// when the indentation says each ends right before `at`, which begins its line: where the
+    /// parser took it to end. None when the scan budget is spent.
+    fn closes(&self, unclosed: &[ElementId], at: usize) -> Option<(Vec<Edit>, bool)> {
+        let cost: usize = unclosed
+            .iter()
+            .map(|&id| at.saturating_sub(self.doc.element(id).span.start as usize))
+            .sum();
+        self.scan_budget
+            .set(self.scan_budget.get().checked_sub(cost)?);
+        let layout = self.layout();
+        let width = |offset: usize| layout.indent_of(offset).chars().count();
+        // The end of a text that does not end its last line: the closes go on a new line.
+        let new_line = at == self.source.len() && !layout.begins_line(at);
+        let at_line = new_line || layout.begins_line(at);
+        let line_of_at = if new_line { at } else { layout.line_start(at) };
+        let comment = |line: usize| self.source[line..].trim_start().starts_with("<!--");
+        let mut points = Vec::with_capacity(unclosed.len());
+        let mut limit = at;
+        let mut laid_out = true;
+        for &id in unclosed {
+            let start = self.doc.element(id).span.start as usize;
+            let own_line = layout.begins_line(start);
+            let found = own_line
+                .then(|| {
+                    layout.lines_after(start, limit).find(|&line| {
+                        line <= limit && width(line) <= width(start) && !comment(line)
+                    })
+                })
+                .flatten();
+            let point = match found {
+                Some(line) => line,
+                None if at_line && own_line && line_of_at <= limit => line_of_at,
+                None => {
+                    laid_out = false;
+                    at
+                }
+            };
+            if point < start || point > limit {
+                laid_out = false;
+            }
+            limit = point;
+            points.push((point, id));
+        }
+        if !laid_out {
+            points.iter_mut().for_each(|p| p.0 = at);
+        }
+        let sure = laid_out && at_line && points.iter().all(|p| p.0 == line_of_at);
+        // Innermost first at each point: they are inserted together, in closing order.
+        let mut edits: Vec<Edit> = Vec::new();
+        for &(point, id) in points.iter().rev() {
+            let element = self.doc.element(id);
+            let tag = format!("</{}>", element.name);
+            let text = if laid_out && (layout.begins_line(point) || new_line) {
+                let indent = layout.indent_of(element.span.start as usize);
+                format!("{indent}{tag}{}", layout.eol())
+            } else {
+                tag
+            };
+            match edits.iter_mut().find(|e| e.span.start as usize == point) {
+                Some(e) => e.replacement.push_str(&text),
+                None if new_line && point == at => {
+                    edits.push(Edit::insert(point, format!("{}{text}", layout.eol())))
+                }
+                None => edits.push(Edit::insert(point, text)),
+            }
+        }
+        edits.sort_by_key(|e| e.span.start);
+        Some((edits, sure))
     }
 
     fn text(&mut self, text: &[u8], span: Span) {
@@ -601,7 +776,7 @@ impl<'a> Parser<'a, '_> {
                 "remove the declaration",
                 span,
                 "",
-                crate::diagnostic::Applicability::MachineApplicable,
+                Applicability::MachineApplicable,
             ),
         );
     }
@@ -622,10 +797,15 @@ impl<'a> Parser<'a, '_> {
                     format!("`<{}>` opened here", element.name),
                 );
             }
-            d = d.with_help(format!(
-                "the file may be truncated; close it with `</{}>`",
-                element.name
-            ));
+            let unclosed: Vec<ElementId> = self.stack.iter().map(|o| o.id).collect();
+            if let Some((edits, _)) = self.closes(&unclosed, end) {
+                let what = self.close_tags(&unclosed);
+                d = d.with_suggestion(
+                    format!("the file may be truncated: close {what} at its end"),
+                    edits,
+                    Applicability::MaybeIncorrect,
+                );
+            }
             self.fatal(d);
         } else if self.doc.root.is_none() && self.doc.well_formed {
             self.fatal(

@@ -9,6 +9,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod fix;
 mod fmt;
 
 use common::generate;
@@ -52,6 +53,13 @@ struct Cli {
     /// Check the missions, graph checks included, and report every problem; write nothing.
     #[arg(long, conflicts_with = "emit")]
     check: bool,
+    /// Apply every machine-applicable suggestion to each FILE, in place (`-`: the fixed text to
+    /// standard output), and report what was fixed and what is left (`docs/diagnostics.md`).
+    #[arg(long, conflicts_with_all = ["check", "emit", "output", "opt_level", "strip"])]
+    fix: bool,
+    /// With `--fix`: print what would change as a unified diff, and write nothing.
+    #[arg(long, requires = "fix")]
+    dry_run: bool,
     /// Write a readable form instead of the binary: `ir` (the state machine as text), `dot` (as
     /// a Graphviz graph) or `asm` (the binary's disassembly).
     #[arg(long, value_enum, value_name = "FORM")]
@@ -276,6 +284,9 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
                 format!("unknown lint group `{lint}`; `-D warnings` is the one there is").into(),
             );
         }
+    }
+    if cli.fix {
+        return fix::run(cli);
     }
     let files: Vec<&str> = cli.files.iter().map(String::as_str).collect();
     match files.as_slice() {

@@ -1,0 +1,184 @@
+//! `tmlc --fix FILE...`: every machine-applicable suggestion applied in place, as `cargo fix`
+//! applies rustc's, by `tml_compiler::fix::fix` (which the language server's "fix all" calls
+//! too). Each file is checked with the profile and world `tmlc FILE --check` would use, and
+//! rewritten only when it changed, through `common::rewrite`: atomically, never over a file that
+//! changed while it was fixed, and through a symbolic link to the file it names. Then what was
+//! fixed and what remains are reported on standard error. `--dry-run` prints a unified diff on
+//! standard output instead and writes nothing; `-` reads standard input and writes the fixed
+//! text to standard output.
+
+use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, TROUBLE, common, read_input};
+use crate::common::report::Level;
+use std::io::Write;
+use std::path::PathBuf;
+use tml_compiler::codes::Code;
+use tml_compiler::compile::Feasibility;
+use tml_compiler::diagnostic::Severity;
+use tml_compiler::fix;
+use tml_compiler::render::SourceFile;
+
+pub fn run(cli: &Cli) -> Result<u8, Stop> {
+    if cli.files.is_empty() {
+        return Err("no mission file given; try `tmlc --fix mission.xml`".into());
+    }
+    if cli.files.iter().filter(|f| *f == "-").count() > 1 {
+        return Err("standard input (`-`) is given more than once".into());
+    }
+    let Some(mut session) = Session::new(cli)? else {
+        return Ok(ERRORS);
+    };
+    let mut status = CLEAN;
+    for file in &cli.files {
+        let code = match fix_file(&mut session, file) {
+            Ok(code) => code,
+            Err(Stop::Closed) => return Err(Stop::Closed),
+            Err(Stop::Usage(message)) => {
+                common::report::message(session.reporter.color(), Level::Error, &message);
+                TROUBLE
+            }
+        };
+        status = status.max(code);
+    }
+    session.reporter.finish();
+    Ok(status)
+}
+
+/// Fixes one file and reports what was fixed and what is left; its exit status.
+fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
+    let cli = session.cli;
+    // The file itself, through any link: the link stays, what it names is rewritten.
+    let target = match file {
+        "-" => None,
+        _ => Some(regular_file(file)?),
+    };
+    let Some((profile, world)) = session.setup(file) else {
+        return Ok(ERRORS);
+    };
+    let limits = session.limits;
+    let (name, bytes) = read_input(file, &limits)?;
+    let text = match tml_compiler::syntax::decode(&bytes, &limits) {
+        Ok(text) => text,
+        Err(d) => {
+            let lossy = String::from_utf8_lossy(&bytes);
+            let source = SourceFile {
+                name: &name,
+                text: &lossy,
+            };
+            session.reporter.diagnostics(&source, &[*d]);
+            return Ok(ERRORS);
+        }
+    };
+    let feasibility = world
+        .as_deref()
+        .map_or(Feasibility::WithoutWorld, Feasibility::In);
+    let fixed = fix::fix(text, &profile, &limits, feasibility);
+    let changed = fixed.text != text;
+    if cli.dry_run {
+        if changed {
+            common::write_stdout(unified_diff(&name, text, &fixed.text).as_bytes())?;
+        }
+    } else {
+        match &target {
+            None => common::write_stdout(fixed.text.as_bytes())?,
+            Some(path) if changed => {
+                #[cfg(debug_assertions)]
+                test_hook(path);
+                common::rewrite(path, &bytes, fixed.text.as_bytes())?;
+            }
+            Some(_) => {}
+        }
+    }
+    let reporter = &mut session.reporter;
+    // As cargo fix says it; JSON lines hold diagnostics only, as for `--check`.
+    if changed && cli.error_format == ErrorFormat::Human {
+        let verb = if cli.dry_run { "Would fix" } else { "Fixed" };
+        let line = format!("{verb} {name} ({})\n", counts(&fixed.applied));
+        let _ = std::io::stderr().write_all(line.as_bytes());
+    }
+    if let Some(stopped) = &fixed.stopped {
+        reporter.message(Level::Warning, &format!("{name}: {stopped}"));
+    }
+    reporter.diagnostics(
+        &SourceFile {
+            name: &name,
+            text: &fixed.text,
+        },
+        &fixed.diagnostics,
+    );
+    let errors = fixed.diagnostics.iter().filter(|d| d.is_error()).count();
+    let warnings = fixed
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .count();
+    if errors > 0 || warnings > 0 {
+        let (level, text) = remaining(&name, errors, warnings);
+        reporter.message(level, &text);
+    }
+    Ok(if errors > 0 || (session.deny_warnings && warnings > 0) {
+        ERRORS
+    } else {
+        CLEAN
+    })
+}
+
+/// The file `file` names, through symbolic links; refused unless it is a regular file, which
+/// alone can be rewritten in place.
+fn regular_file(file: &str) -> Result<PathBuf, String> {
+    let path = std::fs::canonicalize(file).map_err(|e| format!("cannot read `{file}`: {e}"))?;
+    let metadata = std::fs::metadata(&path).map_err(|e| format!("cannot read `{file}`: {e}"))?;
+    if !metadata.is_file() {
+        return Err(format!(
+            "`{file}` is not a regular file: `--fix` rewrites files in place"
+        ));
+    }
+    Ok(path)
+}
+
+/// "3 fixes: 2 TML0206, 1 TML0113".
+fn counts(applied: &std::collections::BTreeMap<Code, usize>) -> String {
+    let total: usize = applied.values().sum();
+    let each: Vec<String> = applied.iter().map(|(c, n)| format!("{n} {c}")).collect();
+    let plural = if total == 1 { "" } else { "es" };
+    format!("{total} fix{plural}: {}", each.join(", "))
+}
+
+fn remaining(name: &str, errors: usize, warnings: usize) -> (Level, String) {
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    match (errors, warnings) {
+        (0, w) => (
+            Level::Warning,
+            format!("{name}: {} left", plural(w, "warning")),
+        ),
+        (e, 0) => (Level::Error, format!("{name}: {} left", plural(e, "error"))),
+        (e, w) => (
+            Level::Error,
+            format!(
+                "{name}: {} and {} left",
+                plural(e, "error"),
+                plural(w, "warning")
+            ),
+        ),
+    }
+}
+
+fn unified_diff(name: &str, old: &str, new: &str) -> String {
+    similar::TextDiff::configure()
+        .algorithm(similar::Algorithm::Patience)
+        .diff_lines(old, new)
+        .unified_diff()
+        .context_radius(3)
+        .header(&format!("a/{name}"), &format!("b/{name}"))
+        .to_string()
+}
+
+/// For the tests only: `TMLC_FIX_TEST_CHANGE` set, the file is changed after it was read and
+/// fixed and before it is rewritten, as an editor saving it would.
+#[cfg(debug_assertions)]
+fn test_hook(path: &std::path::Path) {
+    if std::env::var_os("TMLC_FIX_TEST_CHANGE").is_some()
+        && let Ok(mut f) = std::fs::OpenOptions::new().append(true).open(path)
+    {
+        let _ = f.write_all(b"<!-- saved meanwhile -->\n");
+    }
+}
