@@ -630,7 +630,7 @@ fn tmlc_fix_dry_run_prints_a_unified_diff_and_writes_nothing() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), original);
     let name = path.display();
     assert!(
-        stdout.starts_with(&format!("--- a/{name}\n+++ b/{name}\n@@ ")),
+        stdout.starts_with(&format!("--- {name}\t(original)\n+++ {name}\t(fixed)\n@@ ")),
         "{stdout}"
     );
     assert!(

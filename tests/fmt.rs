@@ -28,6 +28,7 @@ use support::{root, shared, temp_dir, text};
 use tml_compiler::codes::{self, Code};
 use tml_compiler::compile::{self, Options};
 use tml_compiler::format::{self, format, format_range};
+use tml_compiler::layout::{self, Layout};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::span::Span;
@@ -328,12 +329,15 @@ fn indentation_and_line_breaks_are_read_from_the_file() {
         ("<a><b/></a>", 4, "", "  ", "\n"),
     ];
     for (text, offset, indent, unit, newline) in cases {
-        assert_eq!(format::indent_at(text, offset), indent, "{text:?}");
-        assert_eq!(format::indent_unit(text), unit, "{text:?}");
-        assert_eq!(format::line_ending(text), newline, "{text:?}");
+        let layout = Layout::of(text);
+        assert_eq!(layout.indent_of(offset), indent, "{text:?}");
+        assert_eq!(layout.unit(), unit, "{text:?}");
+        assert_eq!(layout.eol(), newline, "{text:?}");
+        assert_eq!(layout::line_ending(text), newline, "{text:?}");
     }
-    assert_eq!(format::indent_at("é\n  x", 1), "");
-    assert_eq!(format::indent_at("a\n  x", 99), "  ");
+    // Mixed line breaks: the first line's, as the formatter writes them.
+    assert_eq!(Layout::of("<a>\r\n<b/>\n<c/>\n</a>\n").eol(), "\r\n");
+    assert_eq!(Layout::of("<a>\n<b/>\r\n<c/>\r\n</a>\r\n").eol(), "\n");
 }
 
 // Layouts of a canonical mission, for the property tests.

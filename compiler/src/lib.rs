@@ -20,6 +20,7 @@ pub mod fix;
 pub mod format;
 pub mod interp;
 pub mod ir;
+pub mod layout;
 pub mod limits;
 pub mod mission;
 pub mod opt;

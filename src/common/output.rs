@@ -493,12 +493,34 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), OutputError> {
     Output::stdout().commit(bytes)
 }
 
+/// The file that a tool rewriting `name` in place rewrites: the one it names through symbolic
+/// links (which stay links), refused unless it is a regular file.
+#[allow(dead_code)] // by tmlc only
+pub fn in_place_target(name: &str) -> Result<PathBuf, String> {
+    let fail = |e: std::io::Error| format!("cannot read `{name}`: {e}");
+    let path = std::fs::canonicalize(name).map_err(fail)?;
+    if !std::fs::metadata(&path).map_err(fail)?.is_file() {
+        return Err(format!(
+            "`{name}` is not a regular file, and only those are rewritten in place; left as it is"
+        ));
+    }
+    Ok(path)
+}
+
 /// Rewrites the file at `path` in place (through [`write_file`]) with `bytes`, unless it no longer
 /// holds `original`: a file that changed while a tool worked on it (an editor saved it) is refused
-/// and left as it is.
+/// and left as it is, and so is a read-only one.
 #[allow(dead_code)]
 pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
-    let now = std::fs::read(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    let fail = |e: std::io::Error| format!("cannot read `{}`: {e}", path.display());
+    if std::fs::metadata(path)
+        .map_err(fail)?
+        .permissions()
+        .readonly()
+    {
+        return Err(format!("`{}` is read-only; left as it is", path.display()));
+    }
+    let now = std::fs::read(path).map_err(fail)?;
     if now != original {
         return Err(format!(
             "`{}` changed while it was being worked on; left as it is, run again",

@@ -16,7 +16,7 @@ mod tasks;
 
 use crate::codes;
 use crate::diagnostic::{self, Applicability, Diagnostic};
-use crate::fix::indent::Layout;
+use crate::layout::Layout;
 use crate::limits::Limits;
 use crate::mission::{Event, Label, LabelId, Mission, Task, TaskId};
 use crate::profile::Profile;

@@ -7,7 +7,8 @@
 
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Suggestion};
-use crate::fix::indent::{self, Child, Layout, Place};
+use crate::fix::indent::{self, Child, Place};
+use crate::layout::Layout;
 use crate::limits::Limits;
 use crate::profile::Profile;
 use crate::span::Span;

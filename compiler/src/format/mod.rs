@@ -13,7 +13,6 @@
 //! gives them; a file with TML errors in well-formed XML is formatted. Everything here is linear
 //! in the size of the file.
 
-mod indent;
 mod order;
 mod print;
 mod range;
@@ -22,10 +21,9 @@ mod tree;
 #[cfg(test)]
 mod tests;
 
-pub use indent::{indent_at, indent_unit, line_ending};
-
 use crate::codes;
 use crate::diagnostic::{self, Diagnostic, Edit};
+use crate::layout::line_ending;
 use crate::limits::Limits;
 use crate::span::Span;
 use crate::syntax;

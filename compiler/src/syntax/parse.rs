@@ -3,7 +3,7 @@
 use super::{Attribute, Document, Element, ElementId, Link};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
-use crate::fix::indent::Layout;
+use crate::layout::Layout;
 use crate::limits::Limits;
 use crate::span::Span;
 use quick_xml::errors::{Error as XmlError, SyntaxError};

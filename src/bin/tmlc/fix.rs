@@ -9,8 +9,8 @@
 
 use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, TROUBLE, common, read_input};
 use crate::common::report::Level;
+use crate::diff;
 use std::io::Write;
-use std::path::PathBuf;
 use tml_compiler::codes::Code;
 use tml_compiler::compile::Feasibility;
 use tml_compiler::diagnostic::Severity;
@@ -49,7 +49,7 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
     // The file itself, through any link: the link stays, what it names is rewritten.
     let target = match file {
         "-" => None,
-        _ => Some(regular_file(file)?),
+        _ => Some(common::in_place_target(file)?),
     };
     let Some((profile, world)) = session.setup(file) else {
         return Ok(ERRORS);
@@ -75,7 +75,9 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
     let changed = fixed.text != text;
     if cli.dry_run {
         if changed {
-            common::write_stdout(unified_diff(&name, text, &fixed.text).as_bytes())?;
+            common::write_stdout(
+                diff::unified(&name, "original", text, "fixed", &fixed.text).as_bytes(),
+            )?;
         }
     } else {
         match &target {
@@ -122,19 +124,6 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
     })
 }
 
-/// The file `file` names, through symbolic links; refused unless it is a regular file, which
-/// alone can be rewritten in place.
-fn regular_file(file: &str) -> Result<PathBuf, String> {
-    let path = std::fs::canonicalize(file).map_err(|e| format!("cannot read `{file}`: {e}"))?;
-    let metadata = std::fs::metadata(&path).map_err(|e| format!("cannot read `{file}`: {e}"))?;
-    if !metadata.is_file() {
-        return Err(format!(
-            "`{file}` is not a regular file: `--fix` rewrites files in place"
-        ));
-    }
-    Ok(path)
-}
-
 /// "3 fixes: 2 TML0206, 1 TML0113".
 fn counts(applied: &std::collections::BTreeMap<Code, usize>) -> String {
     let total: usize = applied.values().sum();
@@ -160,16 +149,6 @@ fn remaining(name: &str, errors: usize, warnings: usize) -> (Level, String) {
             ),
         ),
     }
-}
-
-fn unified_diff(name: &str, old: &str, new: &str) -> String {
-    similar::TextDiff::configure()
-        .algorithm(similar::Algorithm::Patience)
-        .diff_lines(old, new)
-        .unified_diff()
-        .context_radius(3)
-        .header(&format!("a/{name}"), &format!("b/{name}"))
-        .to_string()
 }
 
 /// For the tests only: `TMLC_FIX_TEST_CHANGE` set, the file is changed after it was read and

@@ -6,7 +6,8 @@
 //! checker's diagnostics and left as it is; the others are formatted all the same.
 
 use crate::common::report::{Level, Reporter};
-use crate::common::{Color, OutputError, rewrite, write_stdout};
+use crate::common::{Color, OutputError, in_place_target, rewrite, write_stdout};
+use crate::diff;
 use crate::{CLEAN, ERRORS, ErrorFormat, Stop, TROUBLE};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -117,7 +118,9 @@ impl Run<'_> {
         let changed = formatted != text;
         if self.args.check {
             if changed {
-                self.written(write_stdout(diff(name, text, &formatted).as_bytes()))?;
+                self.written(write_stdout(
+                    diff::unified(name, "original", text, "formatted", &formatted).as_bytes(),
+                ))?;
             }
         } else {
             self.written(write_stdout(formatted.as_bytes()))?;
@@ -131,17 +134,9 @@ impl Run<'_> {
 
     fn in_place(&mut self, path: &Path) -> Result<Outcome, Stop> {
         let name = path.display().to_string();
-        // Through a link to the file it names, so that the link stays a link.
-        let real = match std::fs::canonicalize(path) {
+        let real = match in_place_target(&name) {
             Ok(real) => real,
-            Err(e) => return Ok(self.failed(&format!("cannot read `{name}`: {e}"))),
-        };
-        let metadata = match std::fs::metadata(&real) {
-            Ok(m) if m.is_file() => m,
-            Ok(_) => {
-                return Ok(self.failed(&format!("`{name}` is not a regular file; left as it is")));
-            }
-            Err(e) => return Ok(self.failed(&format!("cannot read `{name}`: {e}"))),
+            Err(message) => return Ok(self.failed(&message)),
         };
         let bytes = match read_capped(&real) {
             Ok(bytes) => bytes,
@@ -154,11 +149,10 @@ impl Run<'_> {
             return Ok(Outcome::Unchanged);
         }
         if self.args.check {
-            self.written(write_stdout(diff(&name, text, &formatted).as_bytes()))?;
+            self.written(write_stdout(
+                diff::unified(&name, "original", text, "formatted", &formatted).as_bytes(),
+            ))?;
             return Ok(Outcome::Changed);
-        }
-        if metadata.permissions().readonly() {
-            return Ok(self.failed(&format!("`{name}` is read-only; left as it is")));
         }
         Ok(match rewrite(&real, &bytes, formatted.as_bytes()) {
             Ok(()) => Outcome::Changed,
@@ -201,77 +195,6 @@ fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
         .take(Limits::DEFAULT.max_file_bytes as u64 + 1)
         .read_to_end(&mut bytes)?;
     Ok(bytes)
-}
-
-/// Changed lines (old and new, after the lines both share at the start and the end) past which
-/// the diff is one hunk: Myers' algorithm takes time (old + new) × distance, which for unrelated
-/// texts of this size is a fraction of a second, and grows with the square.
-const MAX_DIFFED_LINES: usize = 16_384;
-
-/// A unified diff from the file to its formatted form, as `diff -u` writes it and `patch` and
-/// `git apply` read it; past [`MAX_DIFFED_LINES`] one hunk replaces the changed part whole.
-fn diff(name: &str, old: &str, new: &str) -> String {
-    let (old_header, new_header) = (
-        format!("{name}\t(original)"),
-        format!("{name}\t(formatted)"),
-    );
-    let old_lines: Vec<&str> = old.split_inclusive('\n').collect();
-    let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
-    let prefix = old_lines
-        .iter()
-        .zip(&new_lines)
-        .take_while(|(a, b)| a == b)
-        .count();
-    let suffix = old_lines[prefix..]
-        .iter()
-        .rev()
-        .zip(new_lines[prefix..].iter().rev())
-        .take_while(|(a, b)| a == b)
-        .count();
-    let changed = old_lines.len() + new_lines.len() - 2 * (prefix + suffix);
-    if changed <= MAX_DIFFED_LINES {
-        return similar::TextDiff::from_lines(old, new)
-            .unified_diff()
-            .context_radius(3)
-            .header(&old_header, &new_header)
-            .to_string();
-    }
-    let before = prefix.min(3);
-    let after = suffix.min(3);
-    let start = prefix - before;
-    let (old_end, new_end) = (
-        old_lines.len() - suffix + after,
-        new_lines.len() - suffix + after,
-    );
-    let range = |count: usize| match count {
-        0 => format!("{start},0"),
-        n => format!("{},{n}", start + 1),
-    };
-    let mut out = format!(
-        "--- {old_header}\n+++ {new_header}\n@@ -{} +{} @@\n",
-        range(old_end - start),
-        range(new_end - start)
-    );
-    let mut line = |mark: char, text: &str| {
-        out.push(mark);
-        out.push_str(text);
-        if !text.ends_with('\n') {
-            out.push_str("\n\\ No newline at end of file\n");
-        }
-    };
-    for text in &old_lines[start..prefix] {
-        line(' ', text);
-    }
-    for text in &old_lines[prefix..old_lines.len() - suffix] {
-        line('-', text);
-    }
-    for text in &new_lines[prefix..new_lines.len() - suffix] {
-        line('+', text);
-    }
-    for text in &old_lines[old_lines.len() - suffix..old_end] {
-        line(' ', text);
-    }
-    out
 }
 
 /// The `.xml` files under `dir`, in name order, depth first; names that start with `.` and links

@@ -9,6 +9,7 @@
 
 #[path = "../../common.rs"]
 mod common;
+mod diff;
 mod fix;
 mod fmt;
 
