@@ -27,7 +27,7 @@ use std::process::Output;
 use support::{root, shared, temp_dir, text};
 use tml_compiler::codes::{self, Code};
 use tml_compiler::compile::{self, Options};
-use tml_compiler::format::{self, format, format_range};
+use tml_compiler::format::{format, format_range};
 use tml_compiler::layout::{self, Layout};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
