@@ -1,6 +1,8 @@
 //! A language-server client for the tests and the latency benchmark: it starts `tmlc lsp`,
 //! writes JSON-RPC frames to its standard input and reads what it answers, with every wait
-//! bounded so that a broken server fails a test instead of hanging it.
+//! bounded so that a broken server fails a test instead of hanging it. Messages are decoded
+//! when they are waited for, not when they arrive, so that [`Client::request_raw`] can time a
+//! response without the cost of decoding it into a `serde_json::Value`.
 
 #![allow(dead_code)]
 
@@ -16,7 +18,8 @@ pub const WAIT: Duration = Duration::from_secs(30);
 pub struct Client {
     child: Child,
     stdin: Option<ChildStdin>,
-    messages: Receiver<Value>,
+    /// Frame bodies, as received.
+    messages: Receiver<String>,
     next_id: i64,
     /// Messages received while waiting for another, in order.
     pub seen: Vec<Value>,
@@ -121,14 +124,50 @@ impl Client {
     pub fn try_wait_for(&mut self, wait: Duration, want: impl Fn(&Value) -> bool) -> Option<Value> {
         let deadline = Instant::now() + wait;
         loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            match self.messages.recv_timeout(left) {
-                Ok(m) if want(&m) => return Some(m),
-                Ok(m) => self.seen.push(m),
-                Err(RecvTimeoutError::Timeout) => return None,
-                Err(RecvTimeoutError::Disconnected) => {
-                    panic!("the server closed its output; seen: {:#?}", self.seen)
+            let m = decode(&self.next_body(deadline)?);
+            if want(&m) {
+                return Some(m);
+            }
+            self.seen.push(m);
+        }
+    }
+
+    /// The next frame's body, or None past the deadline.
+    fn next_body(&mut self, deadline: Instant) -> Option<String> {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match self.messages.recv_timeout(left) {
+            Ok(body) => Some(body),
+            Err(RecvTimeoutError::Timeout) => None,
+            Err(RecvTimeoutError::Disconnected) => {
+                panic!("the server closed its output; seen: {:#?}", self.seen)
+            }
+        }
+    }
+
+    /// Sends a request and waits for its response, returned as the frame's body (JSON text)
+    /// without decoding its result: only the envelope is read to find it. Other messages are
+    /// decoded into `seen`. An error response is `Err`.
+    pub fn request_raw(&mut self, method: &str, params: Value) -> Result<String, Value> {
+        #[derive(serde::Deserialize)]
+        struct Envelope {
+            id: Option<Value>,
+            method: Option<serde::de::IgnoredAny>,
+            error: Option<Value>,
+        }
+        let id = json!(self.send_request(method, params));
+        let deadline = Instant::now() + WAIT;
+        loop {
+            let body = self
+                .next_body(deadline)
+                .unwrap_or_else(|| panic!("no response within {WAIT:?}; seen: {:#?}", self.seen));
+            match serde_json::from_str::<Envelope>(&body) {
+                Ok(e) if e.id.as_ref() == Some(&id) && e.method.is_none() => {
+                    return match e.error {
+                        Some(error) => Err(error),
+                        None => Ok(body),
+                    };
                 }
+                _ => self.seen.push(decode(&body)),
             }
         }
     }
@@ -256,7 +295,12 @@ pub fn offset(text: &str, line: u64, character: u64) -> usize {
     text.len()
 }
 
-fn read_frame(input: &mut impl BufRead) -> Option<Value> {
+/// A frame's body as JSON (`null` if it is not JSON, which a test then sees).
+fn decode(body: &str) -> Value {
+    serde_json::from_str(body).unwrap_or(Value::Null)
+}
+
+fn read_frame(input: &mut impl BufRead) -> Option<String> {
     let mut length = None;
     loop {
         let mut line = String::new();
@@ -273,5 +317,5 @@ fn read_frame(input: &mut impl BufRead) -> Option<Value> {
     }
     let mut body = vec![0; length?];
     input.read_exact(&mut body).ok()?;
-    serde_json::from_slice(&body).ok()
+    String::from_utf8(body).ok()
 }
