@@ -3,9 +3,10 @@
 //!
 //! Layers, each reading only the one below: [`transport`] frames JSON-RPC on standard input and
 //! output and survives bad input; [`server`] is the synchronous main loop (on `lsp-server`'s
-//! message types) that keeps the open documents, debounces checks and dispatches requests;
-//! [`ide`] answers completion, hover, definition and outline from text and profile alone, in byte
-//! offsets; [`text`], [`to_lsp`] and [`fixes`] translate between the two worlds.
+//! message types, results written as JSON text) that keeps the open documents, debounces checks
+//! and dispatches requests; [`ide`] answers completion, hover, definition, references, rename, outline and folding from
+//! text and profile alone, in byte offsets; [`workspace`] searches the project's missions for
+//! symbols; [`text`], [`to_lsp`] and [`fixes`] translate between the two worlds.
 
 pub mod explain;
 pub mod fixes;
@@ -16,6 +17,7 @@ pub mod text;
 pub mod to_lsp;
 pub mod transport;
 pub mod uri;
+pub mod workspace;
 
 pub use server::{Outcome, run};
 

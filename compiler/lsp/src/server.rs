@@ -9,15 +9,17 @@
 use crate::explain::Explanations;
 use crate::setup::{Settings, Setup, Setups};
 use crate::text::{Encoding, Text};
-use crate::{fixes, ide, to_lsp, transport, uri};
+use crate::transport::{Connection, Outgoing};
+use crate::{fixes, ide, to_lsp, transport, uri, workspace};
 use crossbeam_channel::RecvTimeoutError;
-use lsp_server::{Connection, ErrorCode, Message, Notification, Request, RequestId, Response};
+use lsp_server::{ErrorCode, Message, Notification, Request, RequestId, Response};
 use lsp_types as lsp;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 use tml_compiler::compile::{self, Feasibility, Options};
@@ -62,8 +64,14 @@ pub struct Server {
     others: BTreeSet<String>,
     /// Files other than missions on which problems are shown, so that they can be cleared.
     flagged: BTreeSet<String>,
-    /// Whether the client takes snippets in completions.
+    /// What the client takes: snippets in completions, versioned document changes in
+    /// workspace edits, how many folding ranges.
     snippets: bool,
+    document_changes: bool,
+    fold_limit: Option<usize>,
+    /// The workspace folders, for workspace symbols.
+    folders: Vec<PathBuf>,
+    symbols: workspace::Index,
 }
 
 /// Serves one session on `connection` until `exit`.
@@ -82,7 +90,7 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         Err(e) => (Settings::default(), vec![e]),
     };
     let result = lsp::InitializeResult {
-        capabilities: capabilities(encoding),
+        capabilities: capabilities(encoding, prepare_rename(&params)),
         server_info: Some(lsp::ServerInfo {
             name: "tmlc".to_string(),
             version: Some(env!("CARGO_PKG_VERSION").to_string()),
@@ -99,6 +107,10 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         others: BTreeSet::new(),
         flagged: BTreeSet::new(),
         snippets: snippets(&params),
+        document_changes: document_changes(&params),
+        fold_limit: fold_limit(&params),
+        folders: workspace_folders(&params),
+        symbols: workspace::Index::default(),
         connection,
     };
     server.respond(Response::new_ok(id, result));
@@ -147,7 +159,7 @@ fn wait_for_initialize(
     }
 }
 
-fn send(connection: &Connection, message: impl Into<Message>) {
+fn send(connection: &Connection, message: impl Into<Outgoing>) {
     // The writer is gone only when the client is; the reader then ends the loop.
     let _ = connection.sender.send(message.into());
 }
@@ -176,18 +188,45 @@ fn snippets(params: &lsp::InitializeParams) -> bool {
         .unwrap_or(false)
 }
 
-#[allow(deprecated)]
-fn workspace_root(params: &lsp::InitializeParams) -> Option<std::path::PathBuf> {
-    let folder = params
-        .workspace_folders
-        .as_ref()
-        .and_then(|f| f.first())
-        .map(|f| f.uri.clone())
-        .or_else(|| params.root_uri.clone())?;
-    uri::to_path(&folder)
+fn document_changes(params: &lsp::InitializeParams) -> bool {
+    let workspace = params.capabilities.workspace.as_ref();
+    workspace
+        .and_then(|w| w.workspace_edit.as_ref())
+        .and_then(|e| e.document_changes)
+        .unwrap_or(false)
 }
 
-fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
+fn fold_limit(params: &lsp::InitializeParams) -> Option<usize> {
+    let text = params.capabilities.text_document.as_ref();
+    let limit = text.and_then(|t| t.folding_range.as_ref())?.range_limit?;
+    Some(limit as usize)
+}
+
+fn prepare_rename(params: &lsp::InitializeParams) -> bool {
+    let text = params.capabilities.text_document.as_ref();
+    text.and_then(|t| t.rename.as_ref())
+        .and_then(|r| r.prepare_support)
+        .unwrap_or(false)
+}
+
+fn workspace_root(params: &lsp::InitializeParams) -> Option<PathBuf> {
+    workspace_folders(params).into_iter().next()
+}
+
+/// The workspace folders, else the root URI, as paths.
+#[allow(deprecated)]
+fn workspace_folders(params: &lsp::InitializeParams) -> Vec<PathBuf> {
+    match &params.workspace_folders {
+        Some(folders) if !folders.is_empty() => folders
+            .iter()
+            .filter_map(|f| uri::to_path(&f.uri))
+            .collect(),
+        _ => params.root_uri.iter().filter_map(uri::to_path).collect(),
+    }
+}
+
+/// What the server serves: exactly what `dispatch` answers.
+fn capabilities(encoding: Encoding, prepare_rename: bool) -> lsp::ServerCapabilities {
     lsp::ServerCapabilities {
         position_encoding: Some(match encoding {
             Encoding::Utf8 => lsp::PositionEncodingKind::UTF8,
@@ -208,6 +247,19 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         hover_provider: Some(lsp::HoverProviderCapability::Simple(true)),
         definition_provider: Some(lsp::OneOf::Left(true)),
         document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        references_provider: Some(lsp::OneOf::Left(true)),
+        document_highlight_provider: Some(lsp::OneOf::Left(true)),
+        // The options only for a client that says it sends `prepareRename`.
+        rename_provider: Some(if prepare_rename {
+            lsp::OneOf::Right(lsp::RenameOptions {
+                prepare_provider: Some(true),
+                work_done_progress_options: Default::default(),
+            })
+        } else {
+            lsp::OneOf::Left(true)
+        }),
+        folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
+        workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
         code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
             lsp::CodeActionOptions {
                 code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX, fixes::FIX_ALL]),
@@ -303,25 +355,27 @@ impl Server {
         }
         let method = r.method.clone();
         let caught = catch_unwind(AssertUnwindSafe(|| self.dispatch(r)));
-        let response = match caught {
-            Ok(Ok(value)) => Response::new_ok(id, value),
-            Ok(Err(Failure(code, why))) => Response::new_err(id, code as i32, why),
+        let response: Outgoing = match caught {
+            Ok(Ok(json)) => Outgoing::Result { id, json },
+            Ok(Err(Failure(code, why))) => Response::new_err(id, code as i32, why).into(),
             Err(_) => Response::new_err(
                 id,
                 ErrorCode::InternalError as i32,
                 format!("{method}: internal error (a panic, caught); please report it"),
-            ),
+            )
+            .into(),
         };
-        self.respond(response);
+        send(&self.connection, response);
     }
 
-    fn dispatch(&mut self, r: Request) -> Result<Value, Failure> {
+    /// The result of a request, as JSON text.
+    fn dispatch(&mut self, r: Request) -> Result<String, Failure> {
         let document = r.params.get("textDocument").and_then(|d| d.get("uri"));
         if document
             .and_then(Value::as_str)
             .is_some_and(|u| self.others.contains(u))
         {
-            return Ok(Value::Null);
+            return json(Value::Null);
         }
         match r.method.as_str() {
             "initialize" => Err(Failure(
@@ -330,12 +384,18 @@ impl Server {
             )),
             "shutdown" => {
                 self.shutting_down = true;
-                Ok(Value::Null)
+                json(Value::Null)
             }
             "textDocument/completion" => json(self.completion(params(r.params)?)?),
             "textDocument/hover" => json(self.hover(params(r.params)?)?),
             "textDocument/definition" => json(self.definition(params(r.params)?)?),
             "textDocument/documentSymbol" => json(self.symbols(params(r.params)?)?),
+            "textDocument/references" => json(self.references(params(r.params)?)?),
+            "textDocument/documentHighlight" => json(self.highlights(params(r.params)?)?),
+            "textDocument/prepareRename" => json(self.prepare_rename(params(r.params)?)?),
+            "textDocument/rename" => json(self.rename(params(r.params)?)?),
+            "textDocument/foldingRange" => json(self.folding(params(r.params)?)?),
+            "workspace/symbol" => json(self.workspace_symbols(params(r.params)?)),
             "textDocument/codeAction" => json(self.code_actions(params(r.params)?)?),
             method => Err(Failure(
                 ErrorCode::MethodNotFound,
@@ -573,11 +633,17 @@ impl Server {
     fn completion(&mut self, p: lsp::CompletionParams) -> Result<lsp::CompletionResponse, Failure> {
         let (encoding, snippets) = (self.encoding, self.snippets);
         let (doc, offset, setup) = self.at(&p.text_document_position)?;
-        let items = ide::complete(doc.text.as_str(), offset, &setup.profile)
+        let found = ide::complete(doc.text.as_str(), offset, &setup.profile);
+        let items = found
+            .items
             .into_iter()
-            .map(|c| to_lsp::completion(c, &doc.text, encoding, snippets))
+            .enumerate()
+            .map(|(i, c)| to_lsp::completion(c, i, &doc.text, encoding, snippets))
             .collect();
-        Ok(lsp::CompletionResponse::Array(items))
+        Ok(lsp::CompletionResponse::List(lsp::CompletionList {
+            is_incomplete: found.incomplete,
+            items,
+        }))
     }
 
     fn hover(&mut self, p: lsp::HoverParams) -> Result<Option<lsp::Hover>, Failure> {
@@ -614,6 +680,124 @@ impl Server {
             .map(|s| to_lsp::symbol(s, &doc.text, self.encoding))
             .collect();
         Ok(lsp::DocumentSymbolResponse::Nested(symbols))
+    }
+
+    fn references(
+        &mut self,
+        p: lsp::ReferenceParams,
+    ) -> Result<Option<Vec<lsp::Location>>, Failure> {
+        let encoding = self.encoding;
+        let include = p.context.include_declaration;
+        let (doc, offset, setup) = self.at(&p.text_document_position)?;
+        let found = ide::references(doc.text.as_str(), offset, &setup.profile, include);
+        Ok(found.map(|refs| {
+            refs.into_iter()
+                .map(|r| lsp::Location {
+                    uri: doc.uri.clone(),
+                    range: doc.text.range(r.span, encoding),
+                })
+                .collect()
+        }))
+    }
+
+    fn highlights(
+        &mut self,
+        p: lsp::DocumentHighlightParams,
+    ) -> Result<Option<Vec<lsp::DocumentHighlight>>, Failure> {
+        let encoding = self.encoding;
+        let (doc, offset, setup) = self.at(&p.text_document_position_params)?;
+        let found = ide::highlights(doc.text.as_str(), offset, &setup.profile);
+        Ok(found.map(|refs| {
+            refs.into_iter()
+                .map(|r| to_lsp::highlight(r, &doc.text, encoding))
+                .collect()
+        }))
+    }
+
+    /// The name that a rename at the position changes; an error that says why when there is
+    /// none, which editors show (`null` would only say that nothing can be renamed).
+    fn prepare_rename(
+        &mut self,
+        p: lsp::TextDocumentPositionParams,
+    ) -> Result<lsp::PrepareRenameResponse, Failure> {
+        let encoding = self.encoding;
+        let (doc, offset, setup) = self.at(&p)?;
+        let (span, placeholder) = ide::prepare_rename(doc.text.as_str(), offset, &setup.profile)
+            .map_err(|why| Failure(ErrorCode::RequestFailed, why))?;
+        Ok(lsp::PrepareRenameResponse::RangeWithPlaceholder {
+            range: doc.text.range(span, encoding),
+            placeholder,
+        })
+    }
+
+    fn rename(&mut self, p: lsp::RenameParams) -> Result<lsp::WorkspaceEdit, Failure> {
+        let (encoding, versioned) = (self.encoding, self.document_changes);
+        let (doc, offset, setup) = self.at(&p.text_document_position)?;
+        let edits = ide::rename(doc.text.as_str(), offset, &setup.profile, &p.new_name)
+            .map_err(|why| Failure(ErrorCode::RequestFailed, why))?;
+        let edits = edits
+            .iter()
+            .map(|e| to_lsp::text_edit(e, &doc.text, encoding))
+            .collect();
+        Ok(to_lsp::workspace_edit(
+            &doc.uri,
+            doc.version,
+            edits,
+            versioned,
+        ))
+    }
+
+    fn folding(&mut self, p: lsp::FoldingRangeParams) -> Result<Vec<lsp::FoldingRange>, Failure> {
+        let doc = self.document(&p.text_document.uri)?;
+        let folds = ide::folding_ranges(doc.text.as_str());
+        let folds = match self.fold_limit {
+            Some(limit) => ide::outermost_folds(folds, limit),
+            None => folds,
+        };
+        Ok(folds.into_iter().map(to_lsp::folding_range).collect())
+    }
+
+    fn workspace_symbols(&mut self, p: lsp::WorkspaceSymbolParams) -> lsp::WorkspaceSymbolResponse {
+        let roots = self.projects();
+        let open: Vec<workspace::Open> = self
+            .documents
+            .values()
+            .map(|d| workspace::Open {
+                uri: &d.uri,
+                version: d.version,
+                text: &d.text,
+            })
+            .collect();
+        let found = self.symbols.search(&roots, &open, &p.query, self.encoding);
+        for note in found.notes {
+            if self.shown.insert(note.clone()) {
+                self.log(lsp::MessageType::INFO, note);
+            }
+        }
+        lsp::WorkspaceSymbolResponse::Flat(found.symbols)
+    }
+
+    /// The folders whose missions workspace symbols search: the folder of the nearest
+    /// `tml.toml` of each open mission and of each workspace folder; the workspace folders when
+    /// there is none.
+    fn projects(&self) -> Vec<PathBuf> {
+        let documents = self
+            .documents
+            .values()
+            .filter_map(|d| uri::to_path(&d.uri)?.parent().map(PathBuf::from));
+        let projects: BTreeSet<PathBuf> = documents
+            .chain(self.folders.iter().cloned())
+            .filter_map(|dir| {
+                tml_compiler::project::find(&dir)?
+                    .parent()
+                    .map(PathBuf::from)
+            })
+            .collect();
+        if projects.is_empty() {
+            self.folders.clone()
+        } else {
+            projects.into_iter().collect()
+        }
     }
 
     fn code_actions(&mut self, p: lsp::CodeActionParams) -> Result<Vec<lsp::CodeAction>, Failure> {
@@ -662,8 +846,8 @@ fn is_mission(uri: &lsp::Uri, language: &str) -> bool {
     language != "toml" && !uri.as_str().ends_with(".toml")
 }
 
-fn json(value: impl Serialize) -> Result<Value, Failure> {
-    serde_json::to_value(value).map_err(|e| Failure(ErrorCode::InternalError, e.to_string()))
+fn json(value: impl Serialize) -> Result<String, Failure> {
+    serde_json::to_string(&value).map_err(|e| Failure(ErrorCode::InternalError, e.to_string()))
 }
 
 fn not_open(uri: &lsp::Uri) -> Failure {

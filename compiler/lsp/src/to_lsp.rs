@@ -4,8 +4,9 @@ use crate::explain::Explanations;
 use crate::ide;
 use crate::text::{Encoding, Text};
 use lsp_types as lsp;
+use std::collections::HashMap;
 use tml_compiler::codes;
-use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::diagnostic::{Diagnostic, Edit, Severity};
 
 pub fn diagnostic(
     d: &Diagnostic,
@@ -74,10 +75,15 @@ fn tag(code: codes::Code) -> Option<lsp::DiagnosticTag> {
     }
 }
 
-/// A completion item; an attribute name comes with `="…"` and the cursor between the quotes
-/// when the client takes snippets and no `=` follows already.
+/// A completion item, the `index`-th the IDE gives; an attribute name comes with `="…"` and the
+/// cursor between the quotes when the client takes snippets and no `=` follows already. Its
+/// `sortText` puts current names before D0 ones, each in the IDE's order: editors show items by
+/// it when their own ranking ties (Neovim's omnifunc always), and by label otherwise, which
+/// put `<behavior` first after `<`.
+#[allow(deprecated)]
 pub fn completion(
     c: ide::Completion,
+    index: usize,
     text: &Text,
     encoding: Encoding,
     snippets: bool,
@@ -114,6 +120,9 @@ pub fn completion(
         tags: c
             .deprecated
             .then(|| vec![lsp::CompletionItemTag::DEPRECATED]),
+        // The tag's older form, for clients before LSP 3.15.
+        deprecated: c.deprecated.then_some(true),
+        sort_text: Some(format!("{}{index:05}", u8::from(c.deprecated))),
         text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
             range: text.range(c.replace, encoding),
             new_text,
@@ -182,4 +191,64 @@ pub fn symbol(s: ide::Symbol, text: &Text, encoding: Encoding) -> lsp::DocumentS
 fn contains(outer: lsp::Range, inner: lsp::Range) -> bool {
     let key = |p: lsp::Position| (p.line, p.character);
     key(outer.start) <= key(inner.start) && key(inner.end) <= key(outer.end)
+}
+
+pub fn highlight(r: ide::Reference, text: &Text, encoding: Encoding) -> lsp::DocumentHighlight {
+    lsp::DocumentHighlight {
+        range: text.range(r.span, encoding),
+        kind: Some(match r.kind {
+            ide::ReferenceKind::Text => lsp::DocumentHighlightKind::TEXT,
+            ide::ReferenceKind::Read => lsp::DocumentHighlightKind::READ,
+            ide::ReferenceKind::Write => lsp::DocumentHighlightKind::WRITE,
+        }),
+    }
+}
+
+pub fn folding_range(f: ide::Fold) -> lsp::FoldingRange {
+    lsp::FoldingRange {
+        start_line: f.start_line,
+        start_character: None,
+        end_line: f.end_line,
+        end_character: None,
+        kind: match f.kind {
+            ide::FoldKind::Comment => Some(lsp::FoldingRangeKind::Comment),
+            ide::FoldKind::Element => None,
+        },
+        collapsed_text: None,
+    }
+}
+
+pub fn text_edit(e: &Edit, text: &Text, encoding: Encoding) -> lsp::TextEdit {
+    lsp::TextEdit {
+        range: text.range(e.span, encoding),
+        new_text: e.replacement.clone(),
+    }
+}
+
+/// Edits of one document: as a change of its `version` when the client takes versioned
+/// changes (it then refuses them if the document changed meanwhile), else by URI.
+pub fn workspace_edit(
+    uri: &lsp::Uri,
+    version: i32,
+    edits: Vec<lsp::TextEdit>,
+    versioned: bool,
+) -> lsp::WorkspaceEdit {
+    if versioned {
+        let change = lsp::TextDocumentEdit {
+            text_document: lsp::OptionalVersionedTextDocumentIdentifier {
+                uri: uri.clone(),
+                version: Some(version),
+            },
+            edits: edits.into_iter().map(lsp::OneOf::Left).collect(),
+        };
+        lsp::WorkspaceEdit {
+            document_changes: Some(lsp::DocumentChanges::Edits(vec![change])),
+            ..Default::default()
+        }
+    } else {
+        lsp::WorkspaceEdit {
+            changes: Some(HashMap::from([(uri.clone(), edits)])),
+            ..Default::default()
+        }
+    }
 }

@@ -3,11 +3,51 @@
 //! `lsp_server::Connection::stdio` stops reading at the first malformed message and sizes its
 //! buffer by the peer's `Content-Length`. Ours bounds every message, skips what it cannot read
 //! and tells the main loop so, then goes on: a bad message never brings the server down.
+//!
+//! Results go out as JSON text written straight from the LSP types ([`Outgoing::Result`]):
+//! `lsp_server::Response` holds a `serde_json::Value`, and building, serializing and dropping
+//! that tree cost six times what writing the text does (the outline of a 10,000-task mission is
+//! 2 MB of JSON; `docs/performance.md`).
 
 use crossbeam_channel::{Receiver, Sender, bounded};
-use lsp_server::{Connection, Message};
+use lsp_server::{Message, RequestId};
 use std::io::{self, BufRead, Read, Write};
 use std::thread;
+
+/// What the main loop sends to the client.
+#[derive(Debug)]
+pub enum Outgoing {
+    Message(Message),
+    /// A successful response, its result already JSON text.
+    Result {
+        id: RequestId,
+        json: String,
+    },
+}
+
+impl From<Message> for Outgoing {
+    fn from(m: Message) -> Outgoing {
+        Outgoing::Message(m)
+    }
+}
+
+impl From<lsp_server::Response> for Outgoing {
+    fn from(r: lsp_server::Response) -> Outgoing {
+        Outgoing::Message(r.into())
+    }
+}
+
+impl From<lsp_server::Notification> for Outgoing {
+    fn from(n: lsp_server::Notification) -> Outgoing {
+        Outgoing::Message(n.into())
+    }
+}
+
+/// Both directions of a session.
+pub struct Connection {
+    pub sender: Sender<Outgoing>,
+    pub receiver: Receiver<Message>,
+}
 
 /// The largest message read: a mission at the compiler's size limit, escaped as JSON.
 pub const MAX_MESSAGE_BYTES: usize = 160 << 20;
@@ -46,7 +86,7 @@ impl Threads {
 /// A connection on standard input and output.
 pub fn stdio() -> (Connection, Threads) {
     let (reader_sender, reader_receiver) = bounded::<Message>(0);
-    let (writer_sender, writer_receiver) = bounded::<Message>(0);
+    let (writer_sender, writer_receiver) = bounded::<Outgoing>(0);
     let reader = thread::Builder::new()
         .name("tml-lsp-reader".into())
         .spawn(move || {
@@ -65,11 +105,27 @@ pub fn stdio() -> (Connection, Threads) {
     (connection, Threads { reader, writer })
 }
 
-fn write_all(out: &mut impl Write, messages: &Receiver<Message>) -> io::Result<()> {
+fn write_all(out: &mut impl Write, messages: &Receiver<Outgoing>) -> io::Result<()> {
     for message in messages {
-        message.write(out)?;
+        write(out, &message)?;
     }
     Ok(())
+}
+
+/// Writes one framed message and flushes it.
+pub fn write(out: &mut impl Write, message: &Outgoing) -> io::Result<()> {
+    match message {
+        Outgoing::Message(m) => m.write(out),
+        Outgoing::Result { id, json } => {
+            let id = serde_json::to_string(id)?;
+            let head = format!("{{\"jsonrpc\":\"2.0\",\"id\":{id},\"result\":");
+            let length = head.len() + json.len() + 1;
+            write!(out, "Content-Length: {length}\r\n\r\n{head}")?;
+            out.write_all(json.as_bytes())?;
+            out.write_all(b"}")?;
+            out.flush()
+        }
+    }
 }
 
 /// Reads frames until the input ends (or the exit notification), sending each on.
@@ -282,6 +338,30 @@ mod tests {
 
     fn framed(body: &str) -> String {
         format!("Content-Length: {}\r\n\r\n{body}", body.len())
+    }
+
+    #[test]
+    fn a_result_written_as_text_reads_back_as_the_response() {
+        let mut out = Vec::new();
+        let id = RequestId::from("a\"b".to_string());
+        let json = r#"[{"label":"é🚁"}]"#.to_string();
+        write(
+            &mut out,
+            &Outgoing::Result {
+                id: id.clone(),
+                json,
+            },
+        )
+        .unwrap();
+        let got = frames(&out);
+        let [Frame::Message(Message::Response(r))] = got.as_slice() else {
+            panic!("{got:?}");
+        };
+        assert_eq!(r.id, id);
+        assert_eq!(
+            r.response_result.as_ref().ok(),
+            Some(&serde_json::json!([{"label": "é🚁"}]))
+        );
     }
 
     #[test]

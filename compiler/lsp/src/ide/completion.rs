@@ -6,10 +6,13 @@
 //! through: they still check, with a warning. The editor filters by what is typed (`replace` is
 //! the whole word or value under the cursor, and a missing closing quote is part of `insert`);
 //! only the document's tasks and labels, thousands in a large mission, are filtered here first,
-//! loosely enough (the typed characters in order) never to hide one the editor would show.
+//! loosely enough (the typed characters in order) never to hide one the editor would show, and
+//! at most [`MAX_DOCUMENT_ITEMS`] of them are given, the best matches first (the name starts
+//! with what is typed, then holds it, then holds its characters in order), the list marked
+//! incomplete so that the editor asks again as more is typed (as clangd does).
 
 use super::context::{self, At, Role, Tree};
-use super::{Completion, CompletionKind, hover};
+use super::{Completion, CompletionKind, Completions, hover};
 use std::collections::{HashMap, HashSet};
 use tml_compiler::Span;
 use tml_compiler::check::schema;
@@ -17,11 +20,17 @@ use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::describe::{self, Style};
 use tml_compiler::profile::{ActionId, ArgType, Found, ParamType, ParameterId, Profile, SkillId};
 
-pub fn complete(text: &str, offset: usize, profile: &Profile) -> Vec<Completion> {
+/// The most of the document's own tasks or labels offered at once.
+pub const MAX_DOCUMENT_ITEMS: usize = 1000;
+
+pub fn complete(text: &str, offset: usize, profile: &Profile) -> Completions {
     let tree = Tree::new(text);
     let o = context::clamp(text, offset);
-    match context::locate(&tree, o) {
-        At::AttributeValue { element, attr } => values(&tree, profile, element, attr, o),
+    let mut incomplete = false;
+    let items = match context::locate(&tree, o) {
+        At::AttributeValue { element, attr } => {
+            values(&tree, profile, element, attr, o, &mut incomplete)
+        }
         At::ElementName { element, word } => {
             let parent = tree.elements[element].parent.map(|p| tree.name(p));
             elements(parent, word)
@@ -34,7 +43,8 @@ pub fn complete(text: &str, offset: usize, profile: &Profile) -> Vec<Completion>
             })
             .unwrap_or_default(),
         At::Content { .. } | At::Nowhere => Vec::new(),
-    }
+    };
+    Completions { items, incomplete }
 }
 
 fn item(label: &str, kind: CompletionKind, replace: Span, insert: String) -> Completion {
@@ -52,27 +62,15 @@ fn item(label: &str, kind: CompletionKind, replace: Span, insert: String) -> Com
 /// Text for an attribute value between `quote`s, with the closing quote when it is missing.
 struct ValueSlot {
     replace: Span,
-    quote: char,
+    quote: u8,
     close: bool,
 }
 
 impl ValueSlot {
     fn insert(&self, value: &str) -> String {
-        if !self.close && !value.contains(['&', '<', '"', '\'']) {
-            return value.to_string();
-        }
-        let mut out = String::with_capacity(value.len() + 1);
-        for c in value.chars() {
-            match c {
-                '&' => out.push_str("&amp;"),
-                '<' => out.push_str("&lt;"),
-                '"' if self.quote == '"' => out.push_str("&quot;"),
-                '\'' if self.quote == '\'' => out.push_str("&apos;"),
-                c => out.push(c),
-            }
-        }
+        let mut out = context::escape(value, self.quote);
         if self.close {
-            out.push(self.quote);
+            out.push(self.quote as char);
         }
         out
     }
@@ -88,6 +86,7 @@ fn values(
     element: usize,
     attr: usize,
     o: usize,
+    incomplete: &mut bool,
 ) -> Vec<Completion> {
     let a = tree.attr_at(attr);
     let Some(replace) = a.value else {
@@ -97,7 +96,7 @@ fn values(
     let typed = tree.text(Span::new(replace.start as usize, o)).trim_start();
     let slot = ValueSlot {
         replace,
-        quote: a.quote as char,
+        quote: a.quote,
         close: !a.closed,
     };
     match context::role(tree, profile, element, attr) {
@@ -130,13 +129,14 @@ fn values(
                 _ => Vec::new(),
             }
         }
-        Role::TaskReference => tasks(tree, typed, &slot),
-        Role::Label(context::LabelRole::Read) => labels(tree, profile, typed, &slot),
+        Role::TaskReference => tasks(tree, typed, &slot, incomplete),
+        Role::Label(context::LabelRole::Read) => labels(tree, profile, typed, &slot, incomplete),
         Role::Mode => modes(&slot),
         Role::ArgumentName(None)
         | Role::ConditionValue { .. }
         | Role::Label(context::LabelRole::Write)
         | Role::TaskName
+        | Role::EventName
         | Role::Other => Vec::new(),
     }
 }
@@ -332,36 +332,35 @@ fn modes(slot: &ValueSlot) -> Vec<Completion> {
         .collect()
 }
 
-/// Whether every character of `typed` appears in `label` in order, ignoring case: what an
-/// editor's fuzzy filter asks of an item at least, so leaving out the others changes nothing it
-/// shows, and the list stays a superset while more is typed.
-fn fuzzy_matches(typed: &str, label: &str) -> bool {
-    let mut chars = label.chars().flat_map(char::to_lowercase);
-    typed
-        .chars()
-        .flat_map(char::to_lowercase)
-        .all(|t| chars.any(|c| c == t))
+/// How well `label` matches what is `typed`, ignoring case ([`super::match_rank`]); None when
+/// it does not hold the typed characters in order (what an editor's fuzzy filter asks of an item
+/// at least, so leaving out the others changes nothing it shows, and the list stays a superset
+/// while more is typed).
+fn rank(typed: &str, label: &str) -> Option<u8> {
+    super::match_rank(&typed.to_lowercase(), &label.to_lowercase())
+}
+
+/// The best `MAX_DOCUMENT_ITEMS` of ranked items (by rank, then in the order given).
+fn best<T>(mut ranked: Vec<(u8, T)>, incomplete: &mut bool) -> impl Iterator<Item = T> {
+    ranked.sort_by_key(|(rank, _)| *rank);
+    if ranked.len() > MAX_DOCUMENT_ITEMS {
+        ranked.truncate(MAX_DOCUMENT_ITEMS);
+        *incomplete = true;
+    }
+    ranked.into_iter().map(|(_, item)| item)
 }
 
 /// Every task: by its name when no other task has it, else (or when a path is being typed) by
 /// its path from the root. Only those that match what is typed: a large mission has thousands.
-fn tasks(tree: &Tree, typed: &str, slot: &ValueSlot) -> Vec<Completion> {
+fn tasks(tree: &Tree, typed: &str, slot: &ValueSlot, incomplete: &mut bool) -> Vec<Completion> {
     let tasks = context::tasks(tree);
     let by_path = typed.contains('/');
     let mut count: HashMap<&str, u32> = HashMap::with_capacity(tasks.len());
     for t in &tasks {
         *count.entry(&*t.name).or_default() += 1;
     }
-    // Parents come before their children: each path extends its parent's.
-    let mut paths: Vec<String> = Vec::with_capacity(tasks.len());
-    for t in &tasks {
-        let path = match t.parent {
-            Some(p) => format!("{}/{}", paths[p as usize], t.name),
-            None => t.name.to_string(),
-        };
-        paths.push(path);
-    }
-    tasks
+    let paths = context::paths(&tasks);
+    let ranked = tasks
         .iter()
         .zip(paths)
         .filter(|(t, _)| !t.name.is_empty())
@@ -372,30 +371,33 @@ fn tasks(tree: &Tree, typed: &str, slot: &ValueSlot) -> Vec<Completion> {
             } else {
                 (path, None)
             };
-            if !fuzzy_matches(typed, &label) {
-                return None;
-            }
-            let insert = slot.insert(&label);
-            Some(Completion {
-                label,
-                kind: CompletionKind::Task,
-                detail,
-                documentation: None,
-                replace: slot.replace,
-                insert,
-                deprecated: false,
-            })
+            Some((rank(typed, &label)?, (label, detail)))
+        })
+        .collect();
+    best(ranked, incomplete)
+        .map(|(label, detail)| Completion {
+            detail,
+            ..slot.item(&label, CompletionKind::Task)
         })
         .collect()
 }
 
 /// The labels memorized in the document that match what is typed, each once, in document order.
-fn labels(tree: &Tree, profile: &Profile, typed: &str, slot: &ValueSlot) -> Vec<Completion> {
+fn labels(
+    tree: &Tree,
+    profile: &Profile,
+    typed: &str,
+    slot: &ValueSlot,
+    incomplete: &mut bool,
+) -> Vec<Completion> {
     let mut seen = HashSet::new();
-    context::label_writes(tree, profile)
+    let ranked = context::label_writes(tree, profile)
         .into_iter()
-        .filter(|(l, _)| !l.is_empty() && fuzzy_matches(typed, l) && seen.insert(l.clone()))
-        .map(|(l, _)| Completion {
+        .filter(|(l, _)| !l.is_empty() && seen.insert(l.clone()))
+        .filter_map(|(l, _)| Some((rank(typed, &l)?, l)))
+        .collect();
+    best(ranked, incomplete)
+        .map(|l| Completion {
             detail: Some("memorized point".to_string()),
             ..slot.item(&l, CompletionKind::Label)
         })
@@ -472,7 +474,7 @@ mod tests {
     fn complete_at(marked: &str) -> Vec<Completion> {
         let at = marked.find("$0").expect("a $0 marker");
         let text = marked.replacen("$0", "", 1);
-        complete(&text, at, &Profile::builtin())
+        complete(&text, at, &Profile::builtin()).items
     }
 
     const MISSION: &str = r#"<mission name="Survey é 😀">
@@ -798,7 +800,7 @@ mod tests {
         let marked = in_task("<action name=\"GO_$0TO\"/>");
         let at = marked.find("$0").unwrap();
         let text = marked.replacen("$0", "", 1);
-        let got = complete(&text, at, &Profile::builtin());
+        let got = complete(&text, at, &Profile::builtin()).items;
         let go = got.iter().find(|c| c.label == "GO_TO_POINT").unwrap();
         assert_eq!(&text[go.replace.range()], "GO_TO");
         assert_eq!(go.insert, "GO_TO_POINT");
@@ -822,7 +824,7 @@ mod tests {
         let marked = in_task("<action name=\"WA$0\n");
         let at = marked.find("$0").unwrap();
         let text = marked.replacen("$0", "", 1);
-        let got = complete(&text, at, &Profile::builtin());
+        let got = complete(&text, at, &Profile::builtin()).items;
         let wait = got.iter().find(|c| c.label == "WAIT").unwrap();
         assert_eq!(&text[wait.replace.range()], "WA");
         assert_eq!(wait.insert, "WAIT\"");

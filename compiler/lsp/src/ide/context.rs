@@ -337,6 +337,14 @@ impl<'a> Tree<'a> {
         })
     }
 
+    /// The comments, terminated or not, in document order.
+    pub fn comments(&self) -> impl Iterator<Item = Span> + '_ {
+        self.quiet
+            .iter()
+            .map(|(s, _)| *s)
+            .filter(|s| self.text[s.range()].starts_with("<!--"))
+    }
+
     pub fn top_level(&self) -> impl Iterator<Item = usize> + '_ {
         let mut next = 0;
         std::iter::from_fn(move || {
@@ -588,17 +596,155 @@ pub(crate) fn argument_label(
     Some((attr, role))
 }
 
-/// Every label-writing attribute (MEMORIZE_POINT's), as (label, index of the attribute).
-pub(crate) fn label_writes(tree: &Tree, profile: &Profile) -> Vec<(String, usize)> {
+/// Every attribute that names a memory label, in document order: (label, index of the
+/// attribute, written or read). Arguments write or read as their profile says; a condition's
+/// `label` reads, and so does a `parameter` the profile does not have tested with `known`, which
+/// the checker reads as the label it names (TML0401).
+pub(crate) fn label_uses(tree: &Tree, profile: &Profile) -> Vec<(String, usize, LabelRole)> {
     (0..tree.elements.len())
-        .filter(|&e| tree.name(e) == "argument")
-        .filter_map(|e| match argument_label(tree, profile, e)? {
-            (attr, LabelRole::Write) => {
-                Some((tree.value(tree.attr_at(attr)).trim().to_string(), attr))
-            }
+        .filter_map(|e| match tree.name(e) {
+            "argument" => argument_label(tree, profile, e),
+            "condition" => condition_label(tree, profile, e).map(|a| (a, LabelRole::Read)),
             _ => None,
         })
+        .map(|(attr, role)| {
+            let label = tree.value(tree.attr_at(attr)).trim().to_string();
+            (label, attr, role)
+        })
         .collect()
+}
+
+/// The attribute of a `<condition>` that reads a label, as the checker reads one.
+fn condition_label(tree: &Tree, profile: &Profile, e: usize) -> Option<usize> {
+    if let Some(label) = tree.attr_index(e, "label") {
+        return Some(label);
+    }
+    let parameter = tree.attr_index(e, "parameter")?;
+    let known = tree
+        .attr_value(e, "comparison")
+        .is_some_and(|c| profile::names_fold(&c) == "known");
+    let unknown = profile
+        .find_parameter(tree.value(tree.attr_at(parameter)).trim())
+        .is_none();
+    let alone = tree.attr(e, "currentTask").is_none() && tree.attr(e, "current_task").is_none();
+    (known && unknown && alone).then_some(parameter)
+}
+
+/// Every label-writing attribute (MEMORIZE_POINT's), as (label, index of the attribute).
+pub(crate) fn label_writes(tree: &Tree, profile: &Profile) -> Vec<(String, usize)> {
+    label_uses(tree, profile)
+        .into_iter()
+        .filter(|(_, _, role)| *role == LabelRole::Write)
+        .map(|(label, attr, _)| (label, attr))
+        .collect()
+}
+
+/// Every attribute that is a task reference, as (element, index of the attribute).
+pub(crate) fn task_references(tree: &Tree, profile: &Profile) -> Vec<(usize, usize)> {
+    let mut found = Vec::new();
+    for e in 0..tree.elements.len() {
+        if !matches!(tree.name(e), "condition" | "termination" | "argument") {
+            continue;
+        }
+        let (start, end) = tree.elements[e].attrs;
+        for attr in start..end {
+            let name = tree.text(tree.attrs[attr].name);
+            if matches!(name, "currentTask" | "current_task" | "task" | "value")
+                && role(tree, profile, e, attr) == Role::TaskReference
+            {
+                found.push((e, attr));
+            }
+        }
+    }
+    found
+}
+
+/// The characters of an attribute's value as [`Tree::value`] reads them, each with the span of
+/// the text it comes from (a reference such as `&amp;` gives one character for several bytes).
+fn decoded(tree: &Tree, attr: &Attr) -> Vec<(char, Span)> {
+    let Some(v) = attr.value else {
+        return Vec::new();
+    };
+    let raw = tree.text(v);
+    let base = v.start as usize;
+    let literal = || {
+        raw.char_indices()
+            .map(|(i, c)| (c, span(base + i, base + i + c.len_utf8())))
+            .collect()
+    };
+    // As `Tree::value`: written as it is when its references do not all parse.
+    if !raw.contains('&') || quick_xml::escape::unescape(raw).is_err() {
+        return literal();
+    }
+    let mut out = Vec::with_capacity(raw.len());
+    let mut chars = raw.char_indices();
+    while let Some((i, c)) = chars.next() {
+        let reference = (c == '&')
+            .then(|| raw[i..].find(';').map(|k| i + k + 1))
+            .flatten()
+            .and_then(|end| Some((end, quick_xml::escape::unescape(&raw[i..end]).ok()?)));
+        match reference {
+            Some((end, text)) => {
+                out.extend(text.chars().map(|d| (d, span(base + i, base + end))));
+                while chars.clone().next().is_some_and(|(k, _)| k < end) {
+                    chars.next();
+                }
+            }
+            None => out.push((c, span(base + i, base + i + c.len_utf8()))),
+        }
+    }
+    out
+}
+
+/// The span of the characters in `chars`, white space at either end left out; None when
+/// nothing else is there.
+fn trimmed_span(chars: &[(char, Span)]) -> Option<Span> {
+    let first = chars.iter().position(|(c, _)| !c.is_whitespace())?;
+    let last = chars.iter().rposition(|(c, _)| !c.is_whitespace())?;
+    Some(span(
+        chars[first].1.start as usize,
+        chars[last].1.end as usize,
+    ))
+}
+
+/// Where an attribute's value is written without the white space around it (what the checker
+/// compares); None when it is empty or blank.
+pub(crate) fn trimmed_value(tree: &Tree, attr: usize) -> Option<Span> {
+    trimmed_span(&decoded(tree, tree.attr_at(attr)))
+}
+
+/// The segments of a task reference as the checker reads them
+/// (`check::references::path_segments`: split at `/`, trimmed, empty ones left out), each with
+/// where it is written.
+pub(crate) fn segments(tree: &Tree, attr: usize) -> Vec<(String, Span)> {
+    let chars = decoded(tree, tree.attr_at(attr));
+    chars
+        .split(|(c, _)| *c == '/')
+        .filter_map(|piece| {
+            let at = trimmed_span(piece)?;
+            let name: String = piece
+                .iter()
+                .filter(|(_, s)| at.start <= s.start && s.end <= at.end)
+                .map(|(c, _)| *c)
+                .collect();
+            Some((name, at))
+        })
+        .collect()
+}
+
+/// `value` as the text of an attribute between `quote`s: `&`, `<` and that quote escaped.
+pub(crate) fn escape(value: &str, quote: u8) -> String {
+    let mut out = String::with_capacity(value.len());
+    for c in value.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '"' if quote == b'"' => out.push_str("&quot;"),
+            '\'' if quote == b'\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// A task as the checker collects it: a `<task>` under the root element or under a task.
@@ -645,6 +791,19 @@ pub(crate) fn resolve(tasks: &[Task], path: &str) -> Vec<u32> {
     tml_compiler::check::references::resolve_path(&pairs, path)
 }
 
+/// Every task's path from the root, by task (parents come first: each extends its parent's).
+pub(crate) fn paths(tasks: &[Task]) -> Vec<String> {
+    let mut paths: Vec<String> = Vec::with_capacity(tasks.len());
+    for t in tasks {
+        let path = match t.parent {
+            Some(p) => format!("{}/{}", paths[p as usize], t.name),
+            None => t.name.to_string(),
+        };
+        paths.push(path);
+    }
+    paths
+}
+
 /// A task's path from the root.
 pub(crate) fn path(tasks: &[Task], t: u32) -> String {
     let mut names: Vec<&str> = std::iter::successors(Some(t), |&t| tasks[t as usize].parent)
@@ -676,6 +835,8 @@ pub(crate) enum Role {
     },
     TaskReference,
     TaskName,
+    /// An `<event>`'s `name`.
+    EventName,
     Label(LabelRole),
     Mode,
     Other,
@@ -693,6 +854,7 @@ pub(crate) fn role(tree: &Tree, profile: &Profile, e: usize, attr: usize) -> Rol
         ("action", "name") => Role::Action,
         ("skill" | "behavior", "name") => Role::Skill,
         ("task", "name") => Role::TaskName,
+        ("event", "name") => Role::EventName,
         ("argument", _) => {
             if let Some((label, role)) = argument_label(tree, profile, e)
                 && label == attr

@@ -182,6 +182,7 @@ mod tests {
             .collect();
         assert_eq!(got, ["Go"]);
         let labels: Vec<String> = crate::ide::complete(&text, at, &profile)
+            .items
             .into_iter()
             .map(|c| c.label)
             .collect();

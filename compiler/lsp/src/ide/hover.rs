@@ -75,7 +75,9 @@ pub fn hover(text: &str, offset: usize, profile: &Profile) -> Option<Hover> {
             parameter: Some(p),
             label: false,
         } => parameter_markdown(profile, p),
-        Role::ArgumentName(None) | Role::ConditionValue { .. } | Role::Other => return None,
+        Role::ArgumentName(None) | Role::ConditionValue { .. } | Role::EventName | Role::Other => {
+            return None;
+        }
     };
     Some(Hover { span, markdown })
 }

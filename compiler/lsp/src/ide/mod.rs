@@ -10,13 +10,39 @@ use tml_compiler::Span;
 mod completion;
 mod context;
 mod definition;
+mod folding;
 mod hover;
+mod references;
+mod rename;
 mod symbols;
 
-pub use completion::complete;
+pub use completion::{MAX_DOCUMENT_ITEMS, complete};
 pub use definition::definition;
+pub use folding::{folding_ranges, outermost as outermost_folds};
 pub use hover::hover;
-pub use symbols::symbols;
+pub use references::{highlights, references};
+pub use rename::{prepare_rename, rename};
+pub use symbols::{named_items, root_element, symbols};
+
+/// How well `name` matches `query`, both lowercased: 0 when it is the query, 1 when it starts
+/// with it, 2 when it holds it, 3 when it holds its characters in order; None otherwise. An
+/// empty query matches every name (1).
+pub fn match_rank(query: &str, name: &str) -> Option<u8> {
+    if query.is_empty() {
+        return Some(1);
+    }
+    if name == query {
+        return Some(0);
+    }
+    if name.starts_with(query) {
+        return Some(1);
+    }
+    if name.contains(query) {
+        return Some(2);
+    }
+    let mut chars = name.chars();
+    query.chars().all(|q| chars.any(|c| c == q)).then_some(3)
+}
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Completion {
@@ -46,6 +72,67 @@ pub enum CompletionKind {
     Label,
     Element,
     Attribute,
+}
+
+/// What completion offers at a place.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Completions {
+    /// Current spellings before D0 ones; the order to show them in when the editor's own
+    /// ranking ties.
+    pub items: Vec<Completion>,
+    /// More of the document's tasks or labels match than [`MAX_DOCUMENT_ITEMS`]: the best
+    /// matches are given, and the editor should ask again as more is typed.
+    pub incomplete: bool,
+}
+
+/// A place that names what the cursor is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reference {
+    /// The name itself: a task's name, one segment of a path, a label, an event's name.
+    pub span: Span,
+    /// The declaration: a task's or event's own name, a label's write.
+    pub declaration: bool,
+    pub kind: ReferenceKind,
+}
+
+/// How a place uses the name, as document highlights tell them apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceKind {
+    /// A task's or event's name.
+    Text,
+    /// A reference to a task; a label read.
+    Read,
+    /// A label written (memorized).
+    Write,
+}
+
+/// A range of lines to fold: an element over several lines (its end tag left showing), a
+/// comment over several lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fold {
+    /// 0-based, both folded.
+    pub start_line: u32,
+    pub end_line: u32,
+    pub kind: FoldKind,
+    /// How many elements enclose it, to keep the outermost when a client wants fewer.
+    pub depth: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoldKind {
+    Element,
+    Comment,
+}
+
+/// A task or event of a mission, for a workspace-wide search.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Named {
+    pub name: String,
+    /// Where it stands: a task's parent path, or `event handling` for an event.
+    pub container: Option<String>,
+    pub kind: SymbolKind,
+    /// Its name's value.
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -82,8 +169,9 @@ mod tests {
     use super::*;
     use tml_compiler::profile::Profile;
 
-    /// Calls all four functions at every offset of `text` (char boundaries or not, and past the
-    /// end) and checks that every span they give lies in the text on char boundaries.
+    /// Calls every function at every offset of `text` (char boundaries or not, and past the
+    /// end) and checks that every span they give lies in the text on char boundaries, and that
+    /// rename's edits do not overlap.
     fn sweep(text: &str, profile: &Profile) {
         let in_text = |s: Span| {
             assert!(
@@ -103,12 +191,23 @@ mod tests {
         for s in symbols(text) {
             walk(&s, &in_text);
         }
+        for n in named_items(text) {
+            in_text(n.span);
+            assert!(!n.name.is_empty());
+        }
+        let lines = text.matches('\n').count() as u32;
+        for f in folding_ranges(text) {
+            assert!(
+                f.start_line < f.end_line && f.end_line <= lines,
+                "{f:?} in {text:?}"
+            );
+        }
         for offset in 0..=text.len() + 2 {
             let mut at = offset.min(text.len());
             while !text.is_char_boundary(at) {
                 at -= 1;
             }
-            for c in complete(text, offset, profile) {
+            for c in complete(text, offset, profile).items {
                 in_text(c.replace);
                 // What the editor replaces holds the cursor.
                 let (start, end) = (c.replace.start as usize, c.replace.end as usize);
@@ -121,6 +220,18 @@ mod tests {
             definition(text, offset, profile)
                 .into_iter()
                 .for_each(in_text);
+            for r in references(text, offset, profile, true).unwrap_or_default() {
+                in_text(r.span);
+            }
+            if let Ok((span, name)) = prepare_rename(text, offset, profile) {
+                in_text(span);
+                let edits = rename(text, offset, profile, "Renamed").unwrap_or_default();
+                for pair in edits.windows(2) {
+                    assert!(pair[0].span.end <= pair[1].span.start, "{edits:?}");
+                }
+                edits.iter().for_each(|e| in_text(e.span));
+                assert!(!name.is_empty() || edits.is_empty());
+            }
         }
     }
 
@@ -228,18 +339,29 @@ mod tests {
         let started = std::time::Instant::now();
         let got = complete(&text, at, &profile);
         let completion = started.elapsed();
-        // Every group and leg matches the `Gro` typed; `Start` does not.
-        assert_eq!(got.len(), 1000 + 10_000);
-        assert!(got.iter().any(|c| c.label == "Group 7/Leg 3"));
-        assert_eq!(complete(&text, at - 3, &profile).len(), 1 + 1000 + 10_000);
+        // Every group and leg matches the `Gro` typed (`Start` does not): the first thousand.
+        assert_eq!(got.items.len(), MAX_DOCUMENT_ITEMS);
+        assert!(got.incomplete);
+        assert!(got.items.iter().any(|c| c.label == "Group 7/Leg 3"));
+        let everything = complete(&text, at - 3, &profile);
+        assert_eq!(
+            (everything.items.len(), everything.incomplete),
+            (MAX_DOCUMENT_ITEMS, true)
+        );
+        assert_eq!(everything.items[0].label, "Start");
+        // Typed out: the task first, then those that hold it, then its characters in order.
+        let typed = complete(&text, at + "up 7/Leg 3".len(), &profile);
+        assert!(!typed.incomplete);
+        assert_eq!(typed.items[0].label, "Group 7/Leg 3");
+        assert_eq!(typed.items[1].label, "Group 17/Leg 3");
         let started = std::time::Instant::now();
         let h = hover(&text, at, &profile).unwrap();
         let hovering = started.elapsed();
         assert_eq!(h.markdown, "Task `Group 7/Leg 3` (action `GO_TO_POINT`)");
         let action = text.rfind("GO_TO_POINT").unwrap();
         assert_eq!(
-            complete(&text, action, &profile).len(),
-            complete("<action name=\"", 14, &profile).len()
+            complete(&text, action, &profile).items.len(),
+            complete("<action name=\"", 14, &profile).items.len()
         );
         let targets = definition(&text, at, &profile);
         assert_eq!(targets.len(), 1);

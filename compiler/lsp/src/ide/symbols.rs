@@ -1,9 +1,14 @@
-//! The outline: the mission, its tasks nested as in the file with each leaf's action, and the
-//! event handling with its events. Read with the tolerant scan, so the outline survives a
-//! half-typed tag. A missing or empty name shows as `(unnamed)`: editors refuse empty names.
+//! The outline: the mission, its tasks nested as in the file (a leaf's action as its detail),
+//! and the event handling with its events and their actions. Read with the tolerant scan, so the
+//! outline survives a half-typed tag. A missing or empty name shows as `(unnamed)`: editors
+//! refuse empty names. Also the tasks and events of a mission for a search across missions
+//! ([`named_items`]).
+//!
+//! A leaf's action is its detail, not a child: a child would repeat it, and double the outline
+//! of a large mission (the outline of 10,000 tasks is 2 MB of JSON).
 
-use super::context::Tree;
-use super::{Symbol, SymbolKind};
+use super::context::{self, Tree};
+use super::{Named, Symbol, SymbolKind};
 use tml_compiler::Span;
 
 pub fn symbols(text: &str) -> Vec<Symbol> {
@@ -78,11 +83,7 @@ fn task(tree: &Tree, e: usize) -> Symbol {
                 subtasks += 1;
                 children.push(task(tree, c));
             }
-            "action" => {
-                let s = symbol(tree, c, SymbolKind::Action, None);
-                action.get_or_insert_with(|| s.name.clone());
-                children.push(s);
-            }
+            "action" if action.is_none() => action = Some(named(tree, c).0),
             _ => {}
         }
     }
@@ -130,6 +131,78 @@ fn event(tree: &Tree, e: usize) -> Symbol {
     }
 }
 
+/// The name of a text's first element, past a byte order mark, the XML declaration, comments,
+/// a DOCTYPE and white space (as the editor setups tell missions from other XML).
+pub fn root_element(text: &str) -> Option<&str> {
+    let mut rest = text.strip_prefix('\u{feff}').unwrap_or(text);
+    loop {
+        rest = rest.trim_start();
+        if let Some(r) = rest.strip_prefix("<!--") {
+            rest = &r[r.find("-->")? + 3..];
+        } else if rest.starts_with("<?") || rest.starts_with("<!") {
+            rest = &rest[rest.find('>')? + 1..];
+        } else {
+            break;
+        }
+    }
+    let name = rest.strip_prefix('<')?;
+    let end = name
+        .find(|c: char| c.is_whitespace() || matches!(c, '/' | '>' | '<'))
+        .unwrap_or(name.len());
+    (end > 0).then(|| &name[..end])
+}
+
+/// The mission's tasks (by name, within their parent's path) and events, in document order;
+/// unnamed ones left out.
+pub fn named_items(text: &str) -> Vec<Named> {
+    let tree = Tree::new(text);
+    let tasks = context::tasks(&tree);
+    let paths = context::paths(&tasks);
+    let mut out = Vec::new();
+    let mut events = (0..tree.elements.len())
+        .filter(|&e| {
+            tree.name(e) == "event"
+                && tree.elements[e]
+                    .parent
+                    .is_some_and(|p| tree.name(p) == "event_handling")
+        })
+        .peekable();
+    let push_event = |e: usize, out: &mut Vec<Named>| {
+        if let Some(span) = tree
+            .attr_index(e, "name")
+            .and_then(|a| context::trimmed_value(&tree, a))
+        {
+            out.push(Named {
+                name: tree.attr_value(e, "name").unwrap_or_default(),
+                container: Some("event handling".to_string()),
+                kind: SymbolKind::Event,
+                span,
+            });
+        }
+    };
+    for t in &tasks {
+        while let Some(e) = events.next_if(|&e| e < t.element) {
+            push_event(e, &mut out);
+        }
+        let Some(span) = tree
+            .attr_index(t.element, "name")
+            .and_then(|a| context::trimmed_value(&tree, a))
+        else {
+            continue;
+        };
+        out.push(Named {
+            name: t.name.to_string(),
+            container: t.parent.map(|p| paths[p as usize].clone()),
+            kind: SymbolKind::Task,
+            span,
+        });
+    }
+    for e in events {
+        push_event(e, &mut out);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,11 +241,9 @@ mod tests {
             "Mission Search for a subject (section 5.1) [3 tasks] `Search for a subject (section 5.1)`",
             "  Task Preparation [3 subtasks] `Preparation`",
             "    Task Take off [TAKE_OFF] `Take off`",
-            "      Action TAKE_OFF [-] `TAKE_OFF`",
             "    Task Stabilize after take-off [STABILIZE] `Stabilize after take-off`",
-            "      Action STABILIZE [-] `STABILIZE`",
             "    Task Memorize the starting point [MEMORIZE_POINT] `Memorize the starting point`",
-            "      Action MEMORIZE_POINT [-] `MEMORIZE_POINT`",
+            "  Task Search the square [4 subtasks] `Search the square`",
         ];
         assert_eq!(got[..want.len()], want);
         let tail = [
@@ -194,6 +265,48 @@ mod tests {
     }
 
     #[test]
+    fn root_elements() {
+        for (text, root) in [
+            (
+                "\u{feff}<?xml version=\"1.0\"?>\n<!-- <task> -->\n<!DOCTYPE x>\n <mission name=\"m\">",
+                Some("mission"),
+            ),
+            ("<mission/>", Some("mission")),
+            ("<missions>", Some("missions")),
+            ("<!-- never closed <mission>", None),
+            ("text", None),
+            ("< mission>", None),
+            ("", None),
+        ] {
+            assert_eq!(root_element(text), root, "{text}");
+        }
+    }
+
+    #[test]
+    fn named_items_for_a_search_across_missions() {
+        let text = "<mission name=\"m\">\n  <task name=\"A &amp; B\"><task name=\" Go \"/><task name=\"\"/></task>\n  <event_handling><event name=\"Low\"/><event/></event_handling>\n  <task name=\"Last\"/>\n</mission>";
+        let got: Vec<(String, Option<String>, SymbolKind, &str)> = named_items(text)
+            .into_iter()
+            .map(|n| (n.name, n.container, n.kind, &text[n.span.range()]))
+            .collect();
+        let s = |t: &str| t.to_string();
+        assert_eq!(
+            got,
+            [
+                (s("A & B"), None, SymbolKind::Task, "A &amp; B"),
+                (s("Go"), Some(s("A & B")), SymbolKind::Task, "Go"),
+                (
+                    s("Low"),
+                    Some(s("event handling")),
+                    SymbolKind::Event,
+                    "Low"
+                ),
+                (s("Last"), None, SymbolKind::Task, "Last"),
+            ]
+        );
+    }
+
+    #[test]
     fn unfinished_text_still_has_an_outline() {
         let text = "<mission name=\"é 😀\">\n  <task name=\"\">\n    <task>\n      <action name=\"LAND\n  <task name=\"B\"";
         assert_eq!(
@@ -202,7 +315,6 @@ mod tests {
                 "Mission é 😀 [1 task] `é 😀`",
                 "  Task (unnamed) [1 subtask] ``",
                 "    Task (unnamed) [1 subtask] `task`",
-                "      Action LAND [-] `LAND`",
                 "      Task B [-] `B`",
             ]
         );
