@@ -110,16 +110,41 @@ fn a_session_initializes_and_shuts_down_cleanly() {
     let caps = &result["capabilities"];
     assert_eq!(caps["positionEncoding"], "utf-16");
     assert_eq!(caps["textDocumentSync"]["change"], 2, "incremental");
-    for provider in [
-        "hoverProvider",
-        "definitionProvider",
-        "documentSymbolProvider",
-        "completionProvider",
-        "codeActionProvider",
-    ] {
-        assert!(!caps[provider].is_null(), "{provider}: {caps}");
-    }
+    // Exactly what is served: each of these is answered (the tests below), nothing else is
+    // announced.
+    let announced: Vec<&str> = caps
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    assert_eq!(
+        announced,
+        [
+            "codeActionProvider",
+            "completionProvider",
+            "definitionProvider",
+            "documentHighlightProvider",
+            "documentSymbolProvider",
+            "foldingRangeProvider",
+            "hoverProvider",
+            "positionEncoding",
+            "referencesProvider",
+            "renameProvider",
+            "textDocumentSync",
+            "workspaceSymbolProvider",
+        ]
+    );
+    // `prepareRename` only for a client that says it sends it.
+    assert_eq!(caps["renameProvider"], true);
     assert_eq!(result["serverInfo"]["name"], "tmlc");
+    assert_eq!(client.shutdown().code(), Some(0));
+    let prepares = json!({"textDocument": {"rename": {"prepareSupport": true}}});
+    let (client, result) = Client::initialized(&dir, prepares, Value::Null);
+    assert_eq!(
+        result["capabilities"]["renameProvider"],
+        json!({"prepareProvider": true})
+    );
     assert_eq!(client.shutdown().code(), Some(0));
 }
 
@@ -429,6 +454,92 @@ fn completion_offers_the_profiles_names() {
     client.shutdown();
 }
 
+/// The items of a completion answer in the order an editor shows them when its own ranking
+/// ties: by `sortText`, else by label.
+fn in_shown_order(result: &Value) -> Vec<Value> {
+    let mut items = list(result.get("items").unwrap_or(result));
+    items.sort_by_key(|i| {
+        i["sortText"]
+            .as_str()
+            .or(i["label"].as_str())
+            .unwrap_or("")
+            .to_string()
+    });
+    items
+}
+
+fn list(v: &Value) -> Vec<Value> {
+    v.as_array().cloned().unwrap_or_default()
+}
+
+#[test]
+fn d0_spellings_complete_deprecated_after_the_current_names() {
+    let (mut client, dir) = start("deprecated");
+    let uri = mission_url(&dir, "m.xml");
+    let text = "<mission name=\"m\">\n  <task name=\"t\">\n    <\n    <action name=\"\"/>\n    <condition parameter=\"\"/>\n  </task>\n</mission>\n";
+    client.open(&uri, text);
+    for (place, shift, d0) in [
+        // After `<`: `behavior` is the D0 `skill`; it came first by label.
+        ("<\n", 1, "behavior"),
+        ("<action name=\"", 14, "HOVER"),
+        ("<condition parameter=\"", 22, "percentageBatteryCharge"),
+    ] {
+        let result = client
+            .request("textDocument/completion", at(&uri, text, place, shift))
+            .unwrap();
+        assert_eq!(result["isIncomplete"], false, "{result}");
+        let items = in_shown_order(&result);
+        assert_eq!(
+            items[0]["deprecated"],
+            Value::Null,
+            "{place}: {:#}",
+            items[0]
+        );
+        let first_old = items
+            .iter()
+            .position(|i| i["deprecated"] == true)
+            .unwrap_or_else(|| panic!("{place}: no D0 spelling offered"));
+        assert!(first_old > 0);
+        for (k, item) in items.iter().enumerate() {
+            let old = k >= first_old;
+            assert_eq!(item["deprecated"] == true, old, "{place}: {item}");
+            assert_eq!(item["tags"] == json!([1]), old, "{place}: {item}");
+        }
+        assert!(
+            items[first_old..].iter().any(|i| i["label"] == d0),
+            "{place}: {items:#?}"
+        );
+    }
+    client.shutdown();
+}
+
+/// On a large mission the document's own tasks come a thousand at a time, the best matches
+/// first, and the list says it is incomplete.
+#[test]
+fn task_names_complete_a_thousand_at_a_time_on_a_large_mission() {
+    let (mut client, dir) = start("many-tasks");
+    let uri = mission_url(&dir, "large.xml");
+    let text = generate::mission(10_000).text;
+    client.open(&uri, &text);
+    let place = "<condition currentTask=\"";
+    let all = client
+        .request("textDocument/completion", at(&uri, &text, place, 24))
+        .unwrap();
+    assert_eq!(all["isIncomplete"], true);
+    assert_eq!(list(&all["items"]).len(), 1000);
+    let written = &text[text.find(place).unwrap() + place.len()..];
+    let written = &written[..written.find('"').unwrap()];
+    let typed = client
+        .request(
+            "textDocument/completion",
+            at(&uri, &text, place, 24 + written.len() as u64),
+        )
+        .unwrap();
+    let items = in_shown_order(&typed);
+    assert_eq!(items[0]["label"], written, "{typed:#}");
+    client.shutdown();
+}
+
 #[test]
 fn hover_definition_and_symbols() {
     let (mut client, dir) = start("hover");
@@ -471,6 +582,533 @@ fn hover_definition_and_symbols() {
         names.starts_with(&["Preparation", "Search the square", "Finish"]),
         "{names:?}"
     );
+    client.shutdown();
+}
+
+const IMAV: &str = include_str!("../missions/imav2016.xml");
+
+/// A mission with every kind of task reference, a label written and read, a comment.
+const NAVIGATION: &str = r#"<mission name="Navigation">
+  <task name="Survey">
+    <task name="Corner"><action name="MEMORIZE_POINT"><argument name="coordinates" label="home"/></action></task>
+    <task name="Go"><action name="GO_TO_POINT"><argument name="coordinates" label="home"/></action></task>
+  </task>
+  <task name="Back"><action name="GO_TO_POINT"><argument name="coordinates" label="home"/></action></task>
+  <!-- A comment that names Survey/Go
+       over two lines. -->
+  <event_handling>
+    <event name="Seen">
+      <condition currentTask="Survey/Go"/>
+      <condition label="home" comparison="known" value="yes"/>
+      <termination mode="JUMP_TO_TASK" task="Back"/>
+    </event>
+    <event name="Late">
+      <condition current_task="Go"/>
+      <condition parameter="CURRENT_TASK" comparison="equal" value="Survey/Corner"/>
+      <termination mode="CONTINUE"/>
+    </event>
+  </event_handling>
+</mission>
+"#;
+
+/// (0-based line, text) of each location or highlight of an answer, in order.
+fn places(text: &str, answer: &Value) -> Vec<(u64, String)> {
+    list(answer)
+        .iter()
+        .map(|l| {
+            let range = l.get("range").unwrap_or(l);
+            let (start, end) = (&range["start"], &range["end"]);
+            let line = start["line"].as_u64().unwrap();
+            let a = lsp::offset(text, line, start["character"].as_u64().unwrap());
+            let b = lsp::offset(
+                text,
+                end["line"].as_u64().unwrap(),
+                end["character"].as_u64().unwrap(),
+            );
+            (line, text[a..b].to_string())
+        })
+        .collect()
+}
+
+fn with(mut params: Value, key: &str, value: Value) -> Value {
+    params[key] = value;
+    params
+}
+
+/// Positions where nothing has references: past the end of the text, inside a comment, between
+/// tags, on an element's name, on an action's name.
+fn odd_positions(uri: &str, text: &str) -> Vec<Value> {
+    vec![
+        json!({"textDocument": {"uri": uri}, "position": {"line": 1_000_000, "character": 3}}),
+        json!({"textDocument": {"uri": uri}, "position": {"line": 0, "character": u32::MAX}}),
+        at(uri, text, "names Survey/Go", 8),
+        at(uri, text, "\n  <event_handling>", 1),
+        at(uri, text, "event_handling>", 3),
+        at(uri, text, "MEMORIZE_POINT", 3),
+    ]
+}
+
+#[test]
+fn references_of_tasks_labels_and_events() {
+    let (mut client, dir) = start("references");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, NAVIGATION);
+    let refs = |client: &mut Client, needle: &str, shift: u64, include: bool| {
+        let p = with(
+            at(&uri, NAVIGATION, needle, shift),
+            "context",
+            json!({"includeDeclaration": include}),
+        );
+        let answer = client.request("textDocument/references", p).unwrap();
+        for l in list(&answer) {
+            assert_eq!(l["uri"], uri.as_str());
+        }
+        places(NAVIGATION, &answer)
+    };
+    let s = |t: &str| t.to_string();
+    // A task from its name: every path segment that names it, whatever the attribute.
+    assert_eq!(
+        refs(&mut client, "name=\"Survey\"", 7, true),
+        [(1, s("Survey")), (10, s("Survey")), (16, s("Survey"))]
+    );
+    assert_eq!(
+        refs(&mut client, "name=\"Go\"", 7, true),
+        [(3, s("Go")), (10, s("Go")), (15, s("Go"))]
+    );
+    // From a reference, without the declaration.
+    assert_eq!(
+        refs(&mut client, "currentTask=\"Survey/Go", 20, false),
+        [(10, s("Go")), (15, s("Go"))]
+    );
+    assert_eq!(
+        refs(&mut client, "task=\"Back\"", 6, true),
+        [(5, s("Back")), (12, s("Back"))]
+    );
+    // A label: its writes (declarations) and reads.
+    assert_eq!(
+        refs(&mut client, "label=\"home\"", 8, true),
+        [
+            (2, s("home")),
+            (3, s("home")),
+            (5, s("home")),
+            (11, s("home"))
+        ]
+    );
+    assert_eq!(
+        refs(&mut client, "condition label=\"home", 18, false),
+        [(3, s("home")), (5, s("home")), (11, s("home"))]
+    );
+    // An event: itself (no other event has its name).
+    assert_eq!(
+        refs(&mut client, "name=\"Late\"", 7, true),
+        [(14, s("Late"))]
+    );
+    assert_eq!(refs(&mut client, "name=\"Late\"", 7, false), []);
+    for p in odd_positions(&uri, NAVIGATION) {
+        let p = with(p, "context", json!({"includeDeclaration": true}));
+        let answer = client
+            .request("textDocument/references", p.clone())
+            .unwrap();
+        assert_eq!(answer, Value::Null, "{p}");
+    }
+    // Malformed: no context, a position of the wrong type, a document never opened.
+    let bad = [
+        at(&uri, NAVIGATION, "name=\"Go\"", 7),
+        json!({"textDocument": {"uri": uri}, "position": "here", "context": {"includeDeclaration": true}}),
+        json!({"textDocument": {"uri": "file:///nowhere.xml"}, "position": {"line": 0, "character": 0}, "context": {"includeDeclaration": true}}),
+    ];
+    for p in bad {
+        let e = client.request("textDocument/references", p).unwrap_err();
+        assert_eq!(e["code"], -32602, "{e}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn highlights_tell_writes_from_reads() {
+    let (mut client, dir) = start("highlights");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, NAVIGATION);
+    let kinds = |answer: &Value| -> Vec<(u64, u64)> {
+        list(answer)
+            .iter()
+            .map(|h| {
+                (
+                    h["range"]["start"]["line"].as_u64().unwrap(),
+                    h["kind"].as_u64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let label = client
+        .request(
+            "textDocument/documentHighlight",
+            at(&uri, NAVIGATION, "label=\"home\"", 8),
+        )
+        .unwrap();
+    // Write 3, read 2.
+    assert_eq!(kinds(&label), [(2, 3), (3, 2), (5, 2), (11, 2)]);
+    let task = client
+        .request(
+            "textDocument/documentHighlight",
+            at(&uri, NAVIGATION, "value=\"Survey/Corner", 15),
+        )
+        .unwrap();
+    // The name is text (1), the reference a read (2).
+    assert_eq!(kinds(&task), [(2, 1), (16, 2)]);
+    assert_eq!(
+        places(NAVIGATION, &task),
+        [(2, "Corner".to_string()), (16, "Corner".to_string())]
+    );
+    for p in odd_positions(&uri, NAVIGATION) {
+        let answer = client
+            .request("textDocument/documentHighlight", p.clone())
+            .unwrap();
+        assert_eq!(answer, Value::Null, "{p}");
+    }
+    let e = client
+        .request(
+            "textDocument/documentHighlight",
+            json!({"textDocument": {"uri": uri}}),
+        )
+        .unwrap_err();
+    assert_eq!(e["code"], -32602, "{e}");
+    client.shutdown();
+}
+
+/// The text after applying a rename's answer, whichever form the edit takes.
+fn renamed(text: &str, uri: &str, edit: &Value) -> String {
+    let edits = match edit.get("documentChanges") {
+        Some(changes) => {
+            let [change] = list(changes).try_into().expect("one document changed");
+            assert_eq!(change["textDocument"]["uri"], uri);
+            list(&change["edits"])
+        }
+        None => {
+            let changes = edit["changes"].as_object().unwrap();
+            assert_eq!(changes.keys().collect::<Vec<_>>(), [uri], "{edit}");
+            list(&changes[uri])
+        }
+    };
+    apply_edits(text, &edits)
+}
+
+#[test]
+fn rename_a_task_everywhere_it_is_named_and_the_mission_checks_the_same() {
+    let (mut client, dir) = start("rename");
+    let uri = mission_url(&dir, "imav.xml");
+    client.open(&uri, IMAV);
+    assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
+    let on_name = at(&uri, IMAV, "name=\"Explore building\"", 9);
+    let prepared = client
+        .request("textDocument/prepareRename", on_name.clone())
+        .unwrap();
+    assert_eq!(prepared["placeholder"], "Explore building");
+    assert_eq!(
+        places(IMAV, &json!([prepared])),
+        [(36, "Explore building".to_string())]
+    );
+    let edit = client
+        .request(
+            "textDocument/rename",
+            with(on_name, "newName", json!("Search the building & its rooms")),
+        )
+        .unwrap();
+    let text = renamed(IMAV, &uri, &edit);
+    assert_eq!(text.matches("Explore building").count(), 0, "{text}");
+    assert_eq!(
+        text.matches("\"Search the building &amp; its rooms\"")
+            .count(),
+        3,
+        "the name and both references: {text}"
+    );
+    // The same findings (none), no TML0500 or TML0501.
+    assert_eq!(expected(&text), expected(IMAV));
+
+    // A label, from one of its reads; a client that takes versioned changes gets them.
+    let dir = dir_of(&dir, "versioned");
+    let caps = json!({"workspace": {"workspaceEdit": {"documentChanges": true}}});
+    let (mut versioned, _) = Client::initialized(&dir, caps, Value::Null);
+    let uri = mission_url(&dir, "nav.xml");
+    versioned.open(&uri, NAVIGATION);
+    let edit = versioned
+        .request(
+            "textDocument/rename",
+            with(
+                at(&uri, NAVIGATION, "condition label=\"home", 18),
+                "newName",
+                json!("base"),
+            ),
+        )
+        .unwrap();
+    assert_eq!(edit["documentChanges"][0]["textDocument"]["version"], 1);
+    let text = renamed(NAVIGATION, &uri, &edit);
+    assert_eq!(
+        (text.matches("\"base\"").count(), text.contains("home")),
+        (4, false)
+    );
+    assert_eq!(expected(&text), expected(NAVIGATION));
+    // A segment of a path: only that segment changes.
+    let edit = versioned
+        .request(
+            "textDocument/rename",
+            with(
+                at(&uri, NAVIGATION, "currentTask=\"Survey/Go", 14),
+                "newName",
+                json!("Area"),
+            ),
+        )
+        .unwrap();
+    let text = renamed(NAVIGATION, &uri, &edit);
+    assert!(text.contains("currentTask=\"Area/Go\""), "{text}");
+    assert!(text.contains("value=\"Area/Corner\""), "{text}");
+    assert_eq!(expected(&text), expected(NAVIGATION));
+    versioned.shutdown();
+    client.shutdown();
+}
+
+fn dir_of(parent: &Path, name: &str) -> PathBuf {
+    let dir = parent.join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn rename_is_refused_with_its_reason() {
+    let (mut client, dir) = start("rename-refused");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, NAVIGATION);
+    let on_go = at(&uri, NAVIGATION, "name=\"Go\"", 7);
+    for (params, why) in [
+        (with(on_go.clone(), "newName", json!("")), "cannot be empty"),
+        (
+            with(on_go.clone(), "newName", json!("Survey/Go")),
+            "cannot hold `/`",
+        ),
+        // Two children of Survey would be called Corner: `Survey/Corner` would match both.
+        (
+            with(on_go.clone(), "newName", json!("Corner")),
+            "would change the reference `Survey/Go` on line 11",
+        ),
+        (
+            with(
+                at(&uri, NAVIGATION, "label=\"home\"", 8),
+                "newName",
+                json!("a\nb"),
+            ),
+            "one line of text",
+        ),
+    ] {
+        let e = client.request("textDocument/rename", params).unwrap_err();
+        assert_eq!(e["code"], -32803, "RequestFailed: {e}");
+        assert!(e["message"].as_str().unwrap().contains(why), "{e}");
+    }
+    for p in odd_positions(&uri, NAVIGATION) {
+        let e = client
+            .request("textDocument/prepareRename", p.clone())
+            .unwrap_err();
+        assert_eq!(e["code"], -32803, "{p}: {e}");
+        assert!(
+            e["message"]
+                .as_str()
+                .unwrap()
+                .contains("nothing to rename here"),
+            "{e}"
+        );
+        let e = client
+            .request("textDocument/rename", with(p, "newName", json!("X")))
+            .unwrap_err();
+        assert_eq!(e["code"], -32803, "{e}");
+    }
+    for (method, p) in [
+        ("textDocument/rename", on_go.clone()),
+        (
+            "textDocument/rename",
+            with(on_go.clone(), "newName", json!(7)),
+        ),
+        (
+            "textDocument/prepareRename",
+            json!({"textDocument": {"uri": uri}}),
+        ),
+    ] {
+        let e = client.request(method, p).unwrap_err();
+        assert_eq!(e["code"], -32602, "{method}: {e}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn folding_ranges_of_elements_and_comments() {
+    let (mut client, dir) = start("folding");
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, NAVIGATION);
+    let folds = |client: &mut Client| -> Vec<(u64, u64, Value)> {
+        let answer = client
+            .request(
+                "textDocument/foldingRange",
+                json!({"textDocument": {"uri": uri}}),
+            )
+            .unwrap();
+        list(&answer)
+            .iter()
+            .map(|f| {
+                (
+                    f["startLine"].as_u64().unwrap(),
+                    f["endLine"].as_u64().unwrap(),
+                    f["kind"].clone(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(
+        folds(&mut client),
+        [
+            (0, 19, Value::Null),
+            (1, 3, Value::Null),
+            (6, 7, json!("comment")),
+            (8, 18, Value::Null),
+            (9, 12, Value::Null),
+            (14, 17, Value::Null),
+        ]
+    );
+    client.shutdown();
+    // A client that wants at most three gets the outermost.
+    let caps = json!({"textDocument": {"foldingRange": {"rangeLimit": 3}}});
+    let (mut client, _) = Client::initialized(&dir, caps, Value::Null);
+    client.open(&uri, NAVIGATION);
+    assert_eq!(
+        folds(&mut client),
+        [
+            (0, 19, Value::Null),
+            (1, 3, Value::Null),
+            (6, 7, json!("comment"))
+        ]
+    );
+    for p in [
+        json!({}),
+        json!({"textDocument": {"uri": "file:///nowhere.xml"}}),
+    ] {
+        let e = client.request("textDocument/foldingRange", p).unwrap_err();
+        assert_eq!(e["code"], -32602, "{e}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn workspace_symbols_of_every_mission_of_the_project() {
+    let dir = dir("workspace-symbols");
+    let project = dir_of(&dir, "project");
+    std::fs::write(project.join("tml.toml"), "").unwrap();
+    std::fs::create_dir_all(project.join("missions/more")).unwrap();
+    std::fs::write(project.join("missions/imav.xml"), IMAV).unwrap();
+    std::fs::write(project.join("missions/more/nav.xml"), NAVIGATION).unwrap();
+    std::fs::write(
+        project.join("missions/notes.xml"),
+        "<notes><task name=\"Go\"/></notes>",
+    )
+    .unwrap();
+    // Outside the project: not searched.
+    std::fs::write(dir.join("outside.xml"), NAVIGATION).unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let open = format!("{}/missions/more/nav.xml", url(&project));
+    // The editor's text, not yet saved, wins over the file's.
+    client.open(&open, &NAVIGATION.replace("\"Back\"", "\"Come back\""));
+    let search = |client: &mut Client, query: &str| -> Vec<(String, String, String)> {
+        let answer = client
+            .request("workspace/symbol", json!({"query": query}))
+            .unwrap();
+        list(&answer)
+            .iter()
+            .map(|s| {
+                let file = s["location"]["uri"]
+                    .as_str()
+                    .unwrap()
+                    .rsplit('/')
+                    .next()
+                    .unwrap();
+                let container = s["containerName"].as_str().unwrap_or("-");
+                (
+                    s["name"].as_str().unwrap().to_string(),
+                    file.to_string(),
+                    container.to_string(),
+                )
+            })
+            .collect()
+    };
+    let s = |t: &str| t.to_string();
+    assert_eq!(
+        search(&mut client, "back"),
+        [(s("Come back"), s("nav.xml"), s("-"))]
+    );
+    assert_eq!(
+        search(&mut client, "survey/go"),
+        [(s("Go"), s("nav.xml"), s("Survey"))]
+    );
+    // Names that start with the query first (none here), then those that hold it, by file
+    // and position.
+    let found = search(&mut client, "door");
+    assert_eq!(
+        found,
+        [
+            (s("Go to the door"), s("imav.xml"), s("Enter building")),
+            (
+                s("Enter through the door"),
+                s("imav.xml"),
+                s("Enter building")
+            ),
+            (
+                s("Memorize where is the door"),
+                s("imav.xml"),
+                s("Enter building")
+            ),
+            (s("Return to the door"), s("imav.xml"), s("Exit building")),
+            (
+                s("Exit building through the door"),
+                s("imav.xml"),
+                s("Exit building")
+            ),
+        ]
+    );
+    let take = search(&mut client, "take off");
+    assert_eq!(
+        take.iter().map(|(n, _, _)| n.as_str()).collect::<Vec<_>>(),
+        [
+            "Take off at operating zone",
+            "Take off to start the mission"
+        ]
+    );
+    let events = search(&mut client, "found");
+    assert!(
+        events.contains(&(s("Item A found"), s("imav.xml"), s("event handling"))),
+        "{events:?}"
+    );
+    assert_eq!(search(&mut client, "zzz"), []);
+    let everything = search(&mut client, "");
+    let files: std::collections::BTreeSet<&str> =
+        everything.iter().map(|(_, f, _)| f.as_str()).collect();
+    assert_eq!(
+        files.into_iter().collect::<Vec<_>>(),
+        ["imav.xml", "nav.xml"]
+    );
+    assert_eq!(everything.len(), 23 + 6, "{everything:#?}");
+    // The same answer again: the order never depends on the file system.
+    assert_eq!(search(&mut client, ""), everything);
+    let e = client
+        .request("workspace/symbol", json!({"query": 3}))
+        .unwrap_err();
+    assert_eq!(e["code"], -32602, "{e}");
+    client.shutdown();
+
+    // No tml.toml: the workspace folder.
+    std::fs::remove_file(project.join("tml.toml")).unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let found = search(&mut client, "come back");
+    assert_eq!(found, []);
+    let back: Vec<String> = search(&mut client, "back")
+        .into_iter()
+        .map(|(_, f, _)| f)
+        .collect();
+    assert_eq!(back, ["outside.xml", "nav.xml"]);
     client.shutdown();
 }
 
@@ -573,10 +1211,29 @@ fn malformed_input_never_brings_the_server_down() {
             "textDocument/hover",
             "textDocument/completion",
             "textDocument/definition",
+            "textDocument/documentHighlight",
         ] {
             client.request(method, p.clone()).expect(method);
         }
+        let references = with(p.clone(), "context", json!({"includeDeclaration": true}));
+        client
+            .request("textDocument/references", references)
+            .expect("references");
+        for (method, p) in [
+            ("textDocument/prepareRename", p.clone()),
+            ("textDocument/rename", with(p, "newName", json!("X"))),
+        ] {
+            if let Err(e) = client.request(method, p) {
+                assert_eq!(e["code"], -32803, "{method}: {e}");
+            }
+        }
     }
+    client
+        .request(
+            "textDocument/foldingRange",
+            json!({"textDocument": {"uri": uri}}),
+        )
+        .unwrap();
     client
         .request(
             "textDocument/documentSymbol",
@@ -680,7 +1337,7 @@ fn typing_on_a_large_mission_answers_every_request_and_checks_once() {
                 json!({"textDocument": {"uri": uri}, "position": at(i as u64 + 1)}),
             )
             .unwrap();
-        assert!(!items.as_array().unwrap().is_empty());
+        assert!(!list(&items["items"]).is_empty());
     }
     let found = client.diagnostics(&uri, Some(3));
     assert_eq!(codes(&found), ["TML0200"], "the action is now unknown");
@@ -792,6 +1449,11 @@ fn random_edits_keep_the_servers_text_in_step() {
         "textDocument/definition",
         "textDocument/codeAction",
         "textDocument/documentSymbol",
+        "textDocument/references",
+        "textDocument/documentHighlight",
+        "textDocument/prepareRename",
+        "textDocument/rename",
+        "textDocument/foldingRange",
     ];
     for version in 2..=300 {
         let (a, a_byte) = random_position(&mut g, &text);
@@ -823,18 +1485,26 @@ fn random_edits_keep_the_servers_text_in_step() {
         text.replace_range(start_byte..end_byte, new);
         let (p, _) = random_position(&mut g, &text);
         let method = methods[g.below(methods.len())];
+        let at = json!({"textDocument": {"uri": uri}, "position": p});
         let params = match method {
-            "textDocument/documentSymbol" => json!({"textDocument": {"uri": uri}}),
+            "textDocument/documentSymbol" | "textDocument/foldingRange" => {
+                json!({"textDocument": {"uri": uri}})
+            }
             "textDocument/codeAction" => json!({
                 "textDocument": {"uri": uri},
                 "range": {"start": p, "end": p},
                 "context": {"diagnostics": []},
             }),
-            _ => json!({"textDocument": {"uri": uri}, "position": p}),
+            "textDocument/references" => with(at, "context", json!({"includeDeclaration": true})),
+            "textDocument/rename" => with(at, "newName", json!("Renamed")),
+            _ => at,
         };
-        client
-            .request(method, params)
-            .unwrap_or_else(|e| panic!("{method}: {e}"));
+        match client.request(method, params) {
+            Ok(_) => {}
+            // Refused: nothing to rename there, or a rename that would change a meaning.
+            Err(e) if method.contains("ename") && e["code"] == -32803 => {}
+            Err(e) => panic!("{method}: {e}"),
+        }
         if version % 50 == 0 {
             let n = assert_in_step(&mut client, &uri, version, &text);
             println!("after {} edits: {n} diagnostics, in step", version - 1);
@@ -863,12 +1533,9 @@ fn attribute_names_complete_with_their_quotes_for_clients_that_take_snippets() {
         let items = client
             .request("textDocument/completion", at(uri, text, "par/>", 3))
             .unwrap();
-        items
-            .as_array()
-            .unwrap()
-            .iter()
+        list(&items["items"])
+            .into_iter()
             .find(|i| i["label"] == "parameter")
-            .cloned()
             .unwrap_or_else(|| panic!("{items:#}"))
     };
     let (mut client, _) = Client::initialized(&dir, caps, Value::Null);
