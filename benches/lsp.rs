@@ -21,7 +21,8 @@
 //!   types is the editor's work, not the server's, and is left out.
 //!
 //! Run with `cargo bench --bench lsp` (`cargo bench --bench lsp -- request` for the requests
-//! alone).
+//! alone). `TML_LSP_BENCH_SERVER=/path/to/tmlc` times the requests of another build of `tmlc`
+//! (an earlier commit's, for a before and after); requests it does not serve are skipped.
 
 #[path = "../compiler/tests/support/generate.rs"]
 mod generate;
@@ -290,7 +291,11 @@ fn requests_latency(c: &mut Criterion) {
         let path = dir.join(format!("m{tasks}.xml"));
         // On disk too, for the workspace symbols of the folder.
         std::fs::write(&path, &text).unwrap();
-        let (mut client, _) = lsp::Client::initialized(&dir, json!({}), json!({}));
+        let client = match std::env::var_os("TML_LSP_BENCH_SERVER") {
+            Some(program) => lsp::Client::start_program(std::path::Path::new(&program), &dir),
+            None => lsp::Client::start(&dir),
+        };
+        let (mut client, _) = lsp::Client::initialize(client, &dir, json!({}), json!({}));
         let uri = lsp::url(&path);
         client.open(&uri, &text);
         assert!(client.diagnostics(&uri, Some(1)).is_empty());

@@ -28,7 +28,12 @@ pub struct Client {
 impl Client {
     /// Starts the server in `dir` (no initialize sent yet).
     pub fn start(dir: &Path) -> Client {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_tmlc"))
+        Client::start_program(Path::new(env!("CARGO_BIN_EXE_tmlc")), dir)
+    }
+
+    /// Starts `program lsp` in `dir`: another build of `tmlc`, for the benchmark.
+    pub fn start_program(program: &Path, dir: &Path) -> Client {
+        let mut child = Command::new(program)
             .arg("lsp")
             .current_dir(dir)
             // The explanations it links to are written there, not into the user's cache.
@@ -60,7 +65,16 @@ impl Client {
 
     /// Starts the server and initializes it with `capabilities` and `options`.
     pub fn initialized(dir: &Path, capabilities: Value, options: Value) -> (Client, Value) {
-        let mut client = Client::start(dir);
+        Client::initialize(Client::start(dir), dir, capabilities, options)
+    }
+
+    /// Initializes a started server.
+    pub fn initialize(
+        mut client: Client,
+        dir: &Path,
+        capabilities: Value,
+        options: Value,
+    ) -> (Client, Value) {
         let root = url(dir);
         let result = client
             .request(

@@ -78,8 +78,20 @@ fn span(start: usize, end: usize) -> Span {
     }
 }
 
+/// The bytes that end a name: white space and markup.
+const NAME_ENDS: [bool; 256] = {
+    let mut ends = [false; 256];
+    let mut i = 0;
+    while i < 256 {
+        let c = i as u8;
+        ends[i] = c.is_ascii_whitespace() || matches!(c, b'/' | b'>' | b'<' | b'=' | b'"' | b'\'');
+        i += 1;
+    }
+    ends
+};
+
 fn is_name_byte(c: u8) -> bool {
-    !(c.is_ascii_whitespace() || matches!(c, b'/' | b'>' | b'<' | b'=' | b'"' | b'\''))
+    !NAME_ENDS[c as usize]
 }
 
 fn skip_name(b: &[u8], mut k: usize) -> usize {
@@ -100,30 +112,25 @@ fn find(b: &[u8], from: usize, what: &[u8]) -> Option<usize> {
     if from >= b.len() {
         return None;
     }
-    b[from..]
-        .windows(what.len())
-        .position(|w| w == what)
-        .map(|p| from + p)
+    memchr::memmem::find(&b[from..], what).map(|p| from + p)
 }
 
 /// A quoted value whose quote is at `q`: (end of the value, closed, where scanning goes on).
 fn quoted(b: &[u8], q: usize) -> (usize, bool, usize) {
     let quote = b[q];
-    let mut first_newline = None;
-    for (p, &c) in b.iter().enumerate().skip(q + 1) {
-        if c == quote {
-            return (p, true, p + 1);
+    let stop = |from: usize| memchr::memchr2(quote, b'<', &b[from..]).map(|p| from + p);
+    let first_newline = |to: usize| memchr::memchr(b'\n', &b[q + 1..to]).map(|p| q + 1 + p);
+    match stop(q + 1) {
+        Some(p) if b[p] == quote => (p, true, p + 1),
+        Some(p) => {
+            let end = first_newline(p).unwrap_or(p);
+            (end, false, end)
         }
-        if c == b'\n' && first_newline.is_none() {
-            first_newline = Some(p);
-        }
-        if c == b'<' {
-            let end = first_newline.unwrap_or(p);
-            return (end, false, end);
+        None => {
+            let end = first_newline(b.len()).unwrap_or(b.len());
+            (end, false, end)
         }
     }
-    let end = first_newline.unwrap_or(b.len());
-    (end, false, end)
 }
 
 impl<'a> Tree<'a> {
@@ -139,7 +146,7 @@ impl<'a> Tree<'a> {
         };
         let mut stack: Vec<usize> = Vec::new();
         let mut i = 0;
-        while let Some(p) = b[i.min(b.len())..].iter().position(|&c| c == b'<') {
+        while let Some(p) = memchr::memchr(b'<', &b[i.min(b.len())..]) {
             let lt = i + p;
             let rest = &b[lt..];
             let skip_to = |close: &[u8], from: usize| match find(b, from, close) {
@@ -180,10 +187,7 @@ impl<'a> Tree<'a> {
     fn end_tag(&mut self, lt: usize, stack: &mut Vec<usize>) -> usize {
         let b = self.text.as_bytes();
         let name_end = skip_name(b, lt + 2);
-        let stop = b[name_end..]
-            .iter()
-            .position(|&c| c == b'>' || c == b'<')
-            .map(|p| name_end + p);
+        let stop = memchr::memchr2(b'>', b'<', &b[name_end..]).map(|p| name_end + p);
         let (end, closed) = match stop {
             Some(k) if b[k] == b'>' => (k + 1, true),
             Some(k) => (k, false),

@@ -11,20 +11,13 @@ use super::{Fold, FoldKind};
 pub fn folding_ranges(text: &str) -> Vec<Fold> {
     let tree = Tree::new(text);
     let b = text.as_bytes();
-    let newlines: Vec<usize> = b
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| **c == b'\n')
-        .map(|(i, _)| i)
-        .collect();
+    let newlines: Vec<usize> = memchr::memchr_iter(b'\n', b).collect();
     let line = |offset: usize| newlines.partition_point(|&p| p < offset) as u32;
     // The line of the last byte before `end`, less one when more than white space follows on it.
     let last_line = |start: usize, end: usize| {
         let last = line(end.max(start + 1) - 1);
-        let rest = b[end.min(b.len())..]
-            .split(|&c| c == b'\n')
-            .next()
-            .unwrap_or(&[]);
+        let rest = &b[end.min(b.len())..];
+        let rest = &rest[..memchr::memchr(b'\n', rest).unwrap_or(rest.len())];
         if rest.iter().all(u8::is_ascii_whitespace) {
             last
         } else {
@@ -32,11 +25,8 @@ pub fn folding_ranges(text: &str) -> Vec<Fold> {
         }
     };
     let begins_line = |at: usize| {
-        b[..at]
-            .iter()
-            .rev()
-            .take_while(|&&c| c != b'\n')
-            .all(u8::is_ascii_whitespace)
+        let line_start = memchr::memrchr(b'\n', &b[..at]).map_or(0, |p| p + 1);
+        b[line_start..at].iter().all(u8::is_ascii_whitespace)
     };
     let mut depth = vec![0u32; tree.elements.len()];
     let mut folds = Vec::new();
