@@ -5,8 +5,9 @@
 //! file, and `tmlc --check` finds it clean and equal to what tmlc's own suggestions give. Also: a
 //! `tml.toml` two folders up picks the profile; positions after non-ASCII and astral characters
 //! are UTF-16; the temporary folder's name has a space and an `é` (URIs); a non-mission XML file
-//! is left alone; outline, hover, completion and definition answer; one server per project, and
-//! each exits with 0 after shutdown.
+//! is left alone; outline, hover, completion, definition and references answer; a task renamed
+//! with `vim.lsp.buf.rename` is renamed with every reference to it, and the written file checks
+//! clean; one server per project, and each exits with 0 after shutdown.
 //!
 //! `tests/neovim/e2e.lua` drives Neovim and records what it sees; every judgement is made here.
 //! Every wait is bounded, so a broken server fails the test instead of hanging it. Without
@@ -27,6 +28,8 @@ struct Case {
     fixes: &'static [&'static str],
     profile: Option<&'static str>,
     features: Features,
+    /// A task renamed once the fixes are made: its name, and the new one.
+    rename: Option<(&'static str, &'static str)>,
 }
 
 /// Requests made on the file once it is fixed.
@@ -37,6 +40,8 @@ enum Features {
     Ide,
     /// Go to definition from the last `label="start"` (a read) to the first (its MEMORIZE_POINT).
     Definition,
+    /// The references of the task `Explore building`, from its name.
+    References,
 }
 
 const CASES: &[Case] = &[
@@ -47,6 +52,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0113"],
         profile: None,
         features: Features::None,
+        rename: None,
     },
     // A D0 action rewritten to an action with an argument.
     Case {
@@ -55,6 +61,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0206"],
         profile: None,
         features: Features::None,
+        rename: None,
     },
     // `label="90"` reads as a value: the edit is on the attribute name, not the diagnostic's span.
     Case {
@@ -63,6 +70,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0600"],
         profile: None,
         features: Features::None,
+        rename: None,
     },
     // A case fix; then outline, hover and completion on the fixed file.
     Case {
@@ -71,6 +79,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0205"],
         profile: None,
         features: Features::Ide,
+        rename: None,
     },
     // Two fixes in turn, after text outside ASCII and outside the BMP.
     Case {
@@ -79,6 +88,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0205", "TML0600"],
         profile: None,
         features: Features::None,
+        rename: None,
     },
     // A clean mission: nothing to fix; a memory label's definition.
     Case {
@@ -87,6 +97,16 @@ const CASES: &[Case] = &[
         fixes: &[],
         profile: None,
         features: Features::Definition,
+        rename: None,
+    },
+    // A clean mission: the references of a task, then the task renamed where it is declared.
+    Case {
+        source: "missions/imav2016.xml",
+        dest: "imav2016.xml",
+        fixes: &[],
+        profile: None,
+        features: Features::References,
+        rename: Some(("Explore building", "Search the building")),
     },
     // tml.toml two folders up names the profile, in which TOUCH_DOWN is the D0 form of LAND.
     Case {
@@ -95,6 +115,7 @@ const CASES: &[Case] = &[
         fixes: &["TML0206"],
         profile: Some("profiled/profiles/hopper.toml"),
         features: Features::None,
+        rename: None,
     },
 ];
 
@@ -336,6 +357,10 @@ fn neovim_shows_diagnostics_and_applies_quick_fixes() {
         "quiet_ms": 100,
         "cases": CASES.iter().zip(&expected).map(|(c, (_, text))| serde_json::json!({
             "file": dir.join(c.dest), "fixes": c.fixes, "requests": requests(c.features, text),
+            "rename": c.rename.map(|(old, new)| serde_json::json!({
+                "position": position(text, &format!("<task name=\"{old}\""), 0, 12),
+                "new_name": new,
+            })),
         })).collect::<Vec<_>>(),
         "not_missions": NOT_MISSIONS.iter().map(|(_, to)| dir.join(to)).collect::<Vec<_>>(),
     });
@@ -457,9 +482,21 @@ fn neovim_shows_diagnostics_and_applies_quick_fixes() {
         }
         let path = dir.join(case.dest);
         let written = std::fs::read_to_string(&path).unwrap();
-        if &written != fixed_text {
+        // Renamed: the name and each reference, the only places the name is written.
+        let want = match case.rename {
+            Some((old, new)) => {
+                assert!(
+                    fixed_text.matches(old).count() >= 2,
+                    "{name}: `{old}` is referred to"
+                );
+                renamed(&record["rename"], name, &mut problems);
+                fixed_text.replace(old, new)
+            }
+            None => fixed_text.clone(),
+        };
+        if written != want {
             problems.push(format!(
-                "{name}: the written file differs from tmlc's own fixes:\n--- written\n{written}\n--- tmlc\n{fixed_text}"
+                "{name}: the written file differs from tmlc's own fixes and the rename:\n--- written\n{written}\n--- expected\n{want}"
             ));
         }
         let mut args = vec![path.to_str().unwrap().to_string(), "--check".into()];
@@ -509,11 +546,35 @@ fn neovim_shows_diagnostics_and_applies_quick_fixes() {
     }
     assert!(problems.is_empty(), "{}\n\n{context}", problems.join("\n"));
     println!(
-        "editor_neovim: {} missions, {} quick fixes, in {elapsed:?} ({version})",
+        "editor_neovim: {} missions, {} quick fixes, {} renames, in {elapsed:?} ({version})",
         CASES.len(),
-        CASES.iter().map(|c| c.fixes.len()).sum::<usize>()
+        CASES.iter().map(|c| c.fixes.len()).sum::<usize>(),
+        CASES.iter().filter(|c| c.rename.is_some()).count()
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Judges a rename's record: no error, and the diagnostics of the renamed buffer (of its
+/// version) are none, as before the rename.
+fn renamed(record: &Value, name: &str, problems: &mut Vec<String>) {
+    if !record["error"].is_null() {
+        problems.push(format!("{name}: rename: {}", record["error"]));
+        return;
+    }
+    let step = &record["after"];
+    let seen = seen_in(step);
+    if !seen.is_empty() {
+        problems.push(format!("{name}: after the rename Neovim shows {seen:?}"));
+    }
+    if step["version_published"] != step["version_sent"] || step["version_sent"].is_null() {
+        problems.push(format!(
+            "{name}: after the rename, published version {} for document version {}",
+            step["version_published"], step["version_sent"]
+        ));
+    }
+    if record["written"] != true {
+        problems.push(format!("{name}: not written after the rename"));
+    }
 }
 
 /// The 0-based line and column (bytes; UTF-16 units too, the files being ASCII there) of the
@@ -558,6 +619,15 @@ fn requests(features: Features, text: &str) -> Vec<Value> {
             "definition",
             Some(position(text, r#"label="start""#, -1, 8)),
         )],
+        Features::References => {
+            let mut r = request(
+                "references",
+                "references",
+                Some(position(text, r#"<task name="Explore building""#, 0, 14)),
+            );
+            r["context"] = serde_json::json!({ "includeDeclaration": true });
+            vec![r]
+        }
     }
 }
 
@@ -579,6 +649,27 @@ fn features(case: &Case, text: &str, file: &Path, answers: &Value, problems: &mu
     let answer = |key: &str| answers[key]["result"].clone();
     match case.features {
         Features::None => {}
+        Features::References => {
+            // Asked before the rename: the name and both `currentTask` references, here.
+            let old = case.rename.map_or("", |(old, _)| old);
+            let want: Vec<u64> = text
+                .match_indices(old)
+                .map(|(at, _)| line_and_byte_column(text, at as u64).0)
+                .collect();
+            let found = list(&answer("references"));
+            let got: Vec<u64> = found
+                .iter()
+                .filter(|l| l["uri"].as_str().is_some_and(|u| u.ends_with(name)))
+                .filter_map(|l| l["range"]["start"]["line"].as_u64())
+                .collect();
+            if got != want || found.len() != want.len() || want.len() < 3 {
+                problems.push(format!(
+                    "{name}: the references of `{old}` are {}, not lines {want:?} of {}",
+                    answer("references"),
+                    file.display()
+                ));
+            }
+        }
         Features::Ide => {
             fn walk(symbols: &Value, out: &mut Vec<String>) {
                 for s in list(symbols) {

@@ -1,7 +1,9 @@
 -- The Neovim side of tests/editor_neovim.rs: a headless Neovim (0.7 or later) with the setup of
 -- tests/neovim/tml.lua opens each mission, waits for the server's diagnostics, asks for code
 -- actions at the diagnostics to fix, applies the preferred quick fix, waits for the new
--- diagnostics and writes the file. It judges nothing: everything it sees goes to a JSON file for
+-- diagnostics and writes the file; then makes the case's requests, and renames what is at the
+-- case's position with vim.lsp.buf.rename, as a user does, and writes the file again. It judges
+-- nothing: everything it sees goes to a JSON file for
 -- the Rust test to check, and it quits with :qa! (done) or :cq (it could not go on).
 --
 -- Input: $TML_NVIM_SPEC, a JSON file:
@@ -9,7 +11,9 @@
 --     "timeout_ms": 20000, "quiet_ms": 100,
 --     "cases": [ { "file": "…", "fixes": ["TML0113", …],
 --                  "requests": [ { "name": "hover", "method": "textDocument/hover",
---                                  "position": { "line": 3, "character": 20 } } ] } ],
+--                                  "position": { "line": 3, "character": 20 },
+--                                  "context": null } ],
+--                  "rename": { "position": { "line": 36, "character": 15 }, "new_name": "…" } } ],
 --     "not_missions": ["…"] }
 
 local started = vim.loop.hrtime()
@@ -210,6 +214,9 @@ local function requests(bufnr, client, list, record)
       answer.error = "the server does not offer " .. r.method
     else
       local params = { textDocument = { uri = uri }, position = r.position }
+      if r.context ~= vim.NIL then
+        params.context = r.context
+      end
       local responses, err = vim.lsp.buf_request_sync(bufnr, r.method, params, spec.timeout_ms)
       if not responses then
         abort(r.method .. ": " .. tostring(err))
@@ -219,6 +226,29 @@ local function requests(bufnr, client, list, record)
       answer.error = response.err or response.error
     end
   end
+end
+
+-- Renames what is at `r.position` to `r.new_name` through vim.lsp.buf.rename (which asks
+-- prepareRename first, then applies the workspace edit), waits for the edit and the diagnostics
+-- of the new version, and writes the file.
+local function rename(bufnr, client, r, record)
+  if not supports(client, "textDocument/rename") then
+    record.error = "the server does not offer textDocument/rename"
+    return
+  end
+  local fname = vim.api.nvim_buf_get_name(bufnr)
+  local tick = vim.api.nvim_buf_get_changedtick(bufnr)
+  local before = published[fname].count
+  vim.api.nvim_win_set_cursor(0, { r.position.line + 1, r.position.character })
+  vim.lsp.buf.rename(r.new_name)
+  wait("the rename's edit", function()
+    return vim.api.nvim_buf_get_changedtick(bufnr) > tick
+  end)
+  record.after = settled_diagnostics(bufnr, before)
+  vim.api.nvim_buf_call(bufnr, function()
+    vim.cmd("silent write")
+  end)
+  record.written = true
 end
 
 local function run_case(case)
@@ -252,6 +282,11 @@ local function run_case(case)
   record.written = true
   record.requests = {}
   requests(bufnr, client, case.requests or {}, record.requests)
+  -- (A JSON null is vim.NIL, which is true.)
+  if case.rename and case.rename ~= vim.NIL then
+    record.rename = {}
+    rename(bufnr, client, case.rename, record.rename)
+  end
 end
 
 local ok, err = xpcall(function()
