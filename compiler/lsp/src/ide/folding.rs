@@ -14,19 +14,20 @@ pub fn folding_ranges(text: &str) -> Vec<Fold> {
     let newlines: Vec<usize> = memchr::memchr_iter(b'\n', b).collect();
     let line = |offset: usize| newlines.partition_point(|&p| p < offset) as u32;
     // The line of the last byte before `end`, less one when more than white space follows on it.
+    // Only the white space next to a place is read, never the rest of its line: a mission
+    // written on one line would make that quadratic.
+    let blank = |c: &&u8| c.is_ascii_whitespace() && **c != b'\n';
     let last_line = |start: usize, end: usize| {
         let last = line(end.max(start + 1) - 1);
-        let rest = &b[end.min(b.len())..];
-        let rest = &rest[..memchr::memchr(b'\n', rest).unwrap_or(rest.len())];
-        if rest.iter().all(u8::is_ascii_whitespace) {
-            last
-        } else {
-            last.saturating_sub(1)
+        let after = b[end.min(b.len())..].iter().find(|c| !blank(c));
+        match after {
+            None | Some(b'\n') => last,
+            Some(_) => last.saturating_sub(1),
         }
     };
     let begins_line = |at: usize| {
-        let line_start = memchr::memrchr(b'\n', &b[..at]).map_or(0, |p| p + 1);
-        b[line_start..at].iter().all(u8::is_ascii_whitespace)
+        let before = b[..at].iter().rev().find(|c| !blank(c));
+        matches!(before, None | Some(b'\n'))
     };
     let mut depth = vec![0u32; tree.elements.len()];
     let mut folds = Vec::new();

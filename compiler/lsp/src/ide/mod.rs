@@ -368,6 +368,11 @@ mod tests {
         let label = text.rfind("home").unwrap();
         assert_eq!(definition(&text, label, &profile).len(), 1);
         assert_eq!(symbols(&text)[0].children.len(), 1 + 1000 + 1);
+        // Nothing here reads a line to its end for every element: on one line, it would be
+        // quadratic, and this would not end.
+        let one_line = text.replace('\n', " ");
+        assert_eq!(folding_ranges(&one_line), []);
+        assert_eq!(symbols(&one_line)[0].children.len(), 1 + 1000 + 1);
         eprintln!(
             "{} bytes: completion {completion:?}, hover {hovering:?}",
             text.len()

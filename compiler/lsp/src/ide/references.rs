@@ -251,8 +251,9 @@ fn of_tasks(
     out
 }
 
-/// Every segment of a task reference that names one of `named`, as (attribute, its span): the
-/// reference denotes exactly one task, and the segment stands for `named` in its chain.
+/// Every segment of a task reference that names one of `named` (sorted), as (attribute, its
+/// span): the reference denotes exactly one task, and the segment stands for `named` in its
+/// chain.
 pub(crate) fn naming_segments(
     tree: &Tree,
     tasks: &[context::Task],
@@ -280,7 +281,7 @@ pub(crate) fn naming_segments(
         };
         for (k, (_, span)) in segments.iter().enumerate() {
             let up = segments.len() - 1 - k;
-            if ancestor(tasks, denoted, up).is_some_and(|t| named.contains(&t)) {
+            if ancestor(tasks, denoted, up).is_some_and(|t| named.binary_search(&t).is_ok()) {
                 out.push((attr, *span));
             }
         }

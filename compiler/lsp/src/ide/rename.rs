@@ -143,6 +143,10 @@ fn rename_task(
         .ok_or("this task has no name")?;
     let name_span = context::trimmed_value(tree, name_attr).ok_or("this task has no name")?;
     let rewritten = references::naming_segments(tree, tasks, profile, &[t]);
+    let is_rewritten: std::collections::HashSet<(usize, u32)> = rewritten
+        .iter()
+        .map(|(attr, span)| (*attr, span.start))
+        .collect();
     let before: Vec<(&str, Option<u32>)> = tasks.iter().map(|t| (&*t.name, t.parent)).collect();
     let mut after = before.clone();
     after[t as usize].0 = new;
@@ -167,7 +171,7 @@ fn rename_task(
         let as_renamed: Vec<&str> = segments
             .iter()
             .map(|(s, span)| {
-                if rewritten.contains(&(attr, *span)) {
+                if is_rewritten.contains(&(attr, span.start)) {
                     new
                 } else {
                     s.as_str()
