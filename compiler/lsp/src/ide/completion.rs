@@ -332,12 +332,29 @@ fn modes(slot: &ValueSlot) -> Vec<Completion> {
         .collect()
 }
 
-/// How well `label` matches what is `typed`, ignoring case ([`super::match_rank`]); None when
-/// it does not hold the typed characters in order (what an editor's fuzzy filter asks of an item
-/// at least, so leaving out the others changes nothing it shows, and the list stays a superset
-/// while more is typed).
-fn rank(typed: &str, label: &str) -> Option<u8> {
-    super::match_rank(&typed.to_lowercase(), &label.to_lowercase())
+/// How well labels match what is typed, ignoring case ([`super::match_rank`]); None when a label
+/// does not hold the typed characters in order (what an editor's fuzzy filter asks of an item at
+/// least, so leaving out the others changes nothing it shows, and the list stays a superset while
+/// more is typed).
+struct Ranker {
+    typed: String,
+    label: String,
+}
+
+impl Ranker {
+    fn new(typed: &str) -> Ranker {
+        Ranker {
+            typed: typed.chars().flat_map(char::to_lowercase).collect(),
+            label: String::new(),
+        }
+    }
+
+    fn rank(&mut self, label: &str) -> Option<u8> {
+        self.label.clear();
+        self.label
+            .extend(label.chars().flat_map(char::to_lowercase));
+        super::match_rank(&self.typed, &self.label)
+    }
 }
 
 /// The best `MAX_DOCUMENT_ITEMS` of ranked items (by rank, then in the order given).
@@ -360,6 +377,7 @@ fn tasks(tree: &Tree, typed: &str, slot: &ValueSlot, incomplete: &mut bool) -> V
         *count.entry(&*t.name).or_default() += 1;
     }
     let paths = context::paths(&tasks);
+    let mut ranker = Ranker::new(typed);
     let ranked = tasks
         .iter()
         .zip(paths)
@@ -371,7 +389,7 @@ fn tasks(tree: &Tree, typed: &str, slot: &ValueSlot, incomplete: &mut bool) -> V
             } else {
                 (path, None)
             };
-            Some((rank(typed, &label)?, (label, detail)))
+            Some((ranker.rank(&label)?, (label, detail)))
         })
         .collect();
     best(ranked, incomplete)
@@ -391,10 +409,11 @@ fn labels(
     incomplete: &mut bool,
 ) -> Vec<Completion> {
     let mut seen = HashSet::new();
+    let mut ranker = Ranker::new(typed);
     let ranked = context::label_writes(tree, profile)
         .into_iter()
         .filter(|(l, _)| !l.is_empty() && seen.insert(l.clone()))
-        .filter_map(|(l, _)| Some((rank(typed, &l)?, l)))
+        .filter_map(|(l, _)| Some((ranker.rank(&l)?, l)))
         .collect();
     best(ranked, incomplete)
         .map(|l| Completion {

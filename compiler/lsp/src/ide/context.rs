@@ -645,10 +645,18 @@ pub(crate) fn label_writes(tree: &Tree, profile: &Profile) -> Vec<(String, usize
 
 /// Every attribute that is a task reference, as (element, index of the attribute).
 pub(crate) fn task_references(tree: &Tree, profile: &Profile) -> Vec<(usize, usize)> {
+    // Arguments are most of a mission's elements, and only a profile's JUMP_TO_TASK action has
+    // one that refers to a task.
+    let jumps = profile
+        .actions
+        .iter()
+        .any(|a| a.arguments.iter().any(|arg| is_jump_target(a, arg)));
     let mut found = Vec::new();
     for e in 0..tree.elements.len() {
-        if !matches!(tree.name(e), "condition" | "termination" | "argument") {
-            continue;
+        match tree.name(e) {
+            "condition" | "termination" => {}
+            "argument" if jumps => {}
+            _ => continue,
         }
         let (start, end) = tree.elements[e].attrs;
         for attr in start..end {
@@ -789,10 +797,14 @@ pub(crate) fn tasks<'a>(tree: &Tree<'a>) -> Vec<Task<'a>> {
     tasks
 }
 
+/// The task tree as `check::references::resolve_path` takes it: (name, parent) per task.
+pub(crate) fn pairs<'t>(tasks: &'t [Task]) -> Vec<(&'t str, Option<u32>)> {
+    tasks.iter().map(|t| (&*t.name, t.parent)).collect()
+}
+
 /// The tasks a reference denotes (the checker's resolution), as indices into `tasks`.
 pub(crate) fn resolve(tasks: &[Task], path: &str) -> Vec<u32> {
-    let pairs: Vec<(&str, Option<u32>)> = tasks.iter().map(|t| (&*t.name, t.parent)).collect();
-    tml_compiler::check::references::resolve_path(&pairs, path)
+    tml_compiler::check::references::resolve_path(&pairs(tasks), path)
 }
 
 /// Every task's path from the root, by task (parents come first: each extends its parent's).

@@ -21,6 +21,7 @@ use super::context::{self, At, LabelRole, Role, Tree};
 use super::{Reference, ReferenceKind};
 use std::collections::BTreeSet;
 use tml_compiler::Span;
+use tml_compiler::check::references::resolve_path;
 use tml_compiler::profile::{Profile, names_fold};
 
 /// What a value under the cursor names.
@@ -239,8 +240,9 @@ fn of_tasks(
             })
         })
         .collect();
+    let references = context::task_references(tree, profile);
     out.extend(
-        naming_segments(tree, tasks, profile, named)
+        naming_segments(tree, tasks, &references, named)
             .into_iter()
             .map(|(_, span)| Reference {
                 span,
@@ -251,13 +253,13 @@ fn of_tasks(
     out
 }
 
-/// Every segment of a task reference that names one of `named` (sorted), as (attribute, its
-/// span): the reference denotes exactly one task, and the segment stands for `named` in its
-/// chain.
+/// Every segment of a task reference (of `references`, [`context::task_references`]) that names
+/// one of `named` (sorted), as (attribute, its span): the reference denotes exactly one task, and
+/// the segment stands for `named` in its chain.
 pub(crate) fn naming_segments(
     tree: &Tree,
     tasks: &[context::Task],
-    profile: &Profile,
+    references: &[(usize, usize)],
     named: &[u32],
 ) -> Vec<(usize, Span)> {
     // A segment names a task only if it matches its name, at least with case folded: a cheap
@@ -267,7 +269,8 @@ pub(crate) fn naming_segments(
         .map(|&t| names_fold(&tasks[t as usize].name))
         .collect();
     let mut out = Vec::new();
-    for (_, attr) in context::task_references(tree, profile) {
+    let pairs = context::pairs(tasks);
+    for &(_, attr) in references {
         let segments = context::segments(tree, attr);
         if !segments
             .iter()
@@ -276,7 +279,7 @@ pub(crate) fn naming_segments(
             continue;
         }
         let written = tree.value(tree.attr_at(attr));
-        let [denoted] = context::resolve(tasks, &written)[..] else {
+        let [denoted] = resolve_path(&pairs, &written)[..] else {
             continue;
         };
         for (k, (_, span)) in segments.iter().enumerate() {

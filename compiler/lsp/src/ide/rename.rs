@@ -142,12 +142,13 @@ fn rename_task(
         .attr_index(element, "name")
         .ok_or("this task has no name")?;
     let name_span = context::trimmed_value(tree, name_attr).ok_or("this task has no name")?;
-    let rewritten = references::naming_segments(tree, tasks, profile, &[t]);
+    let references = context::task_references(tree, profile);
+    let rewritten = references::naming_segments(tree, tasks, &references, &[t]);
     let is_rewritten: std::collections::HashSet<(usize, u32)> = rewritten
         .iter()
         .map(|(attr, span)| (*attr, span.start))
         .collect();
-    let before: Vec<(&str, Option<u32>)> = tasks.iter().map(|t| (&*t.name, t.parent)).collect();
+    let before = context::pairs(tasks);
     let mut after = before.clone();
     after[t as usize].0 = new;
     let describe = |pairs: &[(&str, Option<u32>)], found: &[u32]| match found {
@@ -158,7 +159,7 @@ fn rename_task(
     // Only a reference with a segment like the old or the new name can change: resolution
     // compares a task's name with segments only.
     let (old_key, new_key) = (names_fold(old), names_fold(new));
-    for (_, attr) in context::task_references(tree, profile) {
+    for &(_, attr) in &references {
         let segments = context::segments(tree, attr);
         let touched = segments.iter().any(|(s, _)| {
             let key = names_fold(s);
