@@ -12,8 +12,10 @@ use lsp::{Client, apply_edits, url};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use tml_compiler::compile::{self, Options};
+use tml_compiler::format;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
+use tml_compiler::span::Span;
 
 fn dir(test: &str) -> PathBuf {
     support::temp_dir("tml-lsp", test)
@@ -124,7 +126,9 @@ fn a_session_initializes_and_shuts_down_cleanly() {
             "codeActionProvider",
             "completionProvider",
             "definitionProvider",
+            "documentFormattingProvider",
             "documentHighlightProvider",
+            "documentRangeFormattingProvider",
             "documentSymbolProvider",
             "executeCommandProvider",
             "foldingRangeProvider",
@@ -1723,5 +1727,105 @@ fn attribute_names_complete_with_their_quotes_for_clients_that_take_snippets() {
     let plain = item(&mut client, &uri);
     assert_eq!(plain["textEdit"]["newText"], "parameter");
     assert!(plain["insertTextFormat"].is_null());
+    client.shutdown();
+}
+
+/// A mission laid out by hand: a skill after a condition, odd indentation, single quotes, an
+/// empty element spelt with a closing tag, a comment, CRLF kept through formatting.
+const MESSY: &str = "<mission name='Messy'>\n<task name=\"Survey\">\n      <condition parameter=\"BATTERY_CHARGE_PERCENTAGE\" comparison=\"greater_than\" value=\"30\"/>\n  <skill name=\"AVOID_OBSTACLES\"/>\n <!-- the first leg -->\n        <task name=\"Go\"><action name=\"TAKE_OFF\"></action></task>\n<task name=\"Back\"><action name=\"LAND\"/></task>\n</task>\n</mission>\n";
+
+#[test]
+fn formatting_gives_what_tmlc_fmt_gives() {
+    let (mut client, dir) = start("formatting");
+    for (name, text) in [
+        ("m.xml", MESSY.to_string()),
+        ("crlf.xml", MESSY.replace('\n', "\r\n")),
+    ] {
+        let uri = mission_url(&dir, name);
+        client.open(&uri, &text);
+        let options = json!({"tabSize": 8, "insertSpaces": false});
+        let edits = client
+            .request(
+                "textDocument/formatting",
+                json!({"textDocument": {"uri": uri}, "options": options}),
+            )
+            .unwrap();
+        let formatted = apply_edits(&text, &list(&edits));
+        // The canonical layout whatever the client's options say, as `tmlc fmt` writes it.
+        assert_eq!(formatted, format::format(&text).unwrap(), "{name}");
+        assert_ne!(formatted, text);
+        // Only what changes is edited: the closing line of the mission stays.
+        let last = text.matches('\n').count() as u64 - 1;
+        assert!(
+            list(&edits)
+                .iter()
+                .all(|e| e["range"]["end"]["line"].as_u64().unwrap() <= last
+                    && e["range"]["start"]["line"].as_u64().unwrap() < last),
+            "{edits}"
+        );
+        // Formatted already: nothing to change.
+        client.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": 2},
+                   "contentChanges": [{"text": formatted}]}),
+        );
+        let again = client
+            .request(
+                "textDocument/formatting",
+                json!({"textDocument": {"uri": uri}, "options": options}),
+            )
+            .unwrap();
+        assert_eq!(list(&again), Vec::<Value>::new());
+    }
+    // Range formatting: the elements the range covers, laid out at their depth; the rest stays.
+    let uri = mission_url(&dir, "range.xml");
+    client.open(&uri, MESSY);
+    let at = position_of(MESSY, "<task name=\"Back\">");
+    let edits = client
+        .request(
+            "textDocument/rangeFormatting",
+            json!({"textDocument": {"uri": uri}, "range": {"start": at, "end": at},
+                   "options": {"tabSize": 2, "insertSpaces": true}}),
+        )
+        .unwrap();
+    let ranged = apply_edits(MESSY, &list(&edits));
+    let start = MESSY.find("<task name=\"Back\">").unwrap();
+    let span = Span::new(start, start);
+    let expected = tml_compiler::fix::apply(MESSY, &format::format_range(MESSY, span).unwrap());
+    assert_eq!(ranged, expected);
+    assert!(
+        ranged.contains("\n    <task name=\"Back\">\n      <action name=\"LAND\"/>\n    </task>\n"),
+        "{ranged}"
+    );
+    assert!(
+        ranged.contains("      <condition parameter"),
+        "the rest is left: {ranged}"
+    );
+    // Not well-formed XML: refused with the reason, the text left to the author.
+    let broken = mission_url(&dir, "broken.xml");
+    client.open(&broken, "<mission name=\"m\"><task name=\"a\"></mission>\n");
+    let e = client
+        .request(
+            "textDocument/formatting",
+            json!({"textDocument": {"uri": broken}, "options": {"tabSize": 2, "insertSpaces": true}}),
+        )
+        .unwrap_err();
+    assert_eq!(e["code"], -32803, "{e}");
+    assert!(e["message"].as_str().unwrap().contains("TML0013"), "{e}");
+    for (method, p) in [
+        ("textDocument/formatting", json!({})),
+        (
+            "textDocument/rangeFormatting",
+            json!({"textDocument": {"uri": uri}}),
+        ),
+        (
+            "textDocument/formatting",
+            json!({"textDocument": {"uri": "file:///nowhere.xml"}, "options": {"tabSize": 2, "insertSpaces": true}}),
+        ),
+    ] {
+        let e = client.request(method, p).unwrap_err();
+        assert_eq!(e["code"], -32602, "{method}: {e}");
+    }
+    assert!(client.alive());
     client.shutdown();
 }

@@ -24,6 +24,7 @@ use std::rc::Rc;
 use std::time::{Duration, Instant};
 use tml_compiler::compile::{self, Feasibility, Options};
 use tml_compiler::diagnostic::Diagnostic;
+use tml_compiler::format;
 use tml_compiler::limits::Limits;
 
 /// The pause in typing after which a mission is checked again, unless the settings say otherwise.
@@ -266,6 +267,8 @@ fn capabilities(encoding: Encoding, prepare_rename: bool) -> lsp::ServerCapabili
         }),
         folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
         workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
+        document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        document_range_formatting_provider: Some(lsp::OneOf::Left(true)),
         code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
             lsp::CodeActionOptions {
                 code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX, fixes::FIX_ALL]),
@@ -293,6 +296,21 @@ fn malformed_response(params: &Value) -> Option<Response> {
         ErrorCode::InvalidRequest as i32,
         why.to_string(),
     ))
+}
+
+/// Why a document cannot be formatted: the first of the diagnostics that make it not
+/// well-formed XML.
+fn not_formatted(diagnostics: Vec<Diagnostic>) -> Failure {
+    let why = diagnostics.first().map_or_else(
+        || "the mission cannot be formatted".to_string(),
+        |d| {
+            format!(
+                "not formatted: {} ({}); mend the XML first",
+                d.message, d.code
+            )
+        },
+    );
+    Failure(ErrorCode::RequestFailed, why)
 }
 
 /// A handler's failure, answered to the client.
@@ -406,6 +424,8 @@ impl Server {
             "textDocument/prepareRename" => json(self.prepare_rename(params(r.params)?)?),
             "textDocument/rename" => json(self.rename(params(r.params)?)?),
             "textDocument/foldingRange" => json(self.folding(params(r.params)?)?),
+            "textDocument/formatting" => json(self.formatting(params(r.params)?)?),
+            "textDocument/rangeFormatting" => json(self.range_formatting(params(r.params)?)?),
             "workspace/symbol" => json(self.workspace_symbols(params(r.params)?)),
             "textDocument/codeAction" => json(self.code_actions(params(r.params)?)?),
             "codeAction/resolve" => json(self.resolve_code_action(params(r.params)?)?),
@@ -758,6 +778,36 @@ impl Server {
             edits,
             versioned,
         ))
+    }
+
+    /// The document in the layout of `tmlc fmt`, as the lines that change. The layout is the
+    /// canonical one whatever the client's tab size says, as rustfmt's is; a document that is
+    /// not well-formed XML is refused with the first reason, which its diagnostics show too.
+    fn formatting(
+        &mut self,
+        p: lsp::DocumentFormattingParams,
+    ) -> Result<Vec<lsp::TextEdit>, Failure> {
+        let doc = self.document(&p.text_document.uri)?;
+        let text = doc.text.as_str();
+        let formatted = format::format(text).map_err(not_formatted)?;
+        Ok(tml_compiler::fix::edits_between(text, &formatted)
+            .iter()
+            .map(|e| to_lsp::text_edit(e, &doc.text, self.encoding))
+            .collect())
+    }
+
+    /// The whole elements the range covers, laid out as `tmlc fmt` lays them out at their depth.
+    fn range_formatting(
+        &mut self,
+        p: lsp::DocumentRangeFormattingParams,
+    ) -> Result<Vec<lsp::TextEdit>, Failure> {
+        let doc = self.document(&p.text_document.uri)?;
+        let range = doc.text.span(p.range, self.encoding);
+        let edits = format::format_range(doc.text.as_str(), range).map_err(not_formatted)?;
+        Ok(edits
+            .iter()
+            .map(|e| to_lsp::text_edit(e, &doc.text, self.encoding))
+            .collect())
     }
 
     fn folding(&mut self, p: lsp::FoldingRangeParams) -> Result<Vec<lsp::FoldingRange>, Failure> {
