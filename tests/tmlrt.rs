@@ -301,16 +301,18 @@ fn traces_are_deterministic_and_go_to_standard_output() {
 /// Runs tmlrt with its standard output a pipe whose reader is gone before anything is written:
 /// the status, and standard error.
 fn with_closed_stdout(args: &[&str]) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_tmlrt"))
+    // The reader is closed before the process starts, so that its first write fails whatever
+    // the machine's load: a reader closed after the start could let a short output through.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_tmlrt"))
         .args(args)
         .current_dir(root())
         .stdin(Stdio::null())
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
     (o.status.code(), text(&o.stderr))
 }
 
