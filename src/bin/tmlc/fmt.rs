@@ -31,8 +31,14 @@ pub struct Args {
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
-    /// When to colour human-readable diagnostics.
-    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    /// When to colour diagnostics and messages.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WHEN",
+        default_value_t = Color::Auto,
+        overrides_with = "color"
+    )]
     color: Color,
 }
 
