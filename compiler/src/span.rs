@@ -52,27 +52,109 @@ impl Span {
 }
 
 /// Line starts of a text, for turning byte offsets into 1-based lines and character columns.
+///
+/// Every query costs a binary search plus at most [`LineIndex::BLOCK`] bytes of counting, however
+/// long the line: the number of characters before every block of the text is kept, so a column on
+/// a line of a megabyte is found as fast as on a short one.
 pub struct LineIndex<'a> {
     text: &'a str,
     starts: Vec<usize>,
+    /// `chars[i]`: the characters in `text[..i * BLOCK]`.
+    chars: Vec<usize>,
 }
 
 impl<'a> LineIndex<'a> {
+    /// The stride, in bytes, of the character counts kept.
+    pub const BLOCK: usize = 256;
+
     pub fn new(text: &'a str) -> Self {
         let starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
-        LineIndex { text, starts }
+        let mut chars = Vec::with_capacity(text.len() / Self::BLOCK + 1);
+        let mut count = 0;
+        chars.push(0);
+        for block in text.as_bytes().chunks(Self::BLOCK) {
+            count += block.iter().filter(|&&b| !is_continuation(b)).count();
+            chars.push(count);
+        }
+        LineIndex {
+            text,
+            starts,
+            chars,
+        }
     }
 
     /// 1-based line and 1-based column counted in characters.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = self.floor(offset);
+        let line = self.line_index(offset);
+        let column = self.chars_before(offset) - self.chars_before(self.starts[line]) + 1;
+        (line + 1, column)
+    }
+
+    /// The 0-based line holding `offset` (the last line past the end).
+    pub fn line_index(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&s| s <= offset) - 1
+    }
+
+    /// The number of lines (one more than the newlines).
+    pub fn line_count(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// The bytes of a 0-based line, without its `\n`.
+    pub fn line_range(&self, line: usize) -> Range<usize> {
+        let start = self.starts[line];
+        let end = self
+            .starts
+            .get(line + 1)
+            .map_or(self.text.len(), |next| next - 1);
+        start..end
+    }
+
+    /// `offset` clamped to the text and moved back to a character boundary.
+    pub fn floor(&self, offset: usize) -> usize {
         let mut offset = offset.min(self.text.len());
         while !self.text.is_char_boundary(offset) {
             offset -= 1;
         }
-        let line = self.starts.partition_point(|&s| s <= offset) - 1;
-        let column = self.text[self.starts[line]..offset].chars().count() + 1;
-        (line + 1, column)
+        offset
+    }
+
+    fn chars_before(&self, offset: usize) -> usize {
+        let block = offset / Self::BLOCK;
+        let counted = self.text.as_bytes()[block * Self::BLOCK..offset]
+            .iter()
+            .filter(|&&b| !is_continuation(b))
+            .count();
+        self.chars[block] + counted
+    }
+}
+
+fn is_continuation(byte: u8) -> bool {
+    byte & 0xC0 == 0x80
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LineIndex;
+
+    #[test]
+    fn columns_count_characters_across_blocks() {
+        let text = "é".repeat(1000) + "x\n" + &"ab".repeat(300) + "\u{1F30F}z";
+        let index = LineIndex::new(&text);
+        for offset in (0..=text.len()).filter(|&o| text.is_char_boundary(o)) {
+            let before = &text[..offset];
+            let expected_line = before.matches('\n').count() + 1;
+            let start = before.rfind('\n').map_or(0, |i| i + 1);
+            let expected = (expected_line, text[start..offset].chars().count() + 1);
+            assert_eq!(index.line_col(offset), expected, "at {offset}");
+        }
+        assert_eq!(index.line_col(1), (1, 1), "inside a character: its start");
+        assert_eq!(index.line_col(usize::MAX), index.line_col(text.len()));
+        assert_eq!(index.line_count(), 2);
+        assert_eq!(index.line_range(0), 0..2001);
+        assert_eq!(index.line_range(1), 2002..text.len());
     }
 }

@@ -1,126 +1,190 @@
-//! Human rendering: codespan-reporting's rich format, with help, notes and suggestions.
+//! Human rendering: codespan-reporting's rich format, with help, notes and suggestions, fitted to
+//! a width.
+//!
+//! Each diagnostic is rendered against its own [`Excerpt`] of the source, in which every long line
+//! it shows is cut around its labels; its messages are [`shorten`]ed and its suggestions'
+//! previews cut the same way. So what one diagnostic prints is bounded by the width and its
+//! labels, and what it costs by what it prints, whatever the length of the lines or the file.
 
-use super::SourceFile;
+use super::excerpt::Excerpt;
+use super::preview::preview;
+use super::shorten::shorten;
+use super::{HumanOptions, SourceFile};
 use crate::diagnostic::{Diagnostic, Severity};
+use crate::span::{LineIndex, Span};
 use codespan_reporting::diagnostic::{
     Diagnostic as CsDiagnostic, Label as CsLabel, Severity as CsSeverity,
 };
-use codespan_reporting::files::SimpleFile;
-use codespan_reporting::term::{self, termcolor::WriteColor};
+use codespan_reporting::term::termcolor::{ColorSpec, WriteColor};
+use codespan_reporting::term::{self, Config};
+use std::io::{self, Write};
 
-fn convert(d: &Diagnostic, text: &str) -> CsDiagnostic<()> {
-    let text_len = text.len();
-    let clamp = |s: crate::span::Span| {
-        let end = (s.end as usize).min(text_len);
-        (s.start as usize).min(end)..end
-    };
+fn convert<'a>(
+    d: &Diagnostic,
+    file: &SourceFile<'a>,
+    index: &LineIndex,
+    options: &HumanOptions,
+    config: &Config,
+) -> (Excerpt<'a>, CsDiagnostic<()>) {
     let severity = match d.severity {
         Severity::Error => CsSeverity::Error,
         Severity::Warning => CsSeverity::Warning,
         Severity::Note => CsSeverity::Note,
     };
-    let mut labels =
-        vec![CsLabel::primary((), clamp(d.primary.span)).with_message(d.primary.message.clone())];
-    labels.extend(
-        d.labels
-            .iter()
-            .map(|l| CsLabel::secondary((), clamp(l.span)).with_message(l.message.clone())),
-    );
-    let mut notes: Vec<String> = d.notes.iter().map(|n| format!("note: {n}")).collect();
-    notes.extend(d.help.iter().map(|h| format!("help: {h}")));
+    let spans: Vec<Span> = std::iter::once(d.primary.span)
+        .chain(d.labels.iter().map(|l| l.span))
+        .collect();
+    let (excerpt, ranges) =
+        Excerpt::new(file.name, file.text, index, &spans, options.width, config);
+    let labels = ranges
+        .into_iter()
+        .zip(std::iter::once(&d.primary).chain(&d.labels))
+        .enumerate()
+        .map(|(i, (range, label))| {
+            let cs = if i == 0 {
+                CsLabel::primary((), range)
+            } else {
+                CsLabel::secondary((), range)
+            };
+            cs.with_message(shorten(&label.message))
+        })
+        .collect();
+    let mut notes: Vec<String> = d
+        .notes
+        .iter()
+        .map(|n| format!("note: {}", shorten(n)))
+        .collect();
+    notes.extend(d.help.iter().map(|h| format!("help: {}", shorten(h))));
+    // A preview line stands after the gutter, the note's indent and four spaces.
+    let budget = options.width.saturating_sub(excerpt.gutter + 7);
     for s in &d.suggestions {
-        match preview(text, s) {
+        let message = shorten(&s.message);
+        match preview(file.text, index, s, budget) {
             Some(fixed) => {
                 let colon = if s.message.ends_with('?') { "" } else { ":" };
-                notes.push(format!("help: {}{colon}\n{fixed}", s.message))
+                notes.push(format!("help: {message}{colon}\n{fixed}"))
             }
-            None => notes.push(format!("help: {}", s.message)),
+            None => notes.push(format!("help: {message}")),
         }
     }
-    CsDiagnostic::new(severity)
+    let diagnostic = CsDiagnostic::new(severity)
         .with_code(d.code.to_string())
-        .with_message(d.message.clone())
+        .with_message(shorten(&d.message))
         .with_labels(labels)
-        .with_notes(notes)
+        .with_notes(notes);
+    (excerpt, diagnostic)
 }
 
-/// Writes diagnostics to a terminal or any colour-capable writer.
+/// Writes diagnostics to a terminal or any colour-capable writer, fitted to the default width.
 pub fn write_human(
     out: &mut dyn WriteColor,
     file: &SourceFile,
     diagnostics: &[Diagnostic],
-) -> std::io::Result<()> {
-    let files = SimpleFile::new(file.name, file.text);
-    let config = term::Config::default();
-    for d in diagnostics {
-        term::emit_to_write_style(out, &config, &files, &convert(d, file.text))
-            .map_err(std::io::Error::other)?;
-    }
-    Ok(())
+) -> io::Result<()> {
+    write_human_with(out, file, diagnostics, &HumanOptions::default())
 }
 
-/// Renders diagnostics as plain text (no colour), as the snapshot tests keep them.
+/// Writes diagnostics to a terminal or any colour-capable writer, fitted to `options.width`.
+pub fn write_human_with(
+    out: &mut dyn WriteColor,
+    file: &SourceFile,
+    diagnostics: &[Diagnostic],
+    options: &HumanOptions,
+) -> io::Result<()> {
+    let index = LineIndex::new(file.text);
+    let config = Config::default();
+    let mut out = Buffered {
+        out,
+        buffer: Vec::new(),
+    };
+    for d in diagnostics {
+        let (excerpt, cs) = convert(d, file, &index, options, &config);
+        term::emit_to_write_style(&mut out, &config, &excerpt, &cs).map_err(io::Error::other)?;
+    }
+    out.flush()
+}
+
+/// Renders diagnostics as plain text (no colour) at the default width, as the snapshot tests
+/// keep them.
 pub fn render_human(file: &SourceFile, diagnostics: &[Diagnostic]) -> String {
-    let files = SimpleFile::new(file.name, file.text);
-    let config = term::Config::default();
+    render_human_with(file, diagnostics, &HumanOptions::default())
+}
+
+/// Renders diagnostics as plain text (no colour), fitted to `options.width`.
+pub fn render_human_with(
+    file: &SourceFile,
+    diagnostics: &[Diagnostic],
+    options: &HumanOptions,
+) -> String {
+    let index = LineIndex::new(file.text);
+    let config = Config::default();
     let mut out = String::new();
     for d in diagnostics {
-        if let Err(e) = term::emit_to_string(&mut out, &config, &files, &convert(d, file.text)) {
+        let (excerpt, cs) = convert(d, file, &index, options, &config);
+        if let Err(e) = term::emit_to_string(&mut out, &config, &excerpt, &cs) {
             out.push_str(&format!("<could not render {}: {e}>\n", d.code));
         }
     }
     out
 }
 
-/// The source lines a suggestion touches, with its edits applied, indented for a note; none
-/// when the edits span more than a few lines or fall outside the text.
-fn preview(text: &str, s: &crate::diagnostic::Suggestion) -> Option<String> {
-    let start = s.edits.iter().map(|e| e.span.start as usize).min()?;
-    let end = s.edits.iter().map(|e| e.span.end as usize).max()?;
-    if end > text.len() || !text.is_char_boundary(start) || !text.is_char_boundary(end) {
-        return None;
-    }
-    // Deleting whole lines leaves nothing to show but the lines around them.
-    let whole_lines = |e: &crate::diagnostic::Edit| {
-        let (a, b) = (e.span.start as usize, e.span.end as usize);
-        e.replacement.is_empty()
-            && (a == 0 || text.as_bytes()[a - 1] == b'\n')
-            && b > a
-            && text.as_bytes()[b - 1] == b'\n'
-    };
-    if s.edits.iter().all(whole_lines) {
-        return None;
-    }
-    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = text[end..].find('\n').map_or(text.len(), |i| end + i);
-    let mut edits: Vec<_> = s.edits.iter().collect();
-    edits.sort_by_key(|e| std::cmp::Reverse(e.span.start));
-    let mut fixed = text[line_start..line_end].to_string();
-    for e in edits {
-        let (a, b) = (
-            e.span.start as usize - line_start,
-            e.span.end as usize - line_start,
-        );
-        if !fixed.is_char_boundary(a) || !fixed.is_char_boundary(b) || a > b {
-            return None;
+/// codespan-reporting writes a diagnostic in hundreds of small pieces; an unbuffered stderr
+/// would make each a system call. Text is gathered here and written at each change of colour
+/// (when the writer has colours), when enough has gathered, and at the end.
+struct Buffered<'w> {
+    out: &'w mut dyn WriteColor,
+    buffer: Vec<u8>,
+}
+
+impl Buffered<'_> {
+    const CAPACITY: usize = 1 << 16;
+
+    fn drain(&mut self) -> io::Result<()> {
+        if !self.buffer.is_empty() {
+            self.out.write_all(&self.buffer)?;
+            self.buffer.clear();
         }
-        fixed.replace_range(a..b, &e.replacement);
+        Ok(())
     }
-    let lines: Vec<&str> = fixed.lines().collect();
-    if lines.len() > 6 || lines.iter().all(|l| l.trim().is_empty()) {
-        return None;
+}
+
+impl Write for Buffered<'_> {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        self.buffer.extend_from_slice(bytes);
+        if self.buffer.len() >= Self::CAPACITY {
+            self.drain()?;
+        }
+        Ok(bytes.len())
     }
-    let indent = lines
-        .iter()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.len() - l.trim_start().len())
-        .min()
-        .unwrap_or(0);
-    Some(
-        lines
-            .iter()
-            .map(|l| format!("    {}", l.get(indent..).unwrap_or(l.trim_start())))
-            .collect::<Vec<_>>()
-            .join("\n"),
-    )
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.drain()?;
+        self.out.flush()
+    }
+}
+
+impl WriteColor for Buffered<'_> {
+    fn supports_color(&self) -> bool {
+        self.out.supports_color()
+    }
+
+    fn set_color(&mut self, spec: &ColorSpec) -> io::Result<()> {
+        if !self.out.supports_color() {
+            return Ok(());
+        }
+        self.drain()?;
+        self.out.set_color(spec)
+    }
+
+    fn reset(&mut self) -> io::Result<()> {
+        if !self.out.supports_color() {
+            return Ok(());
+        }
+        self.drain()?;
+        self.out.reset()
+    }
+
+    fn is_synchronous(&self) -> bool {
+        self.out.is_synchronous()
+    }
 }
