@@ -74,29 +74,45 @@ pub fn expand_tabs(text: &str) -> String {
 
 /// The end of the longest run of `line[from..to]` that fits in `budget` columns, and its columns.
 pub fn forward(line: &str, from: usize, to: usize, budget: usize) -> (usize, usize) {
-    let mut spent = 0;
-    for (i, c) in line[from..to].char_indices() {
-        let cost = columns(c);
+    let bytes = line.as_bytes();
+    let (mut at, mut spent) = (from, 0);
+    while at < to {
+        let (cost, len) = match bytes[at] {
+            b' '..=b'~' => (1, 1),
+            _ => line[at..]
+                .chars()
+                .next()
+                .map_or((1, 1), |c| (columns(c), c.len_utf8())),
+        };
         if spent + cost > budget {
-            return (from + i, spent);
+            break;
         }
         spent += cost;
+        at += len;
     }
-    (to, spent)
+    (at, spent)
 }
 
 /// The start of the longest run of `line[from..to]` ending at `to` that fits in `budget` columns,
 /// and its columns.
 pub fn backward(line: &str, from: usize, to: usize, budget: usize) -> (usize, usize) {
-    let mut spent = 0;
-    for (i, c) in line[from..to].char_indices().rev() {
-        let cost = columns(c);
+    let bytes = line.as_bytes();
+    let (mut at, mut spent) = (to, 0);
+    while at > from {
+        let (cost, len) = match bytes[at - 1] {
+            b' '..=b'~' => (1, 1),
+            _ => line[..at]
+                .chars()
+                .next_back()
+                .map_or((1, 1), |c| (columns(c), c.len_utf8())),
+        };
         if spent + cost > budget {
-            return (from + i + c.len_utf8(), spent);
+            break;
         }
         spent += cost;
+        at -= len;
     }
-    (from, spent)
+    (at, spent)
 }
 
 /// `offset` clamped to `line` and moved back to a character boundary.
