@@ -4,6 +4,7 @@
 //! computed only when a diagnostic is rendered, so the front end never pays for them.
 
 use std::ops::Range;
+use std::sync::OnceLock;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Span {
@@ -54,13 +55,14 @@ impl Span {
 /// Line starts of a text, for turning byte offsets into 1-based lines and character columns.
 ///
 /// Every query costs a binary search plus at most [`LineIndex::BLOCK`] bytes of counting, however
-/// long the line: the number of characters before every block of the text is kept, so a column on
-/// a line of a megabyte is found as fast as on a short one.
+/// long the line: the first column asked for further than that from its line's start counts the
+/// characters before every block of the text once, so that a column on a line of a megabyte is
+/// found as fast as on a short one.
 pub struct LineIndex<'a> {
     text: &'a str,
     starts: Vec<usize>,
     /// `chars[i]`: the characters in `text[..i * BLOCK]`.
-    chars: Vec<usize>,
+    chars: OnceLock<Vec<usize>>,
 }
 
 impl<'a> LineIndex<'a> {
@@ -71,17 +73,10 @@ impl<'a> LineIndex<'a> {
         let starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
-        let mut chars = Vec::with_capacity(text.len() / Self::BLOCK + 1);
-        let mut count = 0;
-        chars.push(0);
-        for block in text.as_bytes().chunks(Self::BLOCK) {
-            count += block.iter().filter(|&&b| !is_continuation(b)).count();
-            chars.push(count);
-        }
         LineIndex {
             text,
             starts,
-            chars,
+            chars: OnceLock::new(),
         }
     }
 
@@ -89,8 +84,13 @@ impl<'a> LineIndex<'a> {
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = self.floor(offset);
         let line = self.line_index(offset);
-        let column = self.chars_before(offset) - self.chars_before(self.starts[line]) + 1;
-        (line + 1, column)
+        let start = self.starts[line];
+        let column = if offset - start <= Self::BLOCK {
+            count_chars(&self.text.as_bytes()[start..offset])
+        } else {
+            self.chars_before(offset) - self.chars_before(start)
+        };
+        (line + 1, column + 1)
     }
 
     /// The 0-based line holding `offset` (the last line past the end).
@@ -123,17 +123,33 @@ impl<'a> LineIndex<'a> {
     }
 
     fn chars_before(&self, offset: usize) -> usize {
+        let chars = self.chars.get_or_init(|| {
+            let mut chars = Vec::with_capacity(self.text.len() / Self::BLOCK + 1);
+            let mut count = 0;
+            chars.push(0);
+            for block in self.text.as_bytes().chunks(Self::BLOCK) {
+                count += count_chars(block);
+                chars.push(count);
+            }
+            chars
+        });
         let block = offset / Self::BLOCK;
-        let counted = self.text.as_bytes()[block * Self::BLOCK..offset]
-            .iter()
-            .filter(|&&b| !is_continuation(b))
-            .count();
-        self.chars[block] + counted
+        chars[block] + count_chars(&self.text.as_bytes()[block * Self::BLOCK..offset])
     }
 }
 
-fn is_continuation(byte: u8) -> bool {
-    byte & 0xC0 == 0x80
+/// The characters starting in `bytes` (those that are not UTF-8 continuation bytes), counted in
+/// chunks small enough for a byte-sized counter, which the compiler turns into vector code.
+fn count_chars(bytes: &[u8]) -> usize {
+    bytes
+        .chunks(255)
+        .map(|chunk| {
+            let starts = chunk
+                .iter()
+                .fold(0u8, |n, &b| n + u8::from((b as i8) >= -0x40));
+            usize::from(starts)
+        })
+        .sum()
 }
 
 #[cfg(test)]

@@ -87,7 +87,7 @@ pub fn preview(text: &str, index: &LineIndex, s: &Suggestion, budget: usize) -> 
             .map(|m| m.start.max(line_start) - line_start..m.end.min(line_end) - line_start)
             .collect();
         let shown = Shown::new(line, &window::window(line, &here, budget)).text;
-        lines.push(window::expand_tabs(&shown));
+        lines.push(window::expand_tabs(shown));
         line_start = fixed[line_start..]
             .find('\n')
             .map_or(fixed.len(), |i| line_start + i + 1);
@@ -136,7 +136,8 @@ fn push_original(
 /// wider than twice that: the window chosen later never shows more.
 fn push_cut(out: &mut String, part: &str, budget: usize) {
     let budget = budget.max(window::MIN_COLUMNS);
-    if window::forward(part, 0, part.len(), 2 * budget).0 == part.len() {
+    if 2 * part.len() <= budget || window::forward(part, 0, part.len(), 2 * budget).0 == part.len()
+    {
         out.push_str(part);
         return;
     }

@@ -5,7 +5,7 @@
 //! `…`, each text keeps its first [`MAX_CHARS`] characters, and control characters show as their
 //! pictures. The JSON rendering keeps every text exact.
 
-use super::window::{ELLIPSIS, shown};
+use super::window::{ELLIPSIS, shown, shown_as_is};
 use std::borrow::Cow;
 
 /// The most characters of one quoted stretch shown.
@@ -16,7 +16,6 @@ pub const MAX_CHARS: usize = 1000;
 
 /// `text` bounded as the module says; borrowed when nothing needed to change.
 pub fn shorten(text: &str) -> Cow<'_, str> {
-    let fits = |t: &str| t.len() <= MAX_QUOTED && !t.chars().any(|c| shown(c).is_some());
     if fits(text) {
         return Cow::Borrowed(text);
     }
@@ -47,6 +46,18 @@ pub fn shorten(text: &str) -> Cow<'_, str> {
         out.push(ELLIPSIS);
     }
     Cow::Owned(out)
+}
+
+/// Whether `text` is shown as it is: short enough, no quoted stretch too long or on several
+/// lines, no character shown as another.
+fn fits(text: &str) -> bool {
+    text.len() <= MAX_CHARS
+        && shown_as_is(text)
+        && text
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .all(|quoted| quoted.len() <= MAX_QUOTED && !quoted.contains('\n'))
 }
 
 /// A quoted stretch: whole if short, else its ends around `…`; newlines show as `␊` so that a

@@ -5,8 +5,8 @@
 //! shows a window of the line around the span, with `…` where text was cut. Here a line keeps
 //! every place it is asked to show (each label's span, or its head and tail when the span itself
 //! is too long), as many of the gaps between them as fit, then context on every side. The work is
-//! bounded by the width and the number of places, never by the line: nothing scans the line
-//! beyond what it keeps, plus one column of look-ahead.
+//! bounded by the width and the number of places, never by the line: nothing reads more of the
+//! line than a few widths around each place.
 
 use std::ops::Range;
 use unicode_width::UnicodeWidthChar;
@@ -41,13 +41,24 @@ pub fn shown(c: char) -> Option<char> {
     }
 }
 
-/// Appends `text` as it is shown (see [`shown`]).
-pub fn push_shown(out: &mut String, text: &str) {
-    if !text.chars().any(|c| shown(c).is_some()) {
-        out.push_str(text);
-        return;
+/// Whether no character of `text` is shown as another, looked for byte by byte: the characters
+/// [`shown`] replaces are C0 controls, DEL and the overrides `E2 80 AA..=AE`, `E2 81 A6..=A9`.
+pub fn shown_as_is(text: &str) -> bool {
+    let bytes = text.as_bytes();
+    // Printable ASCII, tabs and newlines: one pass with no branch, which vectorizes.
+    let unusual = |b: u8| u8::from(!((b' '..=b'~').contains(&b) || b == b'\t' || b == b'\n'));
+    if bytes.iter().fold(0, |any, &b| any | unusual(b)) == 0 {
+        return true;
     }
-    out.extend(text.chars().map(|c| shown(c).unwrap_or(c)));
+    bytes.iter().enumerate().all(|(i, &b)| match b {
+        b'\t' | b'\n' => true,
+        0..0x20 | 0x7f => false,
+        0xe2 => !matches!(
+            (bytes.get(i + 1), bytes.get(i + 2)),
+            (Some(0x80), Some(0xaa..=0xae)) | (Some(0x81), Some(0xa6..=0xa9))
+        ),
+        _ => true,
+    })
 }
 
 /// The bytes `text` takes once shown.
@@ -56,7 +67,10 @@ fn shown_len(text: &str) -> usize {
 }
 
 /// `text` with its tabs as spaces to the next tab stop, as codespan-reporting prints source lines.
-pub fn expand_tabs(text: &str) -> String {
+pub fn expand_tabs(text: String) -> String {
+    if !text.contains('\t') {
+        return text;
+    }
     let mut out = String::with_capacity(text.len());
     let mut column = 0;
     for c in text.chars() {
@@ -138,7 +152,8 @@ pub struct Window {
 pub fn window(line: &str, marks: &[Range<usize>], budget: usize) -> Window {
     let len = line.len();
     let budget = budget.max(MIN_COLUMNS);
-    if forward(line, 0, len, budget).0 == len {
+    // No character takes more than four columns, nor less than a byte.
+    if 4 * len <= budget || forward(line, 0, len, budget).0 == len {
         return Window {
             pieces: std::iter::once(0..len).collect(),
         };
@@ -282,23 +297,32 @@ pub struct Shown {
     pub text: String,
     /// Each piece: its range in the line and where it starts in `text`.
     map: Vec<(Range<usize>, usize)>,
+    /// Whether every character is shown as itself, so that offsets within a piece are kept.
+    as_is: bool,
 }
 
 impl Shown {
     pub fn new(line: &str, window: &Window) -> Shown {
         let mut text = String::new();
         let mut map = Vec::with_capacity(window.pieces.len());
+        let mut as_is = true;
         for (i, piece) in window.pieces.iter().enumerate() {
             if i > 0 || piece.start > 0 {
                 text.push(ELLIPSIS);
             }
             map.push((piece.clone(), text.len()));
-            push_shown(&mut text, &line[piece.clone()]);
+            let part = &line[piece.clone()];
+            if shown_as_is(part) {
+                text.push_str(part);
+            } else {
+                as_is = false;
+                text.extend(part.chars().map(|c| shown(c).unwrap_or(c)));
+            }
         }
         if window.pieces.last().is_some_and(|p| p.end < line.len()) {
             text.push(ELLIPSIS);
         }
-        Shown { text, map }
+        Shown { text, map, as_is }
     }
 
     /// Where `offset` of the line stands in the text shown; an offset that was cut goes to the
@@ -308,6 +332,7 @@ impl Shown {
         let i = self.map.partition_point(|(r, _)| r.start <= offset);
         match i.checked_sub(1).map(|i| &self.map[i]) {
             None => 0,
+            Some((r, at)) if self.as_is => at + offset.min(r.end) - r.start,
             Some((r, at)) => at + shown_len(&line[r.start..offset.min(r.end)]),
         }
     }
@@ -393,6 +418,14 @@ mod tests {
             "a control character shows"
         );
         assert_eq!(shown.offset(&line, 0), 0, "cut: to the place before it");
+    }
+
+    #[test]
+    fn what_is_shown_as_is_is_looked_for_byte_by_byte() {
+        for c in (0..0x3000).filter_map(char::from_u32) {
+            let text = format!("a{c}b");
+            assert_eq!(shown_as_is(&text), shown(c).is_none(), "{:x}", c as u32);
+        }
     }
 
     #[test]
