@@ -58,26 +58,27 @@ impl<'a> Excerpt<'a> {
         // inside a multi-line label and around every label, and any single line between two of
         // these (which it shows rather than a break).
         let count = index.line_count();
-        let mut shown: Vec<usize> = Vec::new();
+        let mut visible: Vec<usize> = Vec::new();
         for &(first, last) in &lines_of {
-            shown.push(first);
-            shown.push(last);
+            visible.push(first);
+            visible.push(last);
             if last > first {
-                shown.extend(first + 1..=(first + config.start_context_lines).min(last - 1));
-                shown.extend((last.saturating_sub(config.end_context_lines)).max(first + 1)..last);
+                visible.extend(first + 1..=(first + config.start_context_lines).min(last - 1));
+                visible
+                    .extend((last.saturating_sub(config.end_context_lines)).max(first + 1)..last);
             }
-            shown.extend(first.saturating_sub(config.before_label_lines)..first);
-            shown.extend(last + 1..=(last + config.after_label_lines).min(count - 1));
+            visible.extend(first.saturating_sub(config.before_label_lines)..first);
+            visible.extend(last + 1..=(last + config.after_label_lines).min(count - 1));
         }
-        shown.sort_unstable();
-        shown.dedup();
-        let between: Vec<usize> = shown
+        visible.sort_unstable();
+        visible.dedup();
+        let between: Vec<usize> = visible
             .windows(2)
             .filter(|w| w[1] - w[0] == 2)
             .map(|w| w[0] + 1)
             .collect();
-        shown.extend(between);
-        shown.sort_unstable();
+        visible.extend(between);
+        visible.sort_unstable();
 
         let last_number = lines_of
             .iter()
@@ -91,13 +92,13 @@ impl<'a> Excerpt<'a> {
         let mut excerpt = Excerpt {
             name,
             text: String::new(),
-            lines: Vec::with_capacity(shown.len() + 2),
+            lines: Vec::with_capacity(visible.len() + 2),
             starts: Vec::with_capacity(spans.len()),
             gutter,
         };
         let mut ranges = vec![0..0; spans.len()];
         let mut previous: Option<usize> = None;
-        for &line in &shown {
+        for &line in &visible {
             if let Some(p) = previous.filter(|&p| line > p + 1) {
                 for _ in 0..2 {
                     excerpt.push_line("", p + 1);
