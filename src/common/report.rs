@@ -10,7 +10,7 @@ use std::ffi::OsString;
 use std::io::{IsTerminal, Write};
 use tml_compiler::codes::Code;
 use tml_compiler::diagnostic::Diagnostic;
-use tml_compiler::render::{self, SourceFile};
+use tml_compiler::render::{self, HumanOptions, SourceFile};
 
 /// When to colour what is written for people.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default, ValueEnum)]
@@ -121,11 +121,24 @@ fn stderr(color: bool) -> StandardStream {
     })
 }
 
+/// The width to show source lines in: standard error's when it is a terminal (at least 60
+/// columns, so that a narrow window still shows a line's labels), else 140 columns, so that what
+/// is written to a file or a pipe does not depend on a window.
+fn human_options() -> HumanOptions {
+    let width = terminal_size::terminal_size_of(std::io::stderr())
+        .map_or(HumanOptions::DEFAULT_WIDTH, |(w, _)| {
+            usize::from(w.0).max(60)
+        });
+    HumanOptions { width }
+}
+
 /// Renders the diagnostics of a run, for people or as JSON lines, and remembers the codes of
 /// its errors for the closing line that [`Reporter::finish`] writes.
 pub struct Reporter {
     json: bool,
     color: bool,
+    /// How wide source lines are shown: the terminal's, as rustc does, else its default.
+    human: HumanOptions,
     /// The code of every error reported, in order of first appearance.
     codes: Vec<Code>,
 }
@@ -135,6 +148,7 @@ impl Reporter {
         Reporter {
             json,
             color: !json && color.on_stderr(),
+            human: human_options(),
             codes: Vec::new(),
         }
     }
@@ -157,7 +171,7 @@ impl Reporter {
                 .write_all(render::json_line(file, diagnostics).as_bytes());
         } else {
             let mut err = stderr(self.color);
-            let _ = render::write_human(&mut err, file, diagnostics);
+            let _ = render::write_human_with(&mut err, file, diagnostics, &self.human);
         }
     }
 
