@@ -15,7 +15,7 @@ pub mod schema;
 mod tasks;
 
 use crate::codes;
-use crate::diagnostic::{self, Applicability, Diagnostic};
+use crate::diagnostic::{self, Applicability, Diagnostic, Edit};
 use crate::layout::Layout;
 use crate::limits::Limits;
 use crate::mission::{Event, Label, LabelId, Mission, Task, TaskId};
@@ -315,10 +315,12 @@ impl<'d, 'a> Checker<'d, 'a> {
                     element.name_span,
                 );
                 if let Some(better) = suggest::closest(element.name, allowed.iter().copied()) {
-                    d = d.with_replacement(
+                    // Both tags, so that the fix keeps the XML well formed.
+                    let mut edits = vec![Edit::new(element.name_span, better)];
+                    edits.extend(self.end_name_span(child).map(|s| Edit::new(s, better)));
+                    d = d.with_suggestion(
                         format!("did you mean `<{better}>`?"),
-                        element.name_span,
-                        better,
+                        edits,
                         Applicability::MaybeIncorrect,
                     );
                 }
