@@ -672,21 +672,12 @@ fn canonical(text: &str) -> String {
 
 /// `tmlc ARGS` in `dir`, with `stdin` when given.
 fn tmlc(dir: &Path, args: &[&str], stdin: Option<&str>) -> Output {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_tmlc"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("tmlc runs");
-    if let Some(input) = stdin {
-        let _ = child.stdin.take().unwrap().write_all(input.as_bytes());
-    }
-    drop(child.stdin.take());
-    child.wait_with_output().unwrap()
+    support::run_in(
+        dir,
+        env!("CARGO_BIN_EXE_tmlc"),
+        args,
+        stdin.map(str::as_bytes),
+    )
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

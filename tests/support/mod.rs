@@ -17,11 +17,21 @@ pub fn root() -> PathBuf {
 
 /// Runs one of the built binaries in the project's root, feeding it `stdin` when given.
 pub fn run(program: &str, args: &[&str], stdin: Option<&[u8]>) -> std::process::Output {
+    run_in(&root(), program, args, stdin)
+}
+
+/// Runs one of the built binaries in `dir`, feeding it `stdin` when given.
+pub fn run_in(
+    dir: &Path,
+    program: &str,
+    args: &[&str],
+    stdin: Option<&[u8]>,
+) -> std::process::Output {
     use std::io::Write;
     use std::process::{Command, Stdio};
     let mut child = Command::new(program)
         .args(args)
-        .current_dir(root())
+        .current_dir(dir)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

@@ -7,7 +7,7 @@
 //! standard output instead and writes nothing; `-` reads standard input and writes the fixed
 //! text to standard output.
 
-use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, TROUBLE, common, read_input};
+use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, common, read_input};
 use crate::common::report::Level;
 use crate::diff;
 use std::io::Write;
@@ -27,20 +27,8 @@ pub fn run(cli: &Cli) -> Result<u8, Stop> {
     let Some(mut session) = Session::new(cli)? else {
         return Ok(ERRORS);
     };
-    let mut status = CLEAN;
-    for file in &cli.files {
-        let code = match fix_file(&mut session, file) {
-            Ok(code) => code,
-            Err(Stop::Closed) => return Err(Stop::Closed),
-            Err(Stop::Usage(message)) => {
-                common::report::message(session.reporter.color(), Level::Error, &message);
-                TROUBLE
-            }
-        };
-        status = status.max(code);
-    }
-    session.reporter.finish();
-    Ok(status)
+    let files = cli.files.iter().map(|f| (f.as_str(), ()));
+    session.each(files, |session, file, ()| fix_file(session, file))
 }
 
 /// Fixes one file and reports what was fixed and what is left; its exit status.

@@ -342,20 +342,7 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
             }
         }
     }
-    let mut status = CLEAN;
-    for (file, output) in files.iter().zip(outputs) {
-        let code = match compile_one(&mut session, file, output) {
-            Ok(code) => code,
-            Err(Stop::Closed) => return Err(Stop::Closed),
-            Err(Stop::Usage(message)) => {
-                common::report::message(session.reporter.color(), Level::Error, &message);
-                TROUBLE
-            }
-        };
-        status = status.max(code);
-    }
-    session.reporter.finish();
-    Ok(status)
+    session.each(files.iter().copied().zip(outputs), compile_one)
 }
 
 /// The per-mission work of checking and compiling: compile, report, and write the output
@@ -469,6 +456,31 @@ impl<'c> Session<'c> {
             projects: BTreeMap::new(),
             noted_world: false,
         }))
+    }
+
+    /// Runs `work` on each mission in turn, with what goes with it; the worst exit status. A
+    /// usage or I/O problem with one mission is reported and the others go on (2 then wins); an
+    /// output whose reader went away ends the run. Then, after errors, the line that points at
+    /// `--explain`.
+    fn each<'f, T>(
+        &mut self,
+        missions: impl IntoIterator<Item = (&'f str, T)>,
+        mut work: impl FnMut(&mut Session<'c>, &str, T) -> Result<u8, Stop>,
+    ) -> Result<u8, Stop> {
+        let mut status = CLEAN;
+        for (file, with) in missions {
+            let code = match work(self, file, with) {
+                Ok(code) => code,
+                Err(Stop::Closed) => return Err(Stop::Closed),
+                Err(Stop::Usage(message)) => {
+                    common::report::message(self.reporter.color(), Level::Error, &message);
+                    TROUBLE
+                }
+            };
+            status = status.max(code);
+        }
+        self.reporter.finish();
+        Ok(status)
     }
 
     /// Reads and compiles the mission `file` (`-`: standard input) with the profile and world
