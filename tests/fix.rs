@@ -91,7 +91,10 @@ fn promises(what: &str, before: &str, after: &Fixed) -> Vec<String> {
     let mut broken = Vec::new();
     let found = diagnostics(before);
     if after.text == before {
-        broken.push(format!("{what}: nothing was fixed ({:?})", after.stopped));
+        broken.push(format!(
+            "{what}: nothing was fixed ({:?}, {:?})",
+            after.stopped, after.refused
+        ));
         return broken;
     }
     if after.diagnostics.len() >= found.len() {
@@ -234,8 +237,11 @@ fn d0_files_migrate_to_d1_with_the_same_state_machine() {
         if !left.is_empty() {
             broken.push(format!("{name}: TML0206 left: {left:?}"));
         }
-        if result.stopped.is_some() {
-            broken.push(format!("{name}: stopped: {:?}", result.stopped));
+        if result.stopped.is_some() || !result.refused.is_empty() {
+            broken.push(format!(
+                "{name}: stopped: {:?}, left out: {:?}",
+                result.stopped, result.refused
+            ));
         }
         total += deprecated;
     }
@@ -858,4 +864,62 @@ fn fixing_mutated_missions_keeps_its_promises() {
     println!("{changed} of {cases} mutated missions changed by fixing");
     assert!(changed > cases / 10, "only {changed} of {cases} were fixed");
     assert!(broken.is_empty(), "{}", broken.join("\n\n"));
+}
+
+/// A mission where moving a condition into the language's order (TML0114) would renumber its
+/// memory labels, so the state machine would change; its D0 action has a sure fix too.
+const RENUMBERING: &str = r#"<mission name="m">
+  <task name="Take off">
+    <action name="TAKE_OFF"/>
+  </task>
+  <task name="T">
+    <task name="A">
+      <action name="MEMORIZE_POINT">
+        <argument name="coordinates" label="a"/>
+      </action>
+    </task>
+    <condition label="b" comparison="known" value="yes"/>
+  </task>
+  <task name="B">
+    <action name="MEMORIZE_POINT">
+      <argument name="coordinates" label="b"/>
+    </action>
+  </task>
+  <task name="Hold">
+    <action name="HOVER"><argument name="duration" value="1"/></action>
+  </task>
+  <task name="Land">
+    <action name="LAND"/>
+  </task>
+</mission>
+"#;
+
+#[test]
+fn a_fix_that_would_change_the_state_machine_is_left_out_alone() {
+    let result = fixed(RENUMBERING);
+    // The D0 action is migrated all the same; the move is left, with why.
+    assert_eq!(
+        result.text,
+        RENUMBERING.replace("\"HOVER\"", "\"WAIT\""),
+        "{:?}",
+        result.refused
+    );
+    assert_eq!(result.applied.get(&codes::DEPRECATED_D0), Some(&1));
+    assert_eq!(result.refused.len(), 1, "{:?}", result.refused);
+    assert_eq!(result.refused[0].code, codes::ELEMENT_ORDER);
+    assert_eq!(result.refused[0].line, 11);
+    assert_eq!(result.refused[0].why, fix::Worse::MeaningChanged);
+    assert_eq!(machine(&result.text, true), machine(RENUMBERING, true));
+    assert!(result.stopped.is_none());
+    // Idempotent, and the driver says what it left out.
+    assert_eq!(fixed(&result.text).text, result.text);
+    let dir = temp_dir("tml-fix", "renumbering");
+    let path = dir.join("m.xml");
+    std::fs::write(&path, RENUMBERING).unwrap();
+    let (status, _, stderr) = tmlc(&["--fix", path_str(&path)], None);
+    assert_eq!(status, 0, "{stderr}");
+    assert!(
+        stderr.contains("the fix of TML0114 at line 11 was left out: the file would compile to another state machine"),
+        "{stderr}"
+    );
 }

@@ -3,14 +3,15 @@
 //!
 //! A round takes the first machine-applicable suggestion of each diagnostic whose edits overlap
 //! none taken before ([`machine_applicable`]), applies them all and checks the result again;
-//! rounds go on until none is left, at most [`MAX_ROUNDS`]. A round is refused, and fixing
-//! stops, when its result reads worse than its input: it no longer parses, or it has more errors
-//! of the earliest kind it has (reading the XML, checking, feasibility). A fix that removes the
-//! last error of one kind and so lets a later check run and find its own errors is progress.
-//! Where the input compiles (warnings only), the result must compile to the very same state
-//! machine: the sure fix of a warning writes out the meaning the compiler already gives the file
-//! (`docs/diagnostics.md`, "tmlc --fix"). A result that does not parse is never given: then
-//! nothing is.
+//! rounds go on until none is left, at most [`MAX_ROUNDS`]. A fix is left out when the result
+//! would read worse than its input: it no longer parses, or it has more errors of the earliest
+//! kind it has (reading the XML, checking, feasibility). A fix that removes the last error of one
+//! kind and so lets a later check run and find its own errors is progress. Where the input
+//! compiles (warnings only), the result must compile to the very same state machine: the sure fix
+//! of a warning writes out the meaning the compiler already gives the file
+//! (`docs/diagnostics.md`, "tmlc --fix"). When a round reads worse, its fixes are tried in halves
+//! down to the one that does, which alone is left out (and not tried again), so that one fix
+//! never holds the others back. A result that does not parse is never given: then nothing is.
 
 pub mod indent;
 
@@ -27,12 +28,33 @@ use std::fmt;
 /// does not overlap another, so chains are short).
 pub const MAX_ROUNDS: usize = 16;
 
-/// The edits of one round, and the code of each diagnostic they fix.
+/// The fixes of one round: of each diagnostic, its first machine-applicable suggestion.
 #[derive(Debug, Default)]
 pub struct Selected {
-    /// Sorted by position, none overlapping another.
+    /// In the diagnostics' order, none overlapping another.
+    pub fixes: Vec<Selection>,
+}
+
+/// One diagnostic's sure fix.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Selection {
+    pub code: Code,
+    /// The diagnostic's primary span.
+    pub at: Span,
     pub edits: Vec<Edit>,
-    pub codes: Vec<Code>,
+}
+
+impl Selected {
+    /// The edits of every fix, sorted by position.
+    pub fn edits(&self) -> Vec<Edit> {
+        edits_of(&self.fixes)
+    }
+}
+
+fn edits_of(fixes: &[Selection]) -> Vec<Edit> {
+    let mut edits: Vec<Edit> = fixes.iter().flat_map(|f| f.edits.iter().cloned()).collect();
+    edits.sort_by_key(|e| (e.span.start, e.span.end));
+    edits
 }
 
 /// The first machine-applicable suggestion of each diagnostic, in the diagnostics' order,
@@ -67,10 +89,12 @@ pub fn machine_applicable(diagnostics: &[Diagnostic]) -> Selected {
             continue;
         }
         taken.extend(s.edits.iter().map(|e| (e.span.start, e.span.end)));
-        selected.edits.extend(s.edits.iter().cloned());
-        selected.codes.push(d.code);
+        selected.fixes.push(Selection {
+            code: d.code,
+            at: d.primary.span,
+            edits: s.edits.clone(),
+        });
     }
-    selected.edits.sort_by_key(|e| (e.span.start, e.span.end));
     selected
 }
 
@@ -135,7 +159,9 @@ pub struct Fixed {
     pub applied: BTreeMap<Code, usize>,
     /// The diagnostics of `text`, as checking gives them.
     pub diagnostics: Vec<Diagnostic>,
-    /// Why fixing stopped before every sure fix was applied, if it did.
+    /// The sure fixes left out, each because the file would read worse with it.
+    pub refused: Vec<Refused>,
+    /// Why fixing stopped before every sure fix was tried, if it did.
     pub stopped: Option<Stopped>,
 }
 
@@ -145,11 +171,35 @@ impl Fixed {
     }
 }
 
+/// A sure fix left out: its diagnostic's code, the line of the diagnostic (in the text of its
+/// round), and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Refused {
+    pub code: Code,
+    pub line: usize,
+    pub why: Worse,
+}
+
+impl fmt::Display for Refused {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let why = match &self.why {
+            Worse::NoLongerParses => "the file would no longer parse".to_string(),
+            Worse::MoreErrors { before, after } => {
+                format!("the file would have {after} errors instead of {before}")
+            }
+            Worse::MeaningChanged => "the file would compile to another state machine".to_string(),
+        };
+        write!(
+            f,
+            "the fix of {} at line {} was left out: {why}",
+            self.code, self.line
+        )
+    }
+}
+
 /// Why fixing stopped early.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Stopped {
-    /// A round's result would read worse than its input; its fixes were not applied.
-    Worse { codes: Vec<Code>, why: Worse },
     /// The fixed text still does not parse, so none of the fixes is given.
     Unparsed,
     /// Fixes were still found after [`MAX_ROUNDS`] rounds.
@@ -169,24 +219,6 @@ pub enum Worse {
 impl fmt::Display for Stopped {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Stopped::Worse { codes, why } => {
-                let codes: Vec<String> = codes.iter().map(Code::to_string).collect();
-                let why = match why {
-                    Worse::NoLongerParses => "the file would no longer parse".to_string(),
-                    Worse::MoreErrors { before, after } => {
-                        format!("the file would have {after} errors instead of {before}")
-                    }
-                    Worse::MeaningChanged => {
-                        "the state machine would change (a compiler bug: please report it)"
-                            .to_string()
-                    }
-                };
-                write!(
-                    f,
-                    "the fixes of {} were not applied: {why}",
-                    codes.join(", ")
-                )
-            }
             Stopped::Unparsed => write!(
                 f,
                 "no fix was applied: the file would still not parse; fix its XML first"
@@ -302,30 +334,45 @@ fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
     let mut text = source.to_string();
     let mut reading = read(&text);
     let mut applied: BTreeMap<Code, usize> = BTreeMap::new();
+    let mut refused: Vec<Refused> = Vec::new();
+    // What each fix left out did (its code, the text it replaced and its replacements), so
+    // that it is not tried again in a later round.
+    let mut left_out: BTreeSet<(Code, Vec<(String, String)>)> = BTreeSet::new();
     let mut stopped = None;
     for round in 0.. {
-        let selected = machine_applicable(&reading.diagnostics);
-        if selected.edits.is_empty() {
+        let fingerprint = |text: &str, f: &Selection| {
+            let edits = f.edits.iter();
+            let edits = edits.map(|e| {
+                let replaced = text.get(e.span.range()).unwrap_or_default();
+                (replaced.to_string(), e.replacement.clone())
+            });
+            (f.code, edits.collect::<Vec<_>>())
+        };
+        let mut fixes = machine_applicable(&reading.diagnostics).fixes;
+        fixes.retain(|f| !left_out.contains(&fingerprint(&text, f)));
+        if fixes.is_empty() {
             break;
         }
         if round == MAX_ROUNDS {
             stopped = Some(Stopped::Rounds);
             break;
         }
-        let next_text = apply(&text, &selected.edits);
-        if next_text == text {
-            break;
+        let mut trial = Trial {
+            text: &text,
+            before: &reading,
+            read: &mut read,
+            refused: Vec::new(),
+        };
+        let (taken, result) = trial.accept(Vec::new(), None, fixes);
+        for r in std::mem::take(&mut trial.refused) {
+            left_out.insert(fingerprint(&text, &r.0));
+            refused.push(r.1);
         }
-        let next = read(&next_text);
-        if let Some(why) = worse(&reading, &next) {
-            let mut codes = selected.codes;
-            codes.sort();
-            codes.dedup();
-            stopped = Some(Stopped::Worse { codes, why });
+        let Some((next_text, next)) = result.filter(|(t, _)| *t != text) else {
             break;
-        }
-        for code in selected.codes {
-            *applied.entry(code).or_default() += 1;
+        };
+        for f in taken {
+            *applied.entry(f.code).or_default() += 1;
         }
         text = next_text;
         reading = next;
@@ -335,6 +382,7 @@ fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
             text: source.to_string(),
             applied: BTreeMap::new(),
             diagnostics: read(source).diagnostics,
+            refused,
             stopped: Some(Stopped::Unparsed),
         };
     }
@@ -342,7 +390,56 @@ fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
         text,
         applied,
         diagnostics: reading.diagnostics,
+        refused,
         stopped,
+    }
+}
+
+/// One round's search for the fixes that can be applied together.
+struct Trial<'t, R> {
+    text: &'t str,
+    before: &'t Reading,
+    read: &'t mut R,
+    /// The fixes left out, with why.
+    refused: Vec<(Selection, Refused)>,
+}
+
+impl<R: FnMut(&str) -> Reading> Trial<'_, R> {
+    /// The fixes of `candidates` that go with `base` (taken already, giving `result`) without
+    /// reading worse than the round's input: all of them when they can, else each half in turn,
+    /// down to single fixes, which are left out with the reason. A few bad fixes among many
+    /// cost a few checks each (a halving's worth), not one check per fix.
+    fn accept(
+        &mut self,
+        base: Vec<Selection>,
+        result: Option<(String, Reading)>,
+        mut candidates: Vec<Selection>,
+    ) -> (Vec<Selection>, Option<(String, Reading)>) {
+        if candidates.is_empty() {
+            return (base, result);
+        }
+        let mut all = base.clone();
+        all.extend(candidates.iter().cloned());
+        let text = apply(self.text, &edits_of(&all));
+        let reading = (self.read)(&text);
+        let Some(why) = worse(self.before, &reading) else {
+            return (all, Some((text, reading)));
+        };
+        if let [only] = candidates.as_slice() {
+            let at = only.at.start as usize;
+            let before = &self.text.as_bytes()[..at.min(self.text.len())];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let refused = Refused {
+                code: only.code,
+                line,
+                why,
+            };
+            self.refused.push((only.clone(), refused));
+            return (base, result);
+        }
+        let second = candidates.split_off(candidates.len() / 2);
+        let (base, result) = self.accept(base, result, candidates);
+        self.accept(base, result, second)
     }
 }
 
@@ -424,28 +521,50 @@ mod tests {
     }
 
     #[test]
-    fn a_round_that_reads_worse_is_refused_and_the_rounds_before_it_kept() {
+    fn a_fix_that_reads_worse_is_left_out_and_the_rounds_before_it_kept() {
+        let refused = |why| {
+            vec![Refused {
+                code: crate::codes::NAME_CASE,
+                line: 1,
+                why,
+            }]
+        };
         let fixed = made_up_fix("b>a>%");
         assert_eq!(fixed.text, "a>%");
-        let worse = |why| {
-            Some(Stopped::Worse {
-                codes: vec![crate::codes::NAME_CASE],
-                why,
-            })
-        };
-        assert_eq!(fixed.stopped, worse(Worse::NoLongerParses));
+        assert_eq!(fixed.refused, refused(Worse::NoLongerParses));
+        assert_eq!(fixed.stopped, None);
         let fixed = made_up_fix("x! a>!_!");
         assert_eq!(fixed.text, "x! a>!_!");
         let more = Worse::MoreErrors {
             before: 2,
             after: 3,
         };
-        assert_eq!(fixed.stopped, worse(more));
+        assert_eq!(fixed.refused, refused(more));
         let fixed = made_up_fix("=a>b");
         assert_eq!(fixed.text, "=a>b");
-        assert_eq!(fixed.stopped, worse(Worse::MeaningChanged));
+        assert_eq!(fixed.refused, refused(Worse::MeaningChanged));
         // The same state machine: accepted.
         assert_eq!(made_up_fix("a>a~").text, "a~");
+    }
+
+    #[test]
+    fn one_fix_that_reads_worse_does_not_hold_the_others_back() {
+        // Of eight fixes, the sixth would change the meaning: the seven others are applied.
+        let fixed = made_up_fix("a>b c>d e>f g>h i>j =k>l m>n o>p");
+        assert_eq!(fixed.text, "b d f h j =k>l n p");
+        assert_eq!(fixed.count(), 7);
+        assert_eq!(fixed.refused.len(), 1);
+        assert_eq!(fixed.refused[0].why, Worse::MeaningChanged);
+        // Two bad ones, at either end, and later rounds: each left out once.
+        let fixed = made_up_fix("=a>b c>d>e f>g =h>i");
+        assert_eq!(fixed.text, "=a>b e g =h>i");
+        assert_eq!(fixed.refused.len(), 2);
+        assert_eq!(fixed.stopped, None);
+        // Every fix bad: nothing applied, each reported once.
+        let fixed = made_up_fix("=a>b =c>d =e>f");
+        assert_eq!(fixed.text, "=a>b =c>d =e>f");
+        assert_eq!(fixed.refused.len(), 3);
+        assert_eq!(fixed.count(), 0);
     }
 
     #[test]
@@ -489,8 +608,8 @@ mod tests {
             suggest(Diagnostic::warning(code, "d", Span::new(4, 5)), 4, 4, "w"),
         ];
         let selected = machine_applicable(&diagnostics);
-        assert_eq!(selected.codes.len(), 2);
-        assert_eq!(apply("abcdef", &selected.edits), "xcdzef");
+        assert_eq!(selected.fixes.len(), 2);
+        assert_eq!(apply("abcdef", &selected.edits()), "xcdzef");
         // At a replacement's ends an insertion fits; inside it, it does not.
         let diagnostics = [
             suggest(Diagnostic::warning(code, "a", Span::new(1, 3)), 1, 3, "X"),
@@ -500,7 +619,7 @@ mod tests {
             suggest(Diagnostic::warning(code, "e", Span::new(0, 2)), 0, 2, "?"),
         ];
         let selected = machine_applicable(&diagnostics);
-        assert_eq!(selected.codes.len(), 3);
-        assert_eq!(apply("abcdef", &selected.edits), "a<X>def");
+        assert_eq!(selected.fixes.len(), 3);
+        assert_eq!(apply("abcdef", &selected.edits()), "a<X>def");
     }
 }
