@@ -40,11 +40,13 @@ pub fn format(text: &str) -> Result<String, Vec<Diagnostic>> {
 /// offsets), each on lines of its own, at their depth; the whole file when the range reaches
 /// outside the root element. The elements of the run keep their order among themselves (their
 /// parent's order is the parent's to make); inside them everything is formatted. No edit when
-/// that part is formatted already; at most one edit, the part that changes.
+/// that part is formatted already; at most one edit, the part that changes. White space at the
+/// edges of `range` is not part of it.
 pub fn format_range(text: &str, range: Span) -> Result<Vec<Edit>, Vec<Diagnostic>> {
     let tree = read(text)?;
     let newline = line_ending(text);
-    let range = Span::new(
+    let range = without_blank_edges(
+        text,
         (range.start as usize).min(text.len()),
         (range.end as usize).min(text.len()),
     );
@@ -64,6 +66,21 @@ pub fn format_range(text: &str, range: Span) -> Result<Vec<Edit>, Vec<Diagnostic
         ),
     };
     Ok(changed(text, span, &replacement).into_iter().collect())
+}
+
+/// `start..end` without the white space at its edges: a selection of whole lines (from the
+/// start of one line to the start of the one after, as editors send it) covers the elements on
+/// those lines, not the parent whose white space it reaches into.
+fn without_blank_edges(text: &str, mut start: usize, mut end: usize) -> Span {
+    let blank = |b: u8| b.is_ascii_whitespace();
+    let bytes = text.as_bytes();
+    while start < end && blank(bytes[start]) {
+        start += 1;
+    }
+    while end > start && blank(bytes[end - 1]) {
+        end -= 1;
+    }
+    Span::new(start, end)
 }
 
 /// The tree of a well-formed text, or the parser's diagnostics.
