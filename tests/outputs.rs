@@ -466,3 +466,49 @@ fn an_input_is_never_overwritten() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_project_file_and_what_it_names_are_inputs_too() {
+    let dir = temp_dir("project-inputs");
+    std::fs::create_dir_all(dir.join("worlds")).unwrap();
+    let world = std::fs::read(root().join("missions/default_world.toml")).unwrap();
+    std::fs::write(dir.join("worlds/w.toml"), &world).unwrap();
+    let o = run(TMLC, &["--print-profile"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    std::fs::write(dir.join("p.toml"), &o.stdout).unwrap();
+    let project = "profile = \"p.toml\"\nworld = \"worlds/w.toml\"\n";
+    std::fs::write(dir.join("tml.toml"), project).unwrap();
+    std::fs::copy(root().join(MISSION), dir.join("m.xml")).unwrap();
+    let m = dir.join("m.xml");
+    for (target, emit) in [
+        ("tml.toml", None),
+        ("p.toml", Some("--emit=ir")),
+        ("worlds/w.toml", None),
+    ] {
+        let out = dir.join(target);
+        let before = std::fs::read(&out).unwrap();
+        let mut args = vec![m.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        args.extend(emit);
+        let o = run(TMLC, &args);
+        assert_eq!(o.status.code(), Some(2), "{target}: {}", text(&o.stderr));
+        assert!(
+            text(&o.stderr).contains("refusing to overwrite"),
+            "{target}: {}",
+            text(&o.stderr)
+        );
+        assert_eq!(std::fs::read(&out).unwrap(), before, "{target}");
+    }
+    // Given on the command line, the project's profile and world are not read.
+    let given = [
+        "--profile",
+        "compiler/src/profile/default.toml",
+        "--world",
+        "missions/default_world.toml",
+    ];
+    let out = dir.join("p.toml");
+    let mut args = vec![m.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend(given);
+    let o = run(TMLC, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}

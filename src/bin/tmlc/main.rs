@@ -319,10 +319,16 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
     let Some(mut session) = Session::new(cli)? else {
         return Ok(ERRORS);
     };
-    // Every output is checked before any mission is compiled.
+    // Every output is checked before any mission is compiled, and none is a file read.
+    let read: Vec<String> = files
+        .iter()
+        .flat_map(|file| session.files_read_for(file))
+        .map(|path| path.display().to_string())
+        .collect();
     let mut inputs = files.clone();
     inputs.extend(cli.profile.as_deref());
     inputs.extend(cli.world.as_deref());
+    inputs.extend(read.iter().map(String::as_str));
     let outputs = files
         .iter()
         .map(|file| destination(cli, file, &inputs))
@@ -396,8 +402,9 @@ struct Session<'c> {
     limits: Limits,
     profile: Option<Rc<Profile>>,
     world: Option<Rc<World>>,
-    /// By project file: its profile and world, or None when it has problems (reported).
-    projects: BTreeMap<PathBuf, Option<Setup>>,
+    /// By project file: its profile and world, or None when it has problems (reported), and
+    /// the files it was read from.
+    projects: BTreeMap<PathBuf, (Option<Setup>, Vec<PathBuf>)>,
     /// Whether the note on checking without a world was written.
     noted_world: bool,
 }
@@ -515,27 +522,10 @@ impl<'c> Session<'c> {
         if let (Some(p), Some(w)) = (&self.profile, &self.world) {
             return Some((p.clone(), Some(w.clone())));
         }
-        let folder = match file {
-            "-" => std::env::current_dir().ok(),
-            _ => std::fs::canonicalize(file)
-                .ok()
-                .and_then(|p| p.parent().map(Path::to_path_buf)),
-        };
-        let project = folder.and_then(|dir| project::find(&dir));
-        let (project_profile, project_world) = match project {
+        let (project_profile, project_world) = match self.project(file) {
             None => (None, None),
             Some(path) => {
-                if !self.projects.contains_key(&path) {
-                    let loaded = project::load(&path);
-                    let setup = if loaded.has_problems() {
-                        report_project(&mut self.reporter, &loaded);
-                        None
-                    } else {
-                        Some((Rc::new(loaded.profile), loaded.world.map(Rc::new)))
-                    };
-                    self.projects.insert(path.clone(), setup);
-                }
-                let (p, w) = self.projects[&path].clone()?;
+                let (p, w) = self.projects[&path].0.clone()?;
                 (Some(p), w)
             }
         };
@@ -545,6 +535,40 @@ impl<'c> Session<'c> {
             .or(project_profile)
             .unwrap_or_else(|| Rc::new(Profile::builtin()));
         Some((profile, self.world.clone().or(project_world)))
+    }
+
+    /// The files that compiling `file` reads besides it: its project file and what that names
+    /// (none when the command line gives both the profile and the world).
+    fn files_read_for(&mut self, file: &str) -> Vec<PathBuf> {
+        if self.profile.is_some() && self.world.is_some() {
+            return Vec::new();
+        }
+        match self.project(file) {
+            Some(path) => self.projects[&path].1.clone(),
+            None => Vec::new(),
+        }
+    }
+
+    /// The nearest `tml.toml` above `file`, read (and its problems reported) the first time.
+    fn project(&mut self, file: &str) -> Option<PathBuf> {
+        let folder = match file {
+            "-" => std::env::current_dir().ok(),
+            _ => std::fs::canonicalize(file)
+                .ok()
+                .and_then(|p| p.parent().map(Path::to_path_buf)),
+        };
+        let path = folder.and_then(|dir| project::find(&dir))?;
+        if !self.projects.contains_key(&path) {
+            let loaded = project::load(&path);
+            let setup = if loaded.has_problems() {
+                report_project(&mut self.reporter, &loaded);
+                None
+            } else {
+                Some((Rc::new(loaded.profile), loaded.world.map(Rc::new)))
+            };
+            self.projects.insert(path.clone(), (setup, loaded.files));
+        }
+        Some(path)
     }
 
     /// Writes the mission's diagnostics and, for people, its summary.
