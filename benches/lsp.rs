@@ -265,6 +265,12 @@ fn requests(text: &str, uri: &str) -> Vec<(&'static str, &'static str, serde_jso
             json!({"query": "Group 7.3"}),
             1,
         ),
+        (
+            "formatting-formatted",
+            "textDocument/formatting",
+            json!({"textDocument": doc, "options": {"tabSize": 2, "insertSpaces": true}}),
+            0,
+        ),
     ]
 }
 
@@ -299,7 +305,21 @@ fn requests_latency(c: &mut Criterion) {
         let uri = lsp::url(&path);
         client.open(&uri, &text);
         assert!(client.diagnostics(&uri, Some(1)).is_empty());
-        for (name, method, params, least) in requests(&text, &uri) {
+        // The same mission with no indentation: formatting re-lays every line.
+        let flat: String = text
+            .lines()
+            .map(|l| format!("{}\n", l.trim_start()))
+            .collect();
+        let flat_uri = lsp::url(&dir.join(format!("m{tasks}-flat.xml")));
+        client.open(&flat_uri, &flat);
+        let mut requests = requests(&text, &uri);
+        requests.push((
+            "formatting-flat",
+            "textDocument/formatting",
+            json!({"textDocument": {"uri": flat_uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+            1,
+        ));
+        for (name, method, params, least) in requests {
             let answer = client.request(method, params.clone());
             match &answer {
                 Err(e) if e["code"] == -32601 => {

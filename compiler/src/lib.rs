@@ -22,6 +22,7 @@ pub mod interp;
 pub mod ir;
 pub mod layout;
 pub mod limits;
+pub mod line_diff;
 pub mod mission;
 pub mod opt;
 pub mod profile;

@@ -19,6 +19,7 @@ use crate::codes::Code;
 use crate::compile::{self, Feasibility, Options};
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::limits::Limits;
+use crate::line_diff;
 use crate::profile::Profile;
 use crate::span::Span;
 use std::collections::{BTreeMap, BTreeSet};
@@ -120,12 +121,9 @@ pub fn apply(text: &str, edits: &[Edit]) -> String {
     out
 }
 
-/// Edits that turn `old` into `new`, line by line (a patience diff, fast on the many repeated
-/// lines of a mission): for an editor, which then keeps its cursor where nothing changed.
+/// Edits that turn `old` into `new`, line by line ([`line_diff`]): for an editor, which then
+/// keeps its cursor where nothing changed.
 pub fn edits_between(old: &str, new: &str) -> Vec<Edit> {
-    let diff = similar::TextDiff::configure()
-        .algorithm(similar::Algorithm::Patience)
-        .diff_lines(old, new);
     let starts = |text: &str| -> Vec<usize> {
         std::iter::once(0)
             .chain(text.split_inclusive('\n').scan(0, |at, line| {
@@ -135,19 +133,15 @@ pub fn edits_between(old: &str, new: &str) -> Vec<Edit> {
             .collect()
     };
     let (old_starts, new_starts) = (starts(old), starts(new));
-    let mut edits = Vec::new();
-    for op in diff.ops() {
-        let (tag, o, n) = op.as_tag_tuple();
-        if tag == similar::DiffTag::Equal {
-            continue;
-        }
-        let span = Span::new(old_starts[o.start], old_starts[o.end]);
-        edits.push(Edit::new(
-            span,
-            &new[new_starts[n.start]..new_starts[n.end]],
-        ));
-    }
-    edits
+    line_diff::hunks(old, new)
+        .into_iter()
+        .map(|h| {
+            Edit::new(
+                Span::new(old_starts[h.old.start], old_starts[h.old.end]),
+                &new[new_starts[h.new.start]..new_starts[h.new.end]],
+            )
+        })
+        .collect()
 }
 
 /// What fixing a text gave.

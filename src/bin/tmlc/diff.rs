@@ -1,73 +1,100 @@
 //! Unified diffs of what `tmlc fmt --check` and `tmlc --fix --dry-run` would change, as
 //! `diff -u` writes them: `patch` and `git apply` take them back.
 
-/// Changed lines (old and new, after the lines both share at the start and the end) past which
-/// the diff is one hunk: Myers' algorithm takes time (old + new) × distance, which for unrelated
-/// texts of this size is a fraction of a second, and grows with the square.
-const MAX_DIFFED_LINES: usize = 16_384;
+use tml_compiler::line_diff::{self, Hunk};
+
+/// Unchanged lines shown around a change; changes closer than twice this share a hunk.
+const CONTEXT: usize = 3;
 
 /// A unified diff of the file `name` from its `old` text to its `new` one (each header says
-/// which it is: "original", "formatted"), as `diff -u` writes it and `patch` and `git apply` read
-/// it; past [`MAX_DIFFED_LINES`] one hunk replaces the changed part whole.
+/// which it is: "original", "formatted"), as `diff -u` writes it and `patch` and `git apply`
+/// read it; empty when the texts are the same.
 pub fn unified(name: &str, old_is: &str, old: &str, new_is: &str, new: &str) -> String {
-    let (old_header, new_header) = (format!("{name}\t({old_is})"), format!("{name}\t({new_is})"));
-    let old_lines: Vec<&str> = old.split_inclusive('\n').collect();
-    let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
-    let prefix = old_lines
-        .iter()
-        .zip(&new_lines)
-        .take_while(|(a, b)| a == b)
-        .count();
-    let suffix = old_lines[prefix..]
-        .iter()
-        .rev()
-        .zip(new_lines[prefix..].iter().rev())
-        .take_while(|(a, b)| a == b)
-        .count();
-    let changed = old_lines.len() + new_lines.len() - 2 * (prefix + suffix);
-    if changed <= MAX_DIFFED_LINES {
-        return similar::TextDiff::configure()
-            .algorithm(similar::Algorithm::Patience)
-            .diff_lines(old, new)
-            .unified_diff()
-            .context_radius(3)
-            .header(&old_header, &new_header)
-            .to_string();
+    let hunks = line_diff::hunks(old, new);
+    if hunks.is_empty() {
+        return String::new();
     }
-    let before = prefix.min(3);
-    let after = suffix.min(3);
-    let start = prefix - before;
-    let (old_end, new_end) = (
-        old_lines.len() - suffix + after,
-        new_lines.len() - suffix + after,
-    );
-    let range = |count: usize| match count {
+    let (old_lines, new_lines) = (line_diff::lines(old), line_diff::lines(new));
+    let mut out = format!("--- {name}\t({old_is})\n+++ {name}\t({new_is})\n");
+    for group in groups(&hunks) {
+        let (first, last) = (&group[0], &group[group.len() - 1]);
+        let before = first.old.start.min(CONTEXT);
+        let after = (old_lines.len() - last.old.end).min(CONTEXT);
+        let (old_start, new_start) = (first.old.start - before, first.new.start - before);
+        let (old_end, new_end) = (last.old.end + after, last.new.end + after);
+        out.push_str(&format!(
+            "@@ -{} +{} @@\n",
+            range(old_start, old_end - old_start),
+            range(new_start, new_end - new_start)
+        ));
+        let mut at = old_start;
+        for hunk in group {
+            write_lines(&mut out, ' ', &old_lines[at..hunk.old.start]);
+            write_lines(&mut out, '-', &old_lines[hunk.old.clone()]);
+            write_lines(&mut out, '+', &new_lines[hunk.new.clone()]);
+            at = hunk.old.end;
+        }
+        write_lines(&mut out, ' ', &old_lines[at..old_end]);
+    }
+    out
+}
+
+/// The hunks in runs whose changes are close enough to share their context.
+fn groups(hunks: &[Hunk]) -> impl Iterator<Item = &[Hunk]> {
+    hunks.chunk_by(|a, b| b.old.start - a.old.end <= 2 * CONTEXT)
+}
+
+/// A hunk header's range: its first line (from 1) and count; for no lines, the line before.
+fn range(start: usize, count: usize) -> String {
+    match count {
         0 => format!("{start},0"),
         n => format!("{},{n}", start + 1),
-    };
-    let mut out = format!(
-        "--- {old_header}\n+++ {new_header}\n@@ -{} +{} @@\n",
-        range(old_end - start),
-        range(new_end - start)
-    );
-    let mut line = |mark: char, text: &str| {
+    }
+}
+
+fn write_lines(out: &mut String, mark: char, lines: &[&str]) {
+    for text in lines {
         out.push(mark);
         out.push_str(text);
         if !text.ends_with('\n') {
             out.push_str("\n\\ No newline at end of file\n");
         }
-    };
-    for text in &old_lines[start..prefix] {
-        line(' ', text);
     }
-    for text in &old_lines[prefix..old_lines.len() - suffix] {
-        line('-', text);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn changes_close_together_share_a_hunk_and_far_apart_do_not() {
+        let old: String = (1..=20).map(|i| format!("l{i}\n")).collect();
+        let near = old.replace("l5\n", "five\n").replace("l11\n", "eleven\n");
+        assert_eq!(
+            unified("f", "a", &old, "b", &near).matches("@@ -").count(),
+            1
+        );
+        let far = old.replace("l2\n", "two\n").replace("l19\n", "nineteen\n");
+        let diff = unified("f", "a", &old, "b", &far);
+        assert_eq!(diff.matches("@@ -").count(), 2, "{diff}");
+        assert!(
+            diff.contains("@@ -1,5 +1,5 @@\n l1\n-l2\n+two\n l3\n l4\n l5\n"),
+            "{diff}"
+        );
+        assert!(diff.contains("@@ -16,5 +16,5 @@\n"), "{diff}");
     }
-    for text in &new_lines[prefix..new_lines.len() - suffix] {
-        line('+', text);
+
+    #[test]
+    fn a_missing_last_line_break_is_marked() {
+        let diff = unified("f", "a", "x\ny", "b", "x\ny\n");
+        assert_eq!(
+            diff,
+            "--- f\t(a)\n+++ f\t(b)\n@@ -1,2 +1,2 @@\n x\n-y\n\\ No newline at end of file\n+y\n"
+        );
+        assert_eq!(
+            unified("f", "a", "", "b", "x\n"),
+            "--- f\t(a)\n+++ f\t(b)\n@@ -0,0 +1,1 @@\n+x\n"
+        );
+        assert_eq!(unified("f", "a", "same\n", "b", "same\n"), "");
     }
-    for text in &old_lines[old_lines.len() - suffix..old_end] {
-        line(' ', text);
-    }
-    out
 }
