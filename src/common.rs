@@ -12,7 +12,7 @@ pub mod report;
 
 #[allow(unused_imports)]
 pub use output::{Output, OutputError, in_place_target, rewrite, write_file, write_stdout};
-pub use report::Color;
+pub use report::{Color, ColorArg};
 
 use clap::{CommandFactory, FromArgMatches};
 use std::ffi::OsString;

@@ -12,6 +12,21 @@ use tml_compiler::codes::Code;
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::render::{self, HumanOptions, SourceFile};
 
+/// `--color WHEN`, the same option in every command.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct ColorArg {
+    /// When to colour diagnostics, messages and help.
+    #[arg(
+        long = "color",
+        id = "color",
+        value_enum,
+        value_name = "WHEN",
+        default_value_t = Color::Auto,
+        overrides_with = "color"
+    )]
+    pub when: Color,
+}
+
 /// When to colour what is written for people.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default, ValueEnum)]
 pub enum Color {

@@ -6,7 +6,7 @@
 //! checker's diagnostics and left as it is; the others are formatted all the same.
 
 use crate::common::report::{Level, Reporter};
-use crate::common::{Color, OutputError, in_place_target, rewrite, write_stdout};
+use crate::common::{ColorArg, OutputError, in_place_target, rewrite, write_stdout};
 use crate::diff;
 use crate::{CLEAN, ERRORS, ErrorFormat, Stop, TROUBLE};
 use std::io::Read;
@@ -31,15 +31,8 @@ pub struct Args {
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
-    /// When to colour diagnostics and messages.
-    #[arg(
-        long,
-        value_enum,
-        value_name = "WHEN",
-        default_value_t = Color::Auto,
-        overrides_with = "color"
-    )]
-    color: Color,
+    #[command(flatten)]
+    color: ColorArg,
 }
 
 /// What became of one file, from the best to the worst; the run's exit code is the worst's.
@@ -61,7 +54,7 @@ pub fn run(args: &Args) -> Result<u8, Stop> {
     }
     let mut run = Run {
         args,
-        reporter: Reporter::new(args.error_format == ErrorFormat::Json, args.color),
+        reporter: Reporter::new(args.error_format == ErrorFormat::Json, args.color.when),
     };
     let mut worst = Outcome::Unchanged;
     for file in &args.files {
@@ -102,7 +95,7 @@ struct Run<'a> {
 
 impl Run<'_> {
     fn failed(&self, message: &str) -> Outcome {
-        crate::common::report::message(self.args.color.on_stderr(), Level::Error, message);
+        crate::common::report::message(self.args.color.when.on_stderr(), Level::Error, message);
         Outcome::Failed
     }
 

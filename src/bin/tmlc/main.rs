@@ -15,7 +15,7 @@ mod fmt;
 
 use common::generate;
 use common::report::{Level, Reporter};
-use common::{Color, Output, OutputError, read_text, write_stdout};
+use common::{ColorArg, Output, OutputError, read_text, write_stdout};
 
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
 use std::collections::BTreeMap;
@@ -99,15 +99,8 @@ struct Cli {
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
     error_format: ErrorFormat,
-    /// When to colour diagnostics, messages and help.
-    #[arg(
-        long,
-        value_enum,
-        value_name = "WHEN",
-        default_value_t = Color::Auto,
-        overrides_with = "color"
-    )]
-    color: Color,
+    #[command(flatten)]
+    color: ColorArg,
     /// `-D warnings` makes warnings count as errors.
     #[arg(short = 'D', value_name = "LINT")]
     deny: Vec<String>,
@@ -201,7 +194,7 @@ fn main() -> ExitCode {
         Ok(code) => ExitCode::from(code),
         Err(Stop::Closed) => ExitCode::SUCCESS,
         Err(Stop::Usage(message)) => {
-            common::report::message(cli.color.on_stderr(), Level::Error, &message);
+            common::report::message(cli.color.when.on_stderr(), Level::Error, &message);
             ExitCode::from(TROUBLE)
         }
     }
@@ -247,7 +240,7 @@ fn schema(cli: &Cli, profile: Option<&str>, output: Option<&str>) -> Result<u8, 
         .collect();
     inputs.extend(names.iter().map(String::as_str));
     let output = Output::prepare(output.unwrap_or("-"), &inputs)?;
-    let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color);
+    let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color.when);
     if let Some(loaded) = project.as_ref().filter(|p| p.has_problems()) {
         report_project(&mut reporter, loaded);
         reporter.finish();
@@ -432,7 +425,7 @@ impl<'c> Session<'c> {
     /// The session, or None when the profile or world the command line names has errors
     /// (reported).
     fn new(cli: &'c Cli) -> Result<Option<Session<'c>>, Stop> {
-        let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color);
+        let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color.when);
         let profile = match cli.profile.as_deref() {
             None => None,
             Some(path) => match load_profile(&mut reporter, Some(path))? {

@@ -16,7 +16,7 @@ mod world;
 
 use common::generate;
 use common::report::{Level, Reporter};
-use common::{Color, Output, OutputError, write_stdout};
+use common::{ColorArg, Output, OutputError, write_stdout};
 
 use clap::{ArgGroup, CommandFactory, Parser, ValueHint};
 use observed::Observed;
@@ -122,15 +122,8 @@ struct Cli {
     /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
     #[arg(long, requires = "sim")]
     no_flight_checks: bool,
-    /// When to colour messages, a broken world's diagnostics and help.
-    #[arg(
-        long,
-        value_enum,
-        value_name = "WHEN",
-        default_value_t = Color::Auto,
-        overrides_with = "color"
-    )]
-    color: Color,
+    #[command(flatten)]
+    color: ColorArg,
     /// Print tmlrt's man page or a shell's completions, made from these options.
     #[arg(long, value_enum, value_name = "KIND", exclusive = true)]
     generate: Option<generate::Kind>,
@@ -141,7 +134,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
-    let color = cli.color.on_stderr();
+    let color = cli.color.when.on_stderr();
     match run(&cli) {
         Ok(code) => code,
         Err(Failure::Usage(message)) => {
@@ -312,7 +305,7 @@ fn fly(
         Ok(w) => w,
         Err(world::Refusal::Unreadable(message)) => return Err(Failure::Usage(message)),
         Err(world::Refusal::Broken { text, errors }) => {
-            let mut reporter = Reporter::new(false, cli.color);
+            let mut reporter = Reporter::new(false, cli.color.when);
             world::report(
                 &mut reporter,
                 cli.world.as_deref().unwrap_or(""),
