@@ -266,6 +266,11 @@ fn what_cannot_be_written_is_refused_before_the_work() {
         (at("folder"), "is a folder"),
         (at("absent/m.bin"), "does not exist"),
         (at("file/m.bin"), "is not a folder"),
+        // Written as a folder: not one to create, nor the file it would name without the `/`.
+        (at("absent/"), "names a folder"),
+        (at("file/"), "names a folder"),
+        (at("file/."), "names a folder"),
+        (at("folder/"), "names a folder"),
     ];
     // A mission with errors: had its output been checked after compiling, its diagnostics
     // would show; checked before, nothing else does.
@@ -292,11 +297,27 @@ fn what_cannot_be_written_is_refused_before_the_work() {
         assert!(o.stdout.is_empty() && err.contains(why), "{out}: {err}");
     }
     std::fs::create_dir(dir.join("folder.png")).unwrap();
-    for out in [at("folder.png"), at("absent/plot.png"), at("file/plot.svg")] {
-        let o = run(TMLRT, &[&bin, "--sim", "--plot", &out]);
+    mkfifo(&dir.join("fifo.svg"));
+    for out in [
+        at("folder.png"),
+        at("absent/plot.png"),
+        at("file/plot.svg"),
+        at("fifo.svg/"),
+    ] {
+        let o = run_within(
+            TMLRT,
+            &[&bin, "--sim", "--plot", &out],
+            Duration::from_secs(60),
+        );
         assert_eq!(o.status.code(), Some(2), "{out}: {}", text(&o.stderr));
         assert!(o.stdout.is_empty(), "{out}");
     }
+    assert_eq!(
+        std::fs::read(dir.join("file")).unwrap(),
+        b"",
+        "the file is untouched"
+    );
+    assert!(!dir.join("absent").exists());
     // A folder nobody may write in (root may write anywhere).
     let locked = dir.join("locked");
     std::fs::create_dir(&locked).unwrap();
@@ -331,6 +352,7 @@ fn what_cannot_be_written_is_refused_before_the_work() {
                 "loop2",
                 "folder",
                 "folder.png",
+                "fifo.svg",
                 "file",
                 "broken.xml",
                 "locked",

@@ -18,7 +18,7 @@
 //!   exists and a file can be created in it (a probe, created and removed at once, so that nothing
 //!   is left behind if the run is interrupted), and the target is not one of the run's inputs.
 //!
-//! Refused when prepared (exit 2): a folder, a dangling symbolic link or a loop of them, a folder
+//! Refused when prepared (exit 2): a folder, a name written as one (`out/`), a dangling symbolic link or a loop of them, a folder
 //! that does not exist or cannot be written in, a descriptor not open for writing, an input.
 //!
 //! A reader that goes away (`EPIPE`: `| head`) is [`OutputError::Closed`]: the binaries then end
@@ -243,6 +243,15 @@ fn resolve(path: &Path, name: &str) -> Result<Resolved, String> {
         )
     };
     for _ in 0..MAX_LINKS {
+        if names_a_folder(&path) {
+            return Err(match &link {
+                None => format!("`{name}` ends with `/`, so it names a folder; give a file's name"),
+                Some(_) => format!(
+                    "`{name}` is a symbolic link to `{}`, which names a folder",
+                    path.display()
+                ),
+            });
+        }
         let file_name = path
             .file_name()
             .ok_or_else(|| format!("`{name}` does not name a file"))?
@@ -383,6 +392,13 @@ fn special(target: &Path, name: &str) -> Result<Sink, String> {
 #[cfg(not(unix))]
 fn special(_target: &Path, name: &str) -> Result<Sink, String> {
     Err(format!("cannot write `{name}`: not a regular file"))
+}
+
+/// Whether `path` is written as a folder (`out/`, `out/.`): open(2) would refuse it as a file,
+/// though [`Path::file_name`] reads it as `out`.
+fn names_a_folder(path: &Path) -> bool {
+    let text = path.as_os_str().to_string_lossy();
+    text.ends_with('/') || text.ends_with("/.") || text == "."
 }
 
 /// Refuses a regular file (`target`'s metadata) that is one of the `inputs` (`-`: standard
