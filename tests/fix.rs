@@ -131,6 +131,7 @@ fn promises(what: &str, before: &str, after: &Fixed) -> Vec<String> {
 
 /// The broken missions with a sure fix, by name: a fix lost or gained shows here.
 const SURELY_FIXED: &[&str] = &[
+    "TML0001_declaration_not_first.xml",
     "TML0001_unquoted_attribute.xml",
     "TML0004_doctype.xml",
     "TML0013_mismatched_end_tag.xml",

@@ -31,6 +31,11 @@ impl<'t, 'a> Printer<'t, 'a> {
         }
         self.sequence(&self.tree.top, 0, None, true, false);
         self.out.push_str(self.newline);
+        if !self.tree.bom && self.out.starts_with('\u{feff}') {
+            // Text that starts with U+FEFF (an error, still the author's) would become the
+            // file's BOM at its first byte.
+            self.out.insert_str(0, self.newline);
+        }
         self.out
     }
 

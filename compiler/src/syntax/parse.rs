@@ -175,7 +175,8 @@ impl<'a> Parser<'a, '_> {
                     }
                 }
                 Event::DocType(_) => self.doctype(span),
-                Event::Comment(_) | Event::Decl(_) | Event::PI(_) => {}
+                Event::Decl(_) => self.declaration(span, bom),
+                Event::Comment(_) | Event::PI(_) => {}
                 Event::Eof => {
                     self.eof();
                     return;
@@ -758,6 +759,48 @@ impl<'a> Parser<'a, '_> {
             )
             .with_help("TML expands only &lt; &gt; &amp; &apos; &quot; and character references"),
         );
+    }
+
+    /// An XML declaration stands first in the file, after the byte order mark alone (XML 1.0,
+    /// 2.8): one after white space or anything else is not well-formed.
+    fn declaration(&mut self, span: Span, bom: usize) {
+        let start = span.start as usize;
+        if start == bom {
+            return;
+        }
+        let before = &self.source[bom..start];
+        let keyword = Span::new(start, (start + 5).min(span.end as usize));
+        let mut d = Diagnostic::error(
+            codes::XML_SYNTAX,
+            "the XML declaration must start the file",
+            keyword,
+        );
+        if before
+            .chars()
+            .all(|c| c.is_ascii_whitespace() || c == '\u{feff}')
+        {
+            let replacement = if bom == 0 && before.contains('\u{feff}') {
+                "\u{feff}"
+            } else {
+                ""
+            };
+            d = d
+                .with_label(
+                    Span::new(bom, start),
+                    "only a byte order mark may stand before it",
+                )
+                .with_replacement(
+                    "remove what stands before it",
+                    Span::new(bom, start),
+                    replacement,
+                    Applicability::MachineApplicable,
+                );
+        } else {
+            d = d.with_help(
+                "an XML declaration may stand only at the very start of the file; remove this one",
+            );
+        }
+        self.fatal(d);
     }
 
     fn doctype(&mut self, span: Span) {
