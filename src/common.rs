@@ -16,7 +16,7 @@ pub use report::{Color, ColorArg};
 
 use clap::{CommandFactory, FromArgMatches};
 use std::ffi::OsString;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::process::ExitCode;
 
 /// The parsed command line, or the exit code after clap has printed help, a version or a usage
@@ -29,6 +29,11 @@ pub fn parse_args<C: CommandFactory + FromArgMatches>() -> Result<C, ExitCode> {
         .and_then(|mut matches| C::from_arg_matches_mut(&mut matches))
         .map_err(|e| e.format(&mut command));
     parsed.map_err(|e| {
+        if e.use_stderr() && report::json_given(&args) {
+            let line = report::clap_error_json(&e.render().to_string());
+            let _ = std::io::stderr().write_all(line.as_bytes());
+            return ExitCode::from(2);
+        }
         let _ = e.print();
         if e.use_stderr() {
             ExitCode::from(2)

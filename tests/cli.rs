@@ -123,6 +123,49 @@ fn usage_and_io_problems_exit_two() {
 }
 
 #[test]
+fn in_json_mode_every_line_is_json_usage_and_io_problems_too() {
+    let dir = temp_dir("json-problems");
+    std::fs::create_dir_all(dir.join("folder")).unwrap();
+    let folder = dir.join("folder");
+    let folder = folder.to_str().unwrap();
+    let cases: [&[&str]; 7] = [
+        &["no/such/file.xml", "--check", "--error-format=json"],
+        &[
+            "--error-format",
+            "json",
+            "missions/search_5_1.xml",
+            "-o",
+            folder,
+        ],
+        &["--error-format=json", "--bogus"],
+        &["--error-format=json", "a.xml", "b.xml", "-o", "x.bin"],
+        &["fmt", "--error-format=json", "no/such/file.xml"],
+        &["--fix", "--error-format=json", folder],
+        &[
+            "missions/search_5_1.xml",
+            "--check",
+            "--error-format=json",
+            "--profile",
+            "no/such/profile.toml",
+        ],
+    ];
+    for args in cases {
+        let o = tmlc(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(!err.is_empty(), "{args:?}");
+        for line in err.lines() {
+            let v: serde_json::Value = serde_json::from_str(line)
+                .unwrap_or_else(|e| panic!("{args:?}: not a JSON line ({e}): {line}"));
+            assert_eq!(v["severity"], "error", "{line}");
+            assert!(v["code"].is_null() && v["primary"].is_null(), "{line}");
+            assert!(!v["message"].as_str().unwrap().is_empty(), "{line}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn broken_profile_is_diagnosed_like_a_mission() {
     let dir = std::env::temp_dir().join(format!("tmlc-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

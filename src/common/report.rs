@@ -9,7 +9,7 @@ use codespan_reporting::term::termcolor::{self, ColorSpec, StandardStream, Write
 use std::ffi::OsString;
 use std::io::{IsTerminal, Write};
 use tml_compiler::codes::Code;
-use tml_compiler::diagnostic::Diagnostic;
+use tml_compiler::diagnostic::{Diagnostic, Severity};
 use tml_compiler::render::{self, HumanOptions, SourceFile};
 
 /// `--color WHEN`, the same option in every command.
@@ -44,16 +44,7 @@ impl Color {
     /// which are written before the arguments are parsed; `Auto` when none or a bad one.
     pub fn given(args: &[OsString]) -> Color {
         let mut color = Color::Auto;
-        let mut args = args.iter().skip(1).map(|a| a.to_str().unwrap_or(""));
-        while let Some(arg) = args.next() {
-            let value = match arg {
-                "--" => break,
-                "--color" => args.next().unwrap_or(""),
-                _ => match arg.strip_prefix("--color=") {
-                    Some(v) => v,
-                    None => continue,
-                },
-            };
+        for value in given_values(args, "--color") {
             if let Ok(c) = Color::from_str(value, false) {
                 color = c;
             }
@@ -99,6 +90,41 @@ impl Color {
     }
 }
 
+/// The values the raw arguments give an option (`--name V` or `--name=V`, before `--`), read
+/// before clap parses them.
+fn given_values<'a>(args: &'a [OsString], name: &'a str) -> impl Iterator<Item = &'a str> {
+    let mut args = args.iter().skip(1).map(|a| a.to_str().unwrap_or(""));
+    std::iter::from_fn(move || {
+        loop {
+            let arg = args.next()?;
+            if arg == "--" {
+                return None;
+            }
+            if arg == name {
+                return Some(args.next().unwrap_or(""));
+            }
+            if let Some(value) = arg.strip_prefix(name).and_then(|r| r.strip_prefix('=')) {
+                return Some(value);
+            }
+        }
+    })
+}
+
+/// Whether the raw arguments ask for JSON diagnostics (the last `--error-format` given), for the
+/// errors clap finds in them.
+pub fn json_given(args: &[OsString]) -> bool {
+    given_values(args, "--error-format").last() == Some("json")
+}
+
+/// A usage error of clap's as a JSON line: its first line the message, the others notes.
+pub fn clap_error_json(rendered: &str) -> String {
+    let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next().unwrap_or("");
+    let message = first.strip_prefix("error: ").unwrap_or(first);
+    let notes: Vec<String> = lines.map(str::to_string).collect();
+    render::json_message(Severity::Error, message, &notes)
+}
+
 /// The kind of a one-line message, which colours its prefix as codespan-reporting colours a
 /// diagnostic's header.
 #[derive(Clone, Copy)]
@@ -107,6 +133,27 @@ pub enum Level {
     Error,
     Warning,
     Note,
+}
+
+impl Level {
+    fn severity(self) -> Severity {
+        match self {
+            Level::Error => Severity::Error,
+            Level::Warning => Severity::Warning,
+            Level::Note => Severity::Note,
+        }
+    }
+}
+
+/// A problem to tell whoever reads standard error, people or tools: `level: text`, or in JSON
+/// mode a JSON line of the diagnostics' schema.
+pub fn problem(json: bool, color: bool, level: Level, text: &str) {
+    if json {
+        let line = render::json_message(level.severity(), text, &[]);
+        let _ = std::io::stderr().lock().write_all(line.as_bytes());
+    } else {
+        message(color, level, text);
+    }
 }
 
 /// Writes `level: text` on standard error.
@@ -190,11 +237,17 @@ impl Reporter {
         }
     }
 
-    /// A one-line message, for people only.
+    /// A one-line message, for people only (a summary, a note).
     pub fn message(&self, level: Level, text: &str) {
         if !self.json {
             message(self.color, level, text);
         }
+    }
+
+    /// A problem, for people and tools alike (see [`problem`]).
+    #[allow(dead_code)] // by tmlc only
+    pub fn problem(&self, level: Level, text: &str) {
+        problem(self.json, self.color, level, text);
     }
 
     /// After errors, for people: where to read more about the first error's code.

@@ -1,7 +1,7 @@
 //! JSON lines: one object per diagnostic, positions 1-based with columns in characters.
 
 use super::SourceFile;
-use crate::diagnostic::{Diagnostic, Label};
+use crate::diagnostic::{Diagnostic, Label, Severity};
 use crate::span::{LineIndex, Span};
 use serde_json::{Value, json};
 
@@ -59,4 +59,21 @@ pub fn json_line(file: &SourceFile, diagnostics: &[Diagnostic]) -> String {
         out.push('\n');
     }
     out
+}
+
+/// A problem that is no file's diagnostic (a file that cannot be read, an output that cannot be
+/// written, a usage error) as a JSON line of the same schema: no code, file nor position.
+pub fn json_message(severity: Severity, message: &str, notes: &[String]) -> String {
+    let value = json!({
+        "severity": severity,
+        "code": null,
+        "message": message,
+        "file": null,
+        "primary": null,
+        "labels": [],
+        "notes": notes,
+        "help": [],
+        "suggestions": [],
+    });
+    format!("{value}\n")
 }

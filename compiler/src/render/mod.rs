@@ -12,7 +12,7 @@ mod shorten;
 mod window;
 
 pub use human::{render_human, render_human_with, write_human, write_human_with};
-pub use json::{json_line, to_json};
+pub use json::{json_line, json_message, to_json};
 
 /// A source file as the renderers see it.
 pub struct SourceFile<'a> {

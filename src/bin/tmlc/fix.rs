@@ -86,10 +86,10 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
         let _ = std::io::stderr().write_all(line.as_bytes());
     }
     for refused in &fixed.refused {
-        reporter.message(Level::Warning, &format!("{name}: {refused}"));
+        reporter.problem(Level::Warning, &format!("{name}: {refused}"));
     }
     if let Some(stopped) = &fixed.stopped {
-        reporter.message(Level::Warning, &format!("{name}: {stopped}"));
+        reporter.problem(Level::Warning, &format!("{name}: {stopped}"));
     }
     reporter.diagnostics(
         &SourceFile {

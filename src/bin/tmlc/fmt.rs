@@ -30,7 +30,7 @@ pub struct Args {
     check: bool,
     /// How diagnostics are written on standard error.
     #[arg(long, value_enum, default_value_t = ErrorFormat::Human)]
-    error_format: ErrorFormat,
+    pub error_format: ErrorFormat,
     #[command(flatten)]
     color: ColorArg,
 }
@@ -95,7 +95,13 @@ struct Run<'a> {
 
 impl Run<'_> {
     fn failed(&self, message: &str) -> Outcome {
-        crate::common::report::message(self.args.color.when.on_stderr(), Level::Error, message);
+        let json = self.args.error_format == ErrorFormat::Json;
+        crate::common::report::problem(
+            json,
+            self.args.color.when.on_stderr(),
+            Level::Error,
+            message,
+        );
         Outcome::Failed
     }
 

@@ -194,7 +194,12 @@ fn main() -> ExitCode {
         Ok(code) => ExitCode::from(code),
         Err(Stop::Closed) => ExitCode::SUCCESS,
         Err(Stop::Usage(message)) => {
-            common::report::message(cli.color.when.on_stderr(), Level::Error, &message);
+            let json = match &cli.command {
+                Some(Command::Fmt(args)) => args.error_format == ErrorFormat::Json,
+                _ => cli.error_format == ErrorFormat::Json,
+            };
+            let color = cli.color.when.on_stderr();
+            common::report::problem(json, color, Level::Error, &message);
             ExitCode::from(TROUBLE)
         }
     }
@@ -473,7 +478,7 @@ impl<'c> Session<'c> {
                 Ok(code) => code,
                 Err(Stop::Closed) => return Err(Stop::Closed),
                 Err(Stop::Usage(message)) => {
-                    common::report::message(self.reporter.color(), Level::Error, &message);
+                    self.reporter.problem(Level::Error, &message);
                     TROUBLE
                 }
             };
