@@ -666,6 +666,20 @@ fn tmlc_fix_dry_run_prints_a_unified_diff_and_writes_nothing() {
     } else {
         println!("notice: patch(1) is absent; the diff was not applied");
     }
+    // What is left is found in the fixed text, which is not on disk: it is named so.
+    let path = dir.join("left.xml");
+    std::fs::write(
+        &path,
+        "<mission name=x y=z>\n  <task name=\"t\"><action name=\"LAND\"/></task>\n</mission>\n",
+    )
+    .unwrap();
+    let (status, _, stderr) = tmlc(
+        &["--fix", "--dry-run", "--color=never", path_str(&path)],
+        None,
+    );
+    assert_eq!(status, 1, "{stderr}");
+    let name = path.display();
+    assert!(stderr.contains(&format!("{name} (fixed):1:19")), "{stderr}");
 }
 
 #[test]

@@ -91,9 +91,14 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
     if let Some(stopped) = &fixed.stopped {
         reporter.problem(Level::Warning, &format!("{name}: {stopped}"));
     }
+    // With --dry-run the fixed text is nowhere on disk: its positions are not the file's.
+    let left_in = match cli.dry_run && changed {
+        true => format!("{name} (fixed)"),
+        false => name.clone(),
+    };
     reporter.diagnostics(
         &SourceFile {
-            name: &name,
+            name: &left_in,
             text: &fixed.text,
         },
         &fixed.diagnostics,
