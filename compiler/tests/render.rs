@@ -327,6 +327,34 @@ fn assert_headers_agree(text: &str, diagnostics: &[Diagnostic], rendered: &str) 
 }
 
 #[test]
+fn an_invisible_character_is_shown_and_marked_and_the_files_bom_is_not_shown() {
+    let stray =
+        "<mission name=\"M\">\u{feff}<task name=\"t\"><action name=\"LAND\"/></task></mission>\n";
+    let out = human(stray, &checked(stray).diagnostics);
+    assert!(out.contains("TML0009"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("1 │")).unwrap();
+    let marks = out
+        .lines()
+        .skip_while(|l| !l.starts_with("1 │"))
+        .nth(1)
+        .unwrap();
+    let at = line.chars().position(|c| c == '\u{fffd}').expect(line);
+    assert_eq!(marks.chars().position(|c| c == '^'), Some(at), "{out}");
+    let bom =
+        "\u{feff}<mission name=\"M\"><task name=\"t\"><action name=\"LND\"/></task></mission>\n";
+    let out = human(bom, &checked(bom).diagnostics);
+    let line = out.lines().find(|l| l.starts_with("1 │")).unwrap();
+    assert!(line.starts_with("1 │ <mission"), "{out}");
+    let marks = out
+        .lines()
+        .skip_while(|l| !l.starts_with("1 │"))
+        .nth(1)
+        .unwrap();
+    let at = line.find("LND").map(|b| line[..b].chars().count());
+    assert_eq!(marks.chars().position(|c| c == '^'), at, "{out}");
+}
+
+#[test]
 fn short_lines_render_as_they_always_did() {
     // The cut never touches a line that fits: the same text at any width that holds it.
     let text =

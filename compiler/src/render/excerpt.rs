@@ -106,11 +106,15 @@ impl<'a> Excerpt<'a> {
             }
             previous = Some(line);
 
-            let bytes = index.line_range(line);
+            let mut bytes = index.line_range(line);
+            // The file's BOM is no character of its first line.
+            if bytes.start == 0 && source.starts_with('\u{feff}') {
+                bytes.start = 3;
+            }
             let text = source[bytes.clone()]
                 .strip_suffix('\r')
                 .unwrap_or(&source[bytes.clone()]);
-            let local = |offset: usize| offset - bytes.start;
+            let local = |offset: usize| offset.saturating_sub(bytes.start);
             let mut marks = Vec::new();
             for (s, &(first, last)) in spans.iter().zip(&lines_of) {
                 if first == line && last == line {

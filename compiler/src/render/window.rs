@@ -29,20 +29,26 @@ pub fn columns(c: char) -> usize {
     }
 }
 
-/// The character shown instead of `c`, when `c` would corrupt a terminal: control characters as
-/// their control pictures, bidirectional overrides (which reorder what a reader sees) as `�`.
+/// The character shown instead of `c`, when `c` would corrupt a terminal or not be seen: control
+/// characters as their control pictures; bidirectional overrides (which reorder what a reader
+/// sees) and invisible characters of no width (U+200B, U+200E, U+200F, U+2060..U+2064, U+FEFF
+/// inside a file), under which a caret would have no column, as `�`.
 pub fn shown(c: char) -> Option<char> {
     match c {
         '\t' | '\n' => None,
         '\0'..='\x1f' => char::from_u32(0x2400 + c as u32),
         '\x7f' => Some('\u{2421}'),
         '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => Some('\u{fffd}'),
+        '\u{200b}' | '\u{200e}' | '\u{200f}' | '\u{2060}'..='\u{2064}' | '\u{feff}' => {
+            Some('\u{fffd}')
+        }
         _ => None,
     }
 }
 
 /// Whether no character of `text` is shown as another, looked for byte by byte: the characters
-/// [`shown`] replaces are C0 controls, DEL and the overrides `E2 80 AA..=AE`, `E2 81 A6..=A9`.
+/// [`shown`] replaces are C0 controls, DEL, the overrides `E2 80 AA..=AE`, `E2 81 A6..=A9` and
+/// the invisible `E2 80 8B`, `E2 80 8E..=8F`, `E2 81 A0..=A4`, `EF BB BF`.
 pub fn shown_as_is(text: &str) -> bool {
     let bytes = text.as_bytes();
     // Printable ASCII, tabs and newlines: one pass with no branch, which vectorizes.
@@ -55,7 +61,12 @@ pub fn shown_as_is(text: &str) -> bool {
         0..0x20 | 0x7f => false,
         0xe2 => !matches!(
             (bytes.get(i + 1), bytes.get(i + 2)),
-            (Some(0x80), Some(0xaa..=0xae)) | (Some(0x81), Some(0xa6..=0xa9))
+            (Some(0x80), Some(0xaa..=0xae | 0x8b | 0x8e | 0x8f))
+                | (Some(0x81), Some(0xa6..=0xa9 | 0xa0..=0xa4))
+        ),
+        0xef => !matches!(
+            (bytes.get(i + 1), bytes.get(i + 2)),
+            (Some(0xbb), Some(0xbf))
         ),
         _ => true,
     })

@@ -50,7 +50,7 @@ enum Outcome {
 
 pub fn run(args: &Args) -> Result<u8, Stop> {
     if args.files.iter().filter(|f| *f == "-").count() > 1 {
-        return Err("`-` (standard input) is given more than once".into());
+        return Err("standard input (`-`) is given more than once".into());
     }
     let mut run = Run {
         args,

@@ -336,6 +336,10 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
             if let (Some(a), Some(b)) = (a, b)
                 && a.same_as(b)
             {
+                let same = |f: &str| std::fs::canonicalize(f).ok();
+                if same(files[i]).is_some() && same(files[i]) == same(files[j]) {
+                    return Err(format!("`{}` is given more than once", files[j]).into());
+                }
                 return Err(format!(
                     "`{}` and `{}` would both be compiled into `{}`",
                     files[i],
@@ -731,6 +735,9 @@ fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), Stop> {
             .map_err(|e| format!("cannot read standard input: {e}"))?;
         Ok(("<stdin>".to_string(), bytes))
     } else {
+        if std::fs::metadata(file).is_ok_and(|m| m.is_dir()) {
+            return Err(format!("`{file}` is a folder; name the missions in it").into());
+        }
         let f = std::fs::File::open(file).map_err(|e| format!("cannot read `{file}`: {e}"))?;
         f.take(cap)
             .read_to_end(&mut bytes)

@@ -93,7 +93,13 @@ struct Cli {
     )]
     world: Option<String>,
     /// With `--sim`: the seed of the simulator's randomness.
-    #[arg(long, value_name = "N", default_value_t = 0, requires = "sim")]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        requires = "sim",
+        allow_negative_numbers = true
+    )]
     seed: u64,
     /// With `--sim`: draw the flight from above into FILE, an SVG (`.svg`) or a PNG image
     /// (`.png`), as its extension says.
@@ -113,11 +119,18 @@ struct Cli {
         long,
         value_name = "SECONDS",
         default_value_t = 3600.0,
-        requires = "sim"
+        requires = "sim",
+        allow_negative_numbers = true
     )]
     max_time: f64,
     /// With `--sim` and `--trace`: simulated seconds between `sample` lines.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.1, requires = "sim")]
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.1,
+        requires = "sim",
+        allow_negative_numbers = true
+    )]
     sample_every: f64,
     /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
     #[arg(long, requires = "sim")]

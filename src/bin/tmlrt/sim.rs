@@ -43,8 +43,13 @@ pub struct Outputs {
 pub fn ticks(seconds: f64, what: &str) -> Result<u64, String> {
     let most = 1e7;
     if !seconds.is_finite() || seconds <= 0.0 || seconds > most {
+        // As written, not as 301 digits.
+        let given = match seconds.is_finite() && seconds.abs() >= most {
+            true => format!("{seconds:e}"),
+            false => seconds.to_string(),
+        };
         return Err(format!(
-            "{what} must be a number of seconds above 0 and at most {most}, not {seconds}"
+            "{what} must be a number of seconds above 0 and at most {most}, not {given}"
         ));
     }
     let n = (seconds * Sim::HZ as f64).round() as u64;
