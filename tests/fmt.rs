@@ -939,14 +939,41 @@ fn a_link_named_is_followed_and_stays_a_link() {
             .is_symlink()
     );
     assert_eq!(read(&target), canonical(MESSY));
-    // Not a regular file: refused, untouched.
-    let o = tmlc(&dir, &["fmt", "/dev/null"], None);
+    // Not a regular file (the test's own FIFO, never opened): refused, untouched.
+    let fifo = dir.join("fifo.xml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let o = tmlc(&dir, &["fmt", "fifo.xml"], None);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         text(&o.stderr).contains("not a regular file"),
         "{}",
         text(&o.stderr)
     );
+}
+
+#[cfg(unix)]
+#[test]
+fn a_file_with_hard_links_is_rewritten_in_place_and_every_name_sees_it() {
+    use std::os::unix::fs::MetadataExt;
+    let dir = temp_dir("tml-fmt", "hard-link");
+    let first = write(&dir, "first.xml", MESSY);
+    let second = dir.join("second.xml");
+    std::fs::hard_link(&first, &second).unwrap();
+    let inode = std::fs::metadata(&first).unwrap().ino();
+    let o = tmlc(&dir, &["fmt", "first.xml"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(read(&first), canonical(MESSY));
+    assert_eq!(read(&second), canonical(MESSY));
+    assert_eq!(std::fs::metadata(&first).unwrap().ino(), inode);
+    assert_eq!(std::fs::metadata(&first).unwrap().nlink(), 2);
+    // --fix too (one implementation of rewriting in place).
+    let broken = "<mission name=\"m\"><task name=\"t\"><action name=\"land\"/></task></mission>\n";
+    std::fs::write(&first, broken).unwrap();
+    let o = tmlc(&dir, &["--fix", "second.xml"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(read(&first), read(&second));
+    assert!(read(&first).contains("\"LAND\""), "{}", read(&first));
 }
 
 #[cfg(unix)]

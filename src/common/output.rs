@@ -523,9 +523,10 @@ pub fn in_place_target(name: &str) -> Result<PathBuf, String> {
     Ok(path)
 }
 
-/// Rewrites the file at `path` in place (through [`write_file`]) with `bytes`, unless it no longer
-/// holds `original`: a file that changed while a tool worked on it (an editor saved it) is refused
-/// and left as it is, and so is a read-only one.
+/// Rewrites the file at `path` in place (through [`write_file`], atomically; written through
+/// when it has other names, hard links, which a rename would leave behind) with `bytes`, unless
+/// it no longer holds `original`: a file that changed while a tool worked on it (an editor saved
+/// it) is refused and left as it is, and so is a read-only one.
 #[allow(dead_code)]
 pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
     let fail = |e: std::io::Error| format!("cannot read `{}`: {e}", path.display());
@@ -542,6 +543,22 @@ pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String>
             "`{}` changed while it was being worked on; left as it is, run again",
             path.display()
         ));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if std::fs::metadata(path).map_err(fail)?.nlink() > 1 {
+            // Other names share the file (hard links): written in place, as vim writes such a
+            // file, so that every name sees the new text; a rename would leave them the old one.
+            let cannot = |e: std::io::Error| format!("cannot write `{}`: {e}", path.display());
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .truncate(true)
+                .open(path)
+                .map_err(cannot)?;
+            file.write_all(bytes).map_err(cannot)?;
+            return file.sync_all().map_err(cannot);
+        }
     }
     write_file(path, bytes)
 }
