@@ -80,11 +80,16 @@ impl<'a> LineIndex<'a> {
         }
     }
 
-    /// 1-based line and 1-based column counted in characters.
+    /// 1-based line and 1-based column counted in characters; the file's BOM is no character of
+    /// its first line (an editor never shows it).
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = self.floor(offset);
         let line = self.line_index(offset);
-        let start = self.starts[line];
+        let bom = '\u{feff}'.len_utf8();
+        let start = match line == 0 && offset >= bom && self.text.starts_with('\u{feff}') {
+            true => bom,
+            false => self.starts[line],
+        };
         let column = if offset - start <= Self::BLOCK {
             count_chars(&self.text.as_bytes()[start..offset])
         } else {
@@ -172,5 +177,22 @@ mod tests {
         assert_eq!(index.line_count(), 2);
         assert_eq!(index.line_range(0), 0..2001);
         assert_eq!(index.line_range(1), 2002..text.len());
+    }
+
+    #[test]
+    fn the_files_bom_is_no_column_of_its_first_line() {
+        let text = "\u{feff}".to_string() + &"é".repeat(600) + "x\ny";
+        let index = LineIndex::new(&text);
+        assert_eq!(index.line_col(0), (1, 1));
+        assert_eq!(index.line_col(3), (1, 1));
+        assert_eq!(index.line_col(5), (1, 2));
+        assert_eq!(index.line_col(3 + 1200), (1, 601), "past a block");
+        assert_eq!(index.line_col(text.len()), (2, 2));
+        let inside = "a\u{feff}b";
+        assert_eq!(
+            LineIndex::new(inside).line_col(4),
+            (1, 3),
+            "a BOM inside counts"
+        );
     }
 }
