@@ -140,7 +140,7 @@ fn in_json_mode_every_line_is_json_usage_and_io_problems_too() {
         &["--error-format=json", "--bogus"],
         &["--error-format=json", "a.xml", "b.xml", "-o", "x.bin"],
         &["fmt", "--error-format=json", "no/such/file.xml"],
-        &["--fix", "--error-format=json", folder],
+        &["--fix", "--error-format=json", "no/such/file.xml"],
         &[
             "missions/search_5_1.xml",
             "--check",

@@ -729,13 +729,15 @@ fn tmlc_fix_goes_on_past_a_file_it_cannot_read_and_exits_two() {
     let good = dir.join("good.xml");
     std::fs::write(&good, broken("TML0205_action_case.xml")).unwrap();
     let missing = dir.join("missing.xml");
-    let folder = dir.join("folder.xml");
-    std::fs::create_dir(&folder).unwrap();
+    // Not a regular file: the test's own FIFO, never opened.
+    let fifo = dir.join("fifo.xml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
     let (status, _, stderr) = tmlc(
         &[
             "--fix",
             path_str(&missing),
-            path_str(&folder),
+            path_str(&fifo),
             path_str(&good),
         ],
         None,
@@ -937,4 +939,34 @@ fn a_fix_that_would_change_the_state_machine_is_left_out_alone() {
         stderr.contains("the fix of TML0114 at line 11 was left out: the file would compile to another state machine"),
         "{stderr}"
     );
+}
+
+#[test]
+fn tmlc_fix_of_a_folder_fixes_the_missions_under_it() {
+    let dir = temp_dir("tml-fix", "folder");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let broken = "<mission name=\"m\"><task name=\"t\"><action name=\"land\"/></task></mission>\n";
+    for name in ["a.xml", "sub/b.xml", ".hidden.xml", "notes.txt"] {
+        std::fs::write(dir.join(name), broken).unwrap();
+    }
+    let (status, _, stderr) = tmlc(&["--fix", path_str(&dir)], None);
+    assert_eq!(status, 0, "{stderr}");
+    let fixed = fixed(broken).text;
+    assert_ne!(fixed, broken);
+    for name in ["a.xml", "sub/b.xml"] {
+        assert_eq!(
+            std::fs::read_to_string(dir.join(name)).unwrap(),
+            fixed,
+            "{name}"
+        );
+    }
+    for name in [".hidden.xml", "notes.txt"] {
+        assert_eq!(
+            std::fs::read_to_string(dir.join(name)).unwrap(),
+            broken,
+            "{name}"
+        );
+    }
+    assert_eq!(stderr.matches("Fixed ").count(), 2, "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -9,8 +9,9 @@
 
 use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, common, read_input};
 use crate::common::report::Level;
-use crate::diff;
+use crate::{diff, folders};
 use std::io::Write;
+use std::path::Path;
 use tml_compiler::codes::Code;
 use tml_compiler::compile::Feasibility;
 use tml_compiler::diagnostic::Severity;
@@ -27,8 +28,26 @@ pub fn run(cli: &Cli) -> Result<u8, Stop> {
     let Some(mut session) = Session::new(cli)? else {
         return Ok(ERRORS);
     };
-    let files = cli.files.iter().map(|f| (f.as_str(), ()));
-    session.each(files, |session, file, ()| fix_file(session, file))
+    // A folder stands for the missions under it, as for `tmlc fmt`.
+    let mut files: Vec<Result<String, String>> = Vec::new();
+    for file in &cli.files {
+        match file != "-" && Path::new(file).is_dir() {
+            true => files.extend(
+                folders::missions(Path::new(file))
+                    .into_iter()
+                    .map(|p| p.map(|p| p.display().to_string())),
+            ),
+            false => files.push(Ok(file.clone())),
+        }
+    }
+    let files = files.iter().map(|f| match f {
+        Ok(file) => (file.as_str(), None),
+        Err(problem) => ("", Some(problem.as_str())),
+    });
+    session.each(files, |session, file, problem| match problem {
+        Some(problem) => Err(problem.to_string().into()),
+        None => fix_file(session, file),
+    })
 }
 
 /// Fixes one file and reports what was fixed and what is left; its exit status.

@@ -7,10 +7,10 @@
 
 use crate::common::report::{Level, Reporter};
 use crate::common::{ColorArg, OutputError, in_place_target, rewrite, write_stdout};
-use crate::diff;
 use crate::{CLEAN, ERRORS, ErrorFormat, Stop, TROUBLE};
+use crate::{diff, folders};
 use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::format;
 use tml_compiler::limits::Limits;
@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> Result<u8, Stop> {
             let path = Path::new(file);
             if path.is_dir() {
                 let mut worst_here = Outcome::Unchanged;
-                for path in walk(path) {
+                for path in folders::missions(path) {
                     let outcome = match path {
                         Ok(path) => run.in_place(&path)?,
                         Err(message) => run.failed(&message),
@@ -200,39 +200,4 @@ fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
         .take(Limits::DEFAULT.max_file_bytes as u64 + 1)
         .read_to_end(&mut bytes)?;
     Ok(bytes)
-}
-
-/// The `.xml` files under `dir`, in name order, depth first; names that start with `.` and links
-/// are skipped. An unreadable folder is an error in its place.
-fn walk(dir: &Path) -> Vec<Result<PathBuf, String>> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        let entries = match std::fs::read_dir(&dir) {
-            Ok(entries) => entries,
-            Err(e) => {
-                out.push(Err(format!("cannot read folder `{}`: {e}", dir.display())));
-                continue;
-            }
-        };
-        let mut entries: Vec<_> = entries.filter_map(Result::ok).collect();
-        entries.sort_by_key(|e| e.file_name());
-        let mut folders = Vec::new();
-        for entry in entries {
-            if entry.file_name().to_string_lossy().starts_with('.') {
-                continue;
-            }
-            let path = entry.path();
-            match entry.file_type() {
-                Ok(t) if t.is_dir() => folders.push(path),
-                Ok(t) if t.is_file() && path.extension().is_some_and(|e| e == "xml") => {
-                    out.push(Ok(path))
-                }
-                _ => {}
-            }
-        }
-        // Files of a folder first, then its folders in name order.
-        stack.extend(folders.into_iter().rev());
-    }
-    out
 }

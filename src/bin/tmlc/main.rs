@@ -12,6 +12,7 @@ mod common;
 mod diff;
 mod fix;
 mod fmt;
+mod folders;
 
 use common::generate;
 use common::report::{Level, Reporter};
@@ -54,8 +55,9 @@ struct Cli {
     /// Check the missions, graph checks included, and report every problem; write nothing.
     #[arg(long, conflicts_with = "emit")]
     check: bool,
-    /// Apply every machine-applicable suggestion to each FILE, in place (`-`: the fixed text to
-    /// standard output), and report what was fixed and what is left (`docs/diagnostics.md`).
+    /// Apply every machine-applicable suggestion to each FILE (a folder: the `.xml` files under
+    /// it), in place (`-`: the fixed text to standard output), and report what was fixed and
+    /// what is left (`docs/diagnostics.md`).
     #[arg(long, conflicts_with_all = ["check", "emit", "output", "opt_level", "strip"])]
     fix: bool,
     /// With `--fix`: print what would change as a unified diff, and write nothing.
