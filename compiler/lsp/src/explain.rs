@@ -1,9 +1,10 @@
 //! Links from a diagnostic's code to its long explanation (`tmlc --explain CODE`).
 //!
 //! Editors open a diagnostic's `codeDescription.href` when its code is clicked. The explanations
-//! are compiled into `tmlc`, so by default the server writes the one asked for, once, into a
-//! cache folder of this version and links to that file; the setting `explanationUrl` (with
-//! `{code}` in it) links to a web page instead.
+//! are compiled into `tmlc`, so by default the server writes the one asked for, once, into the
+//! user's cache folder for this version and links to that file (no link without one: never a
+//! shared temporary folder); the setting `explanationUrl` (with `{code}` in it) links to a web
+//! page instead.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -11,8 +12,9 @@ use tml_compiler::codes::{self, Code};
 
 pub struct Explanations {
     template: Option<String>,
-    /// Where the explanations are written: the user's cache, else the temporary folder.
-    folders: [PathBuf; 2],
+    /// Where the explanations are written: the user's own cache, never a folder others share
+    /// (in a shared temporary folder another user could plant links); none without one.
+    folder: Option<PathBuf>,
     written: BTreeMap<Code, Option<lsp_types::Uri>>,
 }
 
@@ -20,10 +22,7 @@ impl Explanations {
     pub fn new(template: Option<String>) -> Explanations {
         Explanations {
             template,
-            folders: [
-                cache_folder(),
-                std::env::temp_dir().join(format!("tml-explain-{}", env!("CARGO_PKG_VERSION"))),
-            ],
+            folder: cache_folder(),
             written: BTreeMap::new(),
         }
     }
@@ -43,9 +42,9 @@ impl Explanations {
         let uri = match &self.template {
             Some(t) => t.replace("{code}", &code.to_string()).parse().ok(),
             None => self
-                .folders
-                .iter()
-                .find_map(|folder| write(folder, code))
+                .folder
+                .as_deref()
+                .and_then(|folder| write(folder, code))
                 .and_then(|path| crate::uri::from_path(&path)),
         };
         self.written.insert(code, uri.clone());
@@ -53,19 +52,26 @@ impl Explanations {
     }
 }
 
-fn cache_folder() -> PathBuf {
+/// `$XDG_CACHE_HOME/tml/explain-VERSION`, else `~/.cache/tml/explain-VERSION`; none without
+/// either (no link then: `tmlc --explain` still explains).
+fn cache_folder() -> Option<PathBuf> {
     let version = format!("explain-{}", env!("CARGO_PKG_VERSION"));
     let base = std::env::var_os("XDG_CACHE_HOME")
         .map(PathBuf::from)
         .filter(|p| p.is_absolute())
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-        .unwrap_or_else(std::env::temp_dir);
-    base.join("tml").join(version)
+        .or_else(|| {
+            std::env::var_os("HOME")
+                .map(PathBuf::from)
+                .filter(|p| p.is_absolute())
+                .map(|h| h.join(".cache"))
+        })?;
+    Some(base.join("tml").join(version))
 }
 
 /// Writes the explanation unless the file already holds it; atomically, so that two servers
-/// never see half a file.
+/// never see half a file, through a temporary file created anew (never through a link).
 fn write(folder: &Path, code: Code) -> Option<PathBuf> {
+    use std::io::Write;
     let info = codes::lookup(&code.to_string())?;
     let path = folder.join(format!("{code}.md"));
     if std::fs::read(&path).is_ok_and(|held| held == info.explanation.as_bytes()) {
@@ -73,8 +79,16 @@ fn write(folder: &Path, code: Code) -> Option<PathBuf> {
     }
     std::fs::create_dir_all(folder).ok()?;
     let temporary = folder.join(format!(".{code}.{}.tmp", std::process::id()));
-    std::fs::write(&temporary, info.explanation).ok()?;
-    std::fs::rename(&temporary, &path).ok()?;
+    let _ = std::fs::remove_file(&temporary);
+    let written = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&temporary)
+        .and_then(|mut f| f.write_all(info.explanation.as_bytes()));
+    if written.is_err() || std::fs::rename(&temporary, &path).is_err() {
+        let _ = std::fs::remove_file(&temporary);
+        return None;
+    }
     Some(path)
 }
 
@@ -96,6 +110,25 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("# TML0200:"), "{text}");
         assert_eq!(write(&folder, codes::UNKNOWN_ACTION), Some(path));
+        std::fs::remove_dir_all(&folder).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_where_the_temporary_file_goes_is_never_written_through() {
+        let folder = std::env::temp_dir().join(format!("tml-explain-link-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        let victim = folder.join("victim.txt");
+        std::fs::write(&victim, "mine").unwrap();
+        let planted = folder.join(format!(".TML0200.{}.tmp", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &planted).unwrap();
+        let path = write(&folder, codes::UNKNOWN_ACTION).unwrap();
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "mine");
+        assert!(
+            std::fs::read_to_string(&path)
+                .unwrap()
+                .starts_with("# TML0200:")
+        );
         std::fs::remove_dir_all(&folder).unwrap();
     }
 }
