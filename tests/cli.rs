@@ -51,6 +51,21 @@ fn warnings_pass_unless_denied() {
     assert!(stderr(&o).contains("<stdin>:2:"), "{}", stderr(&o));
     let o = tmlc(&["-", "--check", "-D", "warnings"], Some(WARNS.as_bytes()));
     assert_eq!(o.status.code(), Some(1));
+    // Denied, a warning is reported as the error it now is, as rustc reports it.
+    let err = stderr(&o);
+    assert!(
+        err.contains("error[TML0206]") && !err.contains("warning[TML0206]"),
+        "{err}"
+    );
+    assert!(
+        err.contains("`-D warnings` makes every warning an error"),
+        "{err}"
+    );
+    assert!(
+        err.contains("error: could not check the mission: 1 error"),
+        "{err}"
+    );
+    assert!(err.contains("tmlc --explain TML0206"), "{err}");
     let o = tmlc(&["-", "--check", "-Dwarnings"], Some(WARNS.as_bytes()));
     assert_eq!(o.status.code(), Some(1));
 }
@@ -102,7 +117,15 @@ fn json_lines_carry_positions_in_characters() {
 #[test]
 fn usage_and_io_problems_exit_two() {
     for args in [
-        &["--check"][..],
+        &[
+            "--dry-run",
+            "missions/search_5_1.xml",
+            "-o",
+            "/tmp/tml-never-written.bin",
+        ][..],
+        &["--dry-run", "missions/search_5_1.xml", "--strip"],
+        &["--dry-run", "missions/search_5_1.xml", "--check"],
+        &["--check"],
         &["no/such/file.xml", "--check"],
         &["--bogus"],
         &["m.xml", "-D", "nonsense"],
@@ -110,6 +133,8 @@ fn usage_and_io_problems_exit_two() {
         let o = tmlc(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     }
+    assert!(!std::path::Path::new("/tmp/tml-never-written.bin").exists());
+    assert!(!std::path::Path::new("missions/search_5_1.bin").exists());
     let o = tmlc(
         &[
             "missions/search_5_1.xml",

@@ -115,16 +115,17 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
         true => format!("{name} (fixed)"),
         false => name.clone(),
     };
+    let left = session.as_reported(&fixed.diagnostics);
+    let reporter = &mut session.reporter;
     reporter.diagnostics(
         &SourceFile {
             name: &left_in,
             text: &fixed.text,
         },
-        &fixed.diagnostics,
+        &left,
     );
-    let errors = fixed.diagnostics.iter().filter(|d| d.is_error()).count();
-    let warnings = fixed
-        .diagnostics
+    let errors = left.iter().filter(|d| d.is_error()).count();
+    let warnings = left
         .iter()
         .filter(|d| d.severity == Severity::Warning)
         .count();

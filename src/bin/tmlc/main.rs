@@ -208,6 +208,13 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: &Cli) -> Result<u8, Stop> {
+    // clap lets `requires` pass when the required flag conflicts with another one given.
+    if cli.dry_run && !cli.fix {
+        return Err(
+            "`--dry-run` goes with `--fix` (`tmlc --fix --dry-run FILE...`); nothing was written"
+                .into(),
+        );
+    }
     if let Some(kind) = cli.generate {
         write_stdout(&generate::generate(kind, Cli::command()))?;
         return Ok(CLEAN);
@@ -575,9 +582,37 @@ impl<'c> Session<'c> {
         Some(path)
     }
 
+    /// The diagnostics as they are reported: with `-D warnings`, every warning an error, as
+    /// rustc reports them.
+    fn as_reported<'d>(&self, diagnostics: &'d [Diagnostic]) -> std::borrow::Cow<'d, [Diagnostic]> {
+        if self.denied(diagnostics) == 0 {
+            return std::borrow::Cow::Borrowed(diagnostics);
+        }
+        let promote = |d: &Diagnostic| match d.severity {
+            Severity::Warning => Diagnostic {
+                severity: Severity::Error,
+                ..d.clone()
+            }
+            .with_note("`-D warnings` makes every warning an error"),
+            _ => d.clone(),
+        };
+        std::borrow::Cow::Owned(diagnostics.iter().map(promote).collect())
+    }
+
+    /// How many warnings `-D warnings` makes errors.
+    fn denied(&self, diagnostics: &[Diagnostic]) -> usize {
+        match self.deny_warnings {
+            true => diagnostics
+                .iter()
+                .filter(|d| d.severity == Severity::Warning)
+                .count(),
+            false => 0,
+        }
+    }
+
     /// Writes the mission's diagnostics and, for people, its summary.
     fn report(&mut self, mission: &Mission, verb: &str) -> Findings {
-        let diagnostics = &mission.compiled.diagnostics;
+        let diagnostics = &self.as_reported(&mission.compiled.diagnostics);
         let file = SourceFile {
             name: &mission.name,
             text: &mission.text,
@@ -590,12 +625,14 @@ impl<'c> Session<'c> {
                 .count()
         };
         let findings = Findings {
-            errors: mission.compiled.error_count(),
+            errors: mission.compiled.error_count() + self.denied(&mission.compiled.diagnostics),
             warnings: count(Severity::Warning),
         };
         if findings.errors > 0 || findings.warnings > 0 {
             // Said beside other findings only, so that a clean mission stays silent.
-            let checked = !diagnostics
+            let checked = !mission
+                .compiled
+                .diagnostics
                 .iter()
                 .any(|d| d.is_error() && d.code < codes::TOO_CLOSE);
             if mission.world.is_none() && checked && !self.noted_world {

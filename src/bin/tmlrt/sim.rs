@@ -351,10 +351,11 @@ fn outcome(tracer: &Tracer<'_>, sim: &Sim) -> String {
             }
             None => "failed".to_string(),
         },
-        Some(Finish::TimeLimit | Finish::StepLimit) | None => format!(
-            "stopped: the mission did not end within {} simulated seconds",
-            num(sim.time())
-        ),
+        Some(Finish::TimeLimit | Finish::StepLimit) | None => {
+            let seconds = num(sim.time());
+            let unit = if seconds == "1" { "second" } else { "seconds" };
+            format!("stopped: the mission did not end within {seconds} simulated {unit}")
+        }
     }
 }
 
