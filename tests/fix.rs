@@ -444,6 +444,20 @@ fn an_unclosed_element_is_closed_where_its_indentation_ends() {
             text: "<mission name=\"m\">\r\n  <task name=\"t\">\r\n    <action name=\"TAKE_OFF\"/>",
             fixed: "<mission name=\"m\">\r\n  <task name=\"t\">\r\n    <action name=\"TAKE_OFF\"/>\r\n  </task>\r\n</mission>\r\n",
         },
+        Case {
+            what: "never inside a comment, whatever the indentation of its later lines",
+            code: codes::UNEXPECTED_EOF,
+            applicability: MAYBE,
+            text: "<mission name=\"m\">\n<!--=============\n| TASK: take off\n==============-->\n",
+            fixed: "<mission name=\"m\">\n<!--=============\n| TASK: take off\n==============-->\n</mission>\n",
+        },
+        Case {
+            what: "a closing tag after a comment whose last line is indented less",
+            code: codes::MISMATCHED_END_TAG,
+            applicability: SURE,
+            text: "<mission name=\"m\">\n  <task name=\"a\">\n    <action name=\"LAND\">\n      <!-- note\n    x -->\n  </task>\n</mission>\n",
+            fixed: "<mission name=\"m\">\n  <task name=\"a\">\n    <action name=\"LAND\">\n      <!-- note\n    x -->\n    </action>\n  </task>\n</mission>\n",
+        },
     ];
     check_cases(&cases, Feasibility::WithoutWorld);
 }

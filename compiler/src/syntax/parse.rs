@@ -74,6 +74,7 @@ pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnos
         root_closed: false,
         layout: std::cell::OnceCell::new(),
         scan_budget: std::cell::Cell::new(4 * source.len() + 4096),
+        comments: Vec::new(),
     };
     if source.len() > limits.max_file_bytes {
         parser.fatal(too_large(source.len(), limits));
@@ -118,6 +119,8 @@ struct Parser<'a, 'l> {
     /// Bytes the fixes that close elements may still read, so that a file of many unclosed
     /// elements costs time linear in its size: past it, no such fix is offered.
     scan_budget: std::cell::Cell<usize>,
+    /// The comments read so far, in order: a closing tag a fix inserts never goes inside one.
+    comments: Vec<Span>,
 }
 
 impl<'a> Parser<'a, '_> {
@@ -176,7 +179,8 @@ impl<'a> Parser<'a, '_> {
                 }
                 Event::DocType(_) => self.doctype(span),
                 Event::Decl(_) => self.declaration(span, bom),
-                Event::Comment(_) | Event::PI(_) => {}
+                Event::Comment(_) => self.comments.push(span),
+                Event::PI(_) => {}
                 Event::Eof => {
                     self.eof();
                     return;
@@ -656,7 +660,14 @@ impl<'a> Parser<'a, '_> {
         let new_line = at == self.source.len() && !layout.begins_line(at);
         let at_line = new_line || layout.begins_line(at);
         let line_of_at = if new_line { at } else { layout.line_start(at) };
-        let comment = |line: usize| self.source[line..].trim_start().starts_with("<!--");
+        // A line whose first character stands in a comment (its first line or a later one).
+        let comment = |line: usize| {
+            let first = line + layout.indent_of(line).len();
+            let i = self
+                .comments
+                .partition_point(|c| (c.start as usize) <= first);
+            i > 0 && first < self.comments[i - 1].end as usize
+        };
         let mut points = Vec::with_capacity(unclosed.len());
         let mut limit = at;
         let mut laid_out = true;
