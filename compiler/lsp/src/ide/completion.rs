@@ -31,10 +31,7 @@ pub fn complete(text: &str, offset: usize, profile: &Profile) -> Completions {
         At::AttributeValue { element, attr } => {
             values(&tree, profile, element, attr, o, &mut incomplete)
         }
-        At::ElementName { element, word } => {
-            let parent = tree.elements[element].parent.map(|p| tree.name(p));
-            elements(parent, word)
-        }
+        At::ElementName { element, word } => elements(&tree, element, word),
         At::AttributeName { element, word } => attributes(&tree, element, word),
         At::EndTagName { word, open } => open
             .map(|e| {
@@ -441,16 +438,35 @@ fn element_detail(name: &str) -> &'static str {
     }
 }
 
-/// The elements that may stand in `parent` (only `<mission>` at the top).
-fn elements(parent: Option<&str>, word: Span) -> Vec<Completion> {
+/// The elements that may appear only once among their siblings, each group with its D0 form.
+const ONCE: &[&[&str]] = &[&["event_handling"], &["repeat"], &["termination", "ending"]];
+
+/// The elements that may stand where `element` is typed, in its parent (only `<mission>` at
+/// the top): not one that may appear once and stands there already.
+fn elements(tree: &Tree, element: usize, word: Span) -> Vec<Completion> {
+    let parent_element = tree.elements[element].parent;
+    let parent = parent_element.map(|p| tree.name(p));
     let allowed: &[&str] = match parent {
         None => &["mission"],
         Some(p) => schema::spec(p).map_or(&[], |s| s.children),
+    };
+    let siblings: Vec<&str> = parent_element
+        .map(|p| {
+            tree.children(p)
+                .filter(|&c| c != element)
+                .map(|c| tree.name(c))
+                .collect()
+        })
+        .unwrap_or_default();
+    let taken = |n: &str| {
+        ONCE.iter()
+            .any(|group| group.contains(&n) && siblings.iter().any(|s| group.contains(s)))
     };
     allowed
         .iter()
         // An argument outside an action is the paper's slip, accepted with an error.
         .filter(|n| **n != "argument" || parent == Some("action"))
+        .filter(|n| !taken(n))
         .map(|n| Completion {
             detail: Some(element_detail(n).to_string()),
             deprecated: matches!(*n, "behavior" | "ending"),
@@ -471,10 +487,16 @@ fn attributes(tree: &Tree, element: usize, word: Span) -> Vec<Completion> {
         .map(|a| tree.text(a.name))
         .collect();
     let either_task = |a: &str| matches!(a, "currentTask" | "current_task");
+    // A task's conditions cannot name the current task (TML0405): only an event's do.
+    let in_task = tree.name(element) == "condition"
+        && tree.elements[element]
+            .parent
+            .is_some_and(|p| tree.name(p) == "task");
     spec.attributes
         .iter()
         .filter(|a| !present.contains(a))
         .filter(|a| !(either_task(a) && present.iter().any(|p| either_task(p))))
+        .filter(|a| !(either_task(a) && in_task))
         .map(|a| Completion {
             detail: spec.required.contains(a).then(|| "required".to_string()),
             ..item(a, CompletionKind::Attribute, word, a.to_string())
@@ -788,6 +810,31 @@ mod tests {
                 in_event("<condition currentTask=\"x\" $0/>"),
                 &["parameter"],
                 &["current_task", "currentTask"],
+            ),
+            (
+                in_event("<condition $0/>"),
+                &["parameter", "currentTask", "current_task"],
+                &[],
+            ),
+            (
+                in_task("<condition $0/>"),
+                &["parameter", "label"],
+                &["currentTask", "current_task"],
+            ),
+            (
+                MISSION.replace("<event_handling>", "<$0\n  <event_handling>"),
+                &["task", "skill"],
+                &["event_handling"],
+            ),
+            (
+                in_task("<repeat times=\"2\"/><$0"),
+                &["condition", "skill"],
+                &["repeat"],
+            ),
+            (
+                in_event("<termination mode=\"CONTINUE\"/><$0"),
+                &["action"],
+                &["termination", "ending"],
             ),
             (in_event("<termination mo$0"), &["mode", "task"], &[]),
             (in_event("<event_handling $0"), &[], &["name"]),
