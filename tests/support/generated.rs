@@ -33,6 +33,16 @@ pub fn check(binary: &str, name: &str, subcommands: &[&str]) {
     }
     let man = run(binary, &["--generate", "man"]);
     assert!(man.contains(&format!(".TH {name} 1")), "{man}");
+    // The synopsis gives every value its name (clap_mangen's own drops them: `[-o ]`).
+    let synopsis = man
+        .split(".SH SYNOPSIS")
+        .nth(1)
+        .and_then(|s| s.split(".SH").next())
+        .unwrap_or_default();
+    assert!(
+        synopsis.contains(&format!("\\fB{name}\\fR")) && !synopsis.contains(" \\fR]"),
+        "{synopsis}"
+    );
     for flag in &expected {
         let roff = flag.replace('-', "\\-");
         assert!(man.contains(&roff), "the man page has no {flag}");

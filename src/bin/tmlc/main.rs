@@ -43,7 +43,17 @@ use tml_sim::world::{self, World};
     about = "The TML mission compiler",
     long_about = None,
     args_conflicts_with_subcommands = true,
-    disable_help_subcommand = true
+    disable_help_subcommand = true,
+    override_usage = "tmlc <FILE>... [OPTIONS]\n       \
+                      tmlc <FILE> -o <OUT> [--emit <FORM>] [OPTIONS]\n       \
+                      tmlc <FILE>... --check [OPTIONS]\n       \
+                      tmlc --fix [--dry-run] <FILE>... [OPTIONS]\n       \
+                      tmlc fmt [--check] <FILE>...\n       \
+                      tmlc schema [--profile <FILE>] [-o <OUT>]\n       \
+                      tmlc lsp\n       \
+                      tmlc --explain <CODE>\n       \
+                      tmlc --print-profile\n       \
+                      tmlc --generate <KIND>"
 )]
 struct Cli {
     #[command(subcommand)]
