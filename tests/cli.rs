@@ -125,6 +125,8 @@ fn usage_and_io_problems_exit_two() {
         ][..],
         &["--dry-run", "missions/search_5_1.xml", "--strip"],
         &["--dry-run", "missions/search_5_1.xml", "--check"],
+        &["--color=never", "fmt", "missions/search_5_1.xml"],
+        &["--error-format=json", "schema"],
         &["--check"],
         &["no/such/file.xml", "--check"],
         &["--bogus"],
@@ -771,6 +773,30 @@ fn a_project_file_picks_the_profile_and_its_errors_stop_tmlc() {
         assert!(err.contains(&format!("error[{code}]")), "{err}");
         assert!(err.contains(&format!("tml.toml{at}")), "{err}");
     }
+    // What the command line gives is not read from it: its broken profile is no problem then.
+    let given = dir.join("profiles/sprayer.toml");
+    let o = check(&["--profile", given.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    // A mission named through a link is checked with the tml.toml above the link, as an
+    // editor names it, not above the file it points to.
+    std::fs::write(
+        dir.join("tml.toml"),
+        "profile = \"profiles/sprayer.toml\"\n",
+    )
+    .unwrap();
+    let elsewhere = support::temp_dir("tml-cli", "project-link");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::write(
+        elsewhere.join("real.xml"),
+        "<mission name=\"m\">\n  <task name=\"t\"><action name=\"SPRAY\"/></task>\n</mission>\n",
+    )
+    .unwrap();
+    let link = dir.join("fields/linked.xml");
+    std::os::unix::fs::symlink(elsewhere.join("real.xml"), &link).unwrap();
+    let o = tmlc(&[link.to_str().unwrap(), "--check"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::remove_dir_all(&elsewhere).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -90,6 +90,26 @@ pub struct Loaded {
 
 /// Reads the project file at `path` and the profile and world it names.
 pub fn load(path: &Path) -> Loaded {
+    load_needed(path, Needed::BOTH)
+}
+
+/// What of a project file is read: a profile or world given otherwise (on the command line) is
+/// not, so that a problem with it is no problem of the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Needed {
+    pub profile: bool,
+    pub world: bool,
+}
+
+impl Needed {
+    pub const BOTH: Needed = Needed {
+        profile: true,
+        world: true,
+    };
+}
+
+/// [`load`], reading only the parts `needed`.
+pub fn load_needed(path: &Path, needed: Needed) -> Loaded {
     let mut loaded = Loaded {
         profile: Profile::builtin(),
         world: None,
@@ -99,7 +119,13 @@ pub fn load(path: &Path) -> Loaded {
     let text = match read(path) {
         Ok(text) => text,
         Err(why) => {
-            loaded.problem(path, String::new(), unreadable(path, &why, Span::UNKNOWN));
+            // The project file itself (TML1100), not a file it names (TML1101).
+            let d = Diagnostic::error(
+                codes::PROJECT_INVALID,
+                format!("cannot read the project file `{}`: {why}", path.display()),
+                Span::UNKNOWN,
+            );
+            loaded.problem(path, String::new(), d);
             return loaded;
         }
     };
@@ -111,7 +137,7 @@ pub fn load(path: &Path) -> Loaded {
         }
     };
     let dir = path.parent().unwrap_or(Path::new("."));
-    if let Some((name, span)) = &project.profile {
+    if let Some((name, span)) = project.profile.as_ref().filter(|_| needed.profile) {
         let target = dir.join(name);
         loaded.files.push(target.clone());
         match read_profile(&target) {
@@ -119,7 +145,7 @@ pub fn load(path: &Path) -> Loaded {
             Err(problem) => loaded.named_problem(path, &text, *span, "profile", problem),
         }
     }
-    if let Some((name, span)) = &project.world {
+    if let Some((name, span)) = project.world.as_ref().filter(|_| needed.world) {
         let target = dir.join(name);
         loaded.files.push(target.clone());
         match read_world(&target) {
@@ -227,10 +253,6 @@ fn broken(path: &Path, what: &str, span: Span) -> Diagnostic {
         span,
     )
     .with_primary_message(format!("this {what}"))
-    .with_note(match what {
-        "profile" => "missions are checked with the built-in profile until it is mended",
-        _ => "missions are checked without a world until it is mended",
-    })
 }
 
 #[cfg(test)]

@@ -286,6 +286,16 @@ fn schema(cli: &Cli, profile: Option<&str>, output: Option<&str>) -> Result<u8, 
 
 /// `tmlc FILE...`: `--explain`, `--print-profile`, or the missions checked or compiled.
 fn missions(cli: &Cli) -> Result<u8, Stop> {
+    // `tmlc --color=never fmt m.xml`: clap reads a subcommand after an option as a file.
+    if let Some(first) = cli.files.first()
+        && ["fmt", "schema", "lsp"].contains(&first.as_str())
+        && !Path::new(first).exists()
+    {
+        return Err(format!(
+            "`{first}` is a subcommand here, not a file: its options go after it (`tmlc {first} --help`)"
+        )
+        .into());
+    }
     if let Some(code) = &cli.explain {
         let info = codes::lookup(code)
             .ok_or_else(|| format!("no diagnostic code `{code}`; codes look like TML0001"))?;
@@ -572,15 +582,20 @@ impl<'c> Session<'c> {
 
     /// The nearest `tml.toml` above `file`, read (and its problems reported) the first time.
     fn project(&mut self, file: &str) -> Option<PathBuf> {
+        // The folder the mission is named in (a link's, not its target's), as an editor names it.
         let folder = match file {
             "-" => std::env::current_dir().ok(),
-            _ => std::fs::canonicalize(file)
+            _ => std::path::absolute(file)
                 .ok()
                 .and_then(|p| p.parent().map(Path::to_path_buf)),
         };
         let path = folder.and_then(|dir| project::find(&dir))?;
         if !self.projects.contains_key(&path) {
-            let loaded = project::load(&path);
+            let needed = project::Needed {
+                profile: self.profile.is_none(),
+                world: self.world.is_none(),
+            };
+            let loaded = project::load_needed(&path, needed);
             let setup = if loaded.has_problems() {
                 report_project(&mut self.reporter, &loaded);
                 None
