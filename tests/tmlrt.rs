@@ -336,6 +336,30 @@ fn a_closed_pipe_ends_quietly() {
         assert_eq!(code, Some(0), "{args:?}: {err}");
         assert!(!err.contains("error"), "{args:?}: {err}");
     }
+    // The files a flight was asked for are written all the same, and are what an undisturbed
+    // flight writes.
+    let at = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let (trace, plot) = (at("closed.jsonl"), at("closed.svg"));
+    let (code, err) = with_closed_stdout(&[&bin, "--sim", "--trace", &trace, "--plot", &plot]);
+    assert_eq!(code, Some(0), "{err}");
+    let (whole_trace, whole_plot) = (at("whole.jsonl"), at("whole.svg"));
+    let o = tmlrt(&[
+        &bin,
+        "--sim",
+        "--trace",
+        &whole_trace,
+        "--plot",
+        &whole_plot,
+    ]);
+    assert!(o.status.code().is_some(), "{}", text(&o.stderr));
+    assert_eq!(
+        std::fs::read(&trace).unwrap(),
+        std::fs::read(&whole_trace).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(&plot).unwrap(),
+        std::fs::read(&whole_plot).unwrap()
+    );
 }
 
 #[test]

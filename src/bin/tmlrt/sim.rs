@@ -83,6 +83,8 @@ pub fn run(
     let streaming = trace.as_ref().is_some_and(Output::is_stdout);
     let progress = Progress {
         on_stderr: streaming,
+        files: plot.is_some() || trace.as_ref().is_some_and(|t| !t.is_stdout()),
+        closed: std::cell::Cell::new(false),
     };
     let flight = fly(verified, world, opts, &progress, trace.as_mut())?;
     let Flight {
@@ -231,6 +233,11 @@ fn fly<'p>(
 /// output (where a failed write does not stop the flight).
 struct Progress {
     on_stderr: bool,
+    /// A trace or a plot goes to a file: a reader of the progress that goes away (`| head`)
+    /// does not stop the flight, whose files are still written.
+    files: bool,
+    /// Standard output was closed by its reader.
+    closed: std::cell::Cell<bool>,
 }
 
 impl Progress {
@@ -240,10 +247,20 @@ impl Progress {
             let _ = std::io::stderr().write_all(text);
             return Ok(());
         }
+        if self.closed.get() {
+            return Ok(());
+        }
         let mut out = Output::stdout();
-        out.write_all(text)
-            .and_then(|()| out.flush())
-            .map_err(|e| out.error(e).into())
+        match out.write_all(text).and_then(|()| out.flush()) {
+            Ok(()) => Ok(()),
+            Err(e) => match Failure::from(out.error(e)) {
+                Failure::Closed if self.files => {
+                    self.closed.set(true);
+                    Ok(())
+                }
+                failure => Err(failure),
+            },
+        }
     }
 }
 
