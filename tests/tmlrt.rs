@@ -572,3 +572,25 @@ fn a_png_plot_is_a_png_of_the_svgs_size() {
         "the same bytes twice"
     );
 }
+
+#[test]
+fn the_simulators_options_are_refused_beside_a_script() {
+    let dir = temp_dir("sim-only");
+    let bin = compile(&dir, "search", "missions/search_5_1.xml", &[]);
+    let script = "missions/scripts/search_5_1_found.toml";
+    for flag in [
+        &["--max-time", "1"][..],
+        &["--seed", "3"],
+        &["--sample-every", "1"],
+        &["--realtime"],
+        &["--no-flight-checks"],
+    ] {
+        let o = tmlrt(&[&[&bin[..], "--script", script][..], flag].concat());
+        assert_eq!(o.status.code(), Some(2), "{flag:?}: {}", text(&o.stderr));
+        assert!(
+            text(&o.stderr).contains("cannot be used with"),
+            "{}",
+            text(&o.stderr)
+        );
+    }
+}

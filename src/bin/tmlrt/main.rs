@@ -98,6 +98,7 @@ struct Cli {
         value_name = "N",
         default_value_t = 0,
         requires = "sim",
+        conflicts_with_all = ["script", "disasm"],
         allow_negative_numbers = true
     )]
     seed: u64,
@@ -112,7 +113,7 @@ struct Cli {
     )]
     plot: Option<String>,
     /// With `--sim`: fly at wall-clock speed (the output is the same).
-    #[arg(long, requires = "sim")]
+    #[arg(long, requires = "sim", conflicts_with_all = ["script", "disasm"])]
     realtime: bool,
     /// With `--sim`: stop after this many simulated seconds if the mission has not ended (exit 4).
     #[arg(
@@ -120,6 +121,7 @@ struct Cli {
         value_name = "SECONDS",
         default_value_t = 3600.0,
         requires = "sim",
+        conflicts_with_all = ["script", "disasm"],
         allow_negative_numbers = true
     )]
     max_time: f64,
@@ -129,11 +131,12 @@ struct Cli {
         value_name = "SECONDS",
         default_value_t = 0.1,
         requires = "sim",
+        conflicts_with_all = ["script", "disasm"],
         allow_negative_numbers = true
     )]
     sample_every: f64,
     /// With `--sim`: start every action, feasible or not (no feasibility checks in flight).
-    #[arg(long, requires = "sim")]
+    #[arg(long, requires = "sim", conflicts_with_all = ["script", "disasm"])]
     no_flight_checks: bool,
     #[command(flatten)]
     color: ColorArg,
