@@ -380,8 +380,13 @@ fn tmlc_with_stdout(args: &[&str], stdout: impl Into<Stdio>) -> Output {
 fn a_descriptor_is_written_as_the_shell_opened_it() {
     let dir = temp_dir("descriptor");
     let expected = binary();
-    // Standard output a pipe: `-o /dev/stdout` and `/proc/self/fd/1` go into it.
-    for name in ["/dev/stdout", "/proc/self/fd/1"] {
+    // The test's own link to standard output, as `/dev/stdout` is one (the machine's is never
+    // written by a test).
+    let stdout_link = dir.join("stdout");
+    std::os::unix::fs::symlink("/proc/self/fd/1", &stdout_link).unwrap();
+    let stdout_link = stdout_link.to_str().unwrap();
+    // Standard output a pipe: such a link and `/proc/self/fd/1` go into it.
+    for name in [stdout_link, "/proc/self/fd/1"] {
         let o = tmlc_with_stdout(&[MISSION, "-o", name], Stdio::piped());
         assert_eq!(o.status.code(), Some(0), "{name}: {}", text(&o.stderr));
         assert_eq!(o.stdout, expected, "{name}");
@@ -390,7 +395,7 @@ fn a_descriptor_is_written_as_the_shell_opened_it() {
     let log = dir.join("log.bin");
     std::fs::write(&log, "kept\n").unwrap();
     let file = File::options().append(true).open(&log).unwrap();
-    let o = tmlc_with_stdout(&[MISSION, "-o", "/dev/stdout"], file);
+    let o = tmlc_with_stdout(&[MISSION, "-o", stdout_link], file);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let mut appended = b"kept\n".to_vec();
     appended.extend(&expected);
@@ -398,7 +403,10 @@ fn a_descriptor_is_written_as_the_shell_opened_it() {
     // Another descriptor (`3>file`, as a process substitution gives): written through; one open
     // only for reading is refused before the work.
     let out = dir.join("three.bin");
-    let script = format!("exec \"$0\" {MISSION} -o /dev/fd/3 3>'{}'", out.display());
+    let script = format!(
+        "exec \"$0\" {MISSION} -o /proc/self/fd/3 3>'{}'",
+        out.display()
+    );
     let o = Command::new("sh")
         .args(["-c", &script, TMLC])
         .current_dir(root())
@@ -406,7 +414,10 @@ fn a_descriptor_is_written_as_the_shell_opened_it() {
         .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     assert_eq!(std::fs::read(&out).unwrap(), expected);
-    let script = format!("exec \"$0\" {MISSION} -o /dev/fd/3 3<'{}'", out.display());
+    let script = format!(
+        "exec \"$0\" {MISSION} -o /proc/self/fd/3 3<'{}'",
+        out.display()
+    );
     let o = Command::new("sh")
         .args(["-c", &script, TMLC])
         .current_dir(root())
@@ -443,7 +454,7 @@ fn an_input_is_never_overwritten() {
         );
     }
     let append = File::options().append(true).open(&mission).unwrap();
-    let o = tmlc_with_stdout(&[m, "-o", "/dev/stdout"], append);
+    let o = tmlc_with_stdout(&[m, "-o", "/proc/self/fd/1"], append);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
     assert_eq!(std::fs::read(&mission).unwrap(), original);
     // The default output of a mission named `.bin` would be the mission itself.

@@ -327,7 +327,7 @@ fn a_closed_pipe_ends_quietly() {
         &[&bin[..], "--script", script, "--trace", "-"][..],
         &[&bin, "--script", script],
         &[&bin, "--sim", "--trace", "-"],
-        &[&bin, "--sim", "--trace", "/dev/stdout"],
+        &[&bin, "--sim", "--trace", "/proc/self/fd/1"],
         &[&bin, "--sim"],
         &["--disasm", &bin],
         &["--generate", "man"],

@@ -21,7 +21,7 @@ fly() {
     name=$1 bin=$2
     shift 2
     code=0
-    $tmlrt "$bin" --sim --plot "$out/$name.svg" "$@" > /dev/null || code=$?
+    $tmlrt "$bin" --sim --plot "$out/$name.svg" "$@" > "$tmp/$name.progress" || code=$?
     case $code in
         0 | 3 | 4) echo "$out/$name.svg (exit $code)" ;;
         *) echo "$name: tmlrt exited with $code" >&2 && exit 1 ;;
@@ -45,7 +45,7 @@ if [ -f "$paper/example1_mission.xml" ] && [ -f "$paper/example3_event_fragment.
     handler=$(tr '\n' ' ' < "$paper/example3_event_fragment.xml")
     sed "s|</event_handling>|$handler</event_handling>|" "$paper/example1_mission.xml" \
         > "$tmp/example3.xml"
-    $tmlc "$tmp/example3.xml" -o "$tmp/example3.bin" 2> /dev/null
+    $tmlc "$tmp/example3.xml" -o "$tmp/example3.bin" 2> "$tmp/example3.warnings"
     fly example3_takeoff_failure "$tmp/example3.bin" --world missions/worlds/takeoff_failure.toml
 else
     echo "skipped example3_takeoff_failure: $paper is absent" >&2
