@@ -11,7 +11,7 @@ pub mod output;
 pub mod report;
 
 #[allow(unused_imports)]
-pub use output::{Output, OutputError, in_place_target, rewrite, write_file, write_stdout};
+pub use output::{Output, OutputError, in_place_target, rewrite, write_stdout};
 pub use report::{Color, ColorArg};
 
 use clap::{CommandFactory, FromArgMatches};

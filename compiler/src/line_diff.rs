@@ -36,6 +36,16 @@ pub fn lines(text: &str) -> Vec<&str> {
     text.split_inclusive('\n').collect()
 }
 
+/// Where each of [`lines`] starts, then the end of the text: line `i` is `starts[i]..starts[i + 1]`.
+pub fn line_starts(text: &str) -> Vec<usize> {
+    std::iter::once(0)
+        .chain(text.split_inclusive('\n').scan(0, |at, line| {
+            *at += line.len();
+            Some(*at)
+        }))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

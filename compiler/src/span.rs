@@ -85,11 +85,7 @@ impl<'a> LineIndex<'a> {
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = self.floor(offset);
         let line = self.line_index(offset);
-        let bom = '\u{feff}'.len_utf8();
-        let start = match line == 0 && offset >= bom && self.text.starts_with('\u{feff}') {
-            true => bom,
-            false => self.starts[line],
-        };
+        let start = self.line_range(line).start.min(offset);
         let column = if offset - start <= Self::BLOCK {
             count_chars(&self.text.as_bytes()[start..offset])
         } else {
@@ -108,9 +104,12 @@ impl<'a> LineIndex<'a> {
         self.starts.len()
     }
 
-    /// The bytes of a 0-based line, without its `\n`.
+    /// The bytes of a 0-based line, without its `\n` (nor, for the first, the file's BOM).
     pub fn line_range(&self, line: usize) -> Range<usize> {
-        let start = self.starts[line];
+        let start = match line == 0 && self.text.starts_with('\u{feff}') {
+            true => '\u{feff}'.len_utf8(),
+            false => self.starts[line],
+        };
         let end = self
             .starts
             .get(line + 1)
@@ -188,6 +187,7 @@ mod tests {
         assert_eq!(index.line_col(5), (1, 2));
         assert_eq!(index.line_col(3 + 1200), (1, 601), "past a block");
         assert_eq!(index.line_col(text.len()), (2, 2));
+        assert_eq!(index.line_range(0).start, 3);
         let inside = "a\u{feff}b";
         assert_eq!(
             LineIndex::new(inside).line_col(4),

@@ -60,6 +60,12 @@ pub enum PointError {
     Component(usize, std::ops::Range<usize>, NumberError),
 }
 
+/// Whether `text`, given where a point's value goes, reads as a name (neither a point nor a
+/// number): the label meant (TML0311), for the checker and the language server alike.
+pub fn reads_as_name(text: &str) -> bool {
+    parse_point(text).is_err() && parse_number(text).is_err()
+}
+
 /// A point `(x, y, z)`; the byte ranges of the components within `text` are kept for errors.
 pub fn parse_point(text: &str) -> Result<[f64; 3], PointError> {
     let lead = text.len() - text.trim_start().len();

@@ -497,6 +497,7 @@ fn replace(target: &Path, existing: Option<&Metadata>, bytes: &[u8]) -> std::io:
     Ok(())
 }
 
+#[cfg(test)]
 /// Writes `bytes` to `target`, prepared and committed at once (see [`Output`]).
 pub fn write_file(target: &Path, bytes: &[u8]) -> Result<(), String> {
     Output::prepare_path(target, &[])?
@@ -523,18 +524,16 @@ pub fn in_place_target(name: &str) -> Result<PathBuf, String> {
     Ok(path)
 }
 
-/// Rewrites the file at `path` in place (through [`write_file`], atomically; written through
-/// when it has other names, hard links, which a rename would leave behind) with `bytes`, unless
-/// it no longer holds `original`: a file that changed while a tool worked on it (an editor saved
-/// it) is refused and left as it is, and so is a read-only one.
+/// Rewrites the file at `path` (as [`in_place_target`] gives it) in place, atomically, unless it
+/// no longer holds `original`: a file that changed while a tool worked on it (an editor saved it)
+/// is refused and left as it is, and so is a read-only one. A file with other names (hard
+/// links), which a rename would leave behind, is written through instead.
 #[allow(dead_code)]
 pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
     let fail = |e: std::io::Error| format!("cannot read `{}`: {e}", path.display());
-    if std::fs::metadata(path)
-        .map_err(fail)?
-        .permissions()
-        .readonly()
-    {
+    let cannot = |e: std::io::Error| format!("cannot write `{}`: {e}", path.display());
+    let meta = std::fs::metadata(path).map_err(fail)?;
+    if meta.permissions().readonly() {
         return Err(format!("`{}` is read-only; left as it is", path.display()));
     }
     let now = std::fs::read(path).map_err(fail)?;
@@ -547,10 +546,8 @@ pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String>
     #[cfg(unix)]
     {
         use std::os::unix::fs::MetadataExt;
-        if std::fs::metadata(path).map_err(fail)?.nlink() > 1 {
-            // Other names share the file (hard links): written in place, as vim writes such a
-            // file, so that every name sees the new text; a rename would leave them the old one.
-            let cannot = |e: std::io::Error| format!("cannot write `{}`: {e}", path.display());
+        if meta.nlink() > 1 {
+            // As vim writes such a file, so that every name sees the new text.
             let mut file = std::fs::OpenOptions::new()
                 .write(true)
                 .truncate(true)
@@ -560,7 +557,7 @@ pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String>
             return file.sync_all().map_err(cannot);
         }
     }
-    write_file(path, bytes)
+    replace(path, Some(&meta), bytes).map_err(cannot)
 }
 
 #[cfg(all(test, unix))]

@@ -215,11 +215,6 @@ impl Reporter {
         }
     }
 
-    #[allow(dead_code)] // by tmlc only
-    pub fn color(&self) -> bool {
-        self.color
-    }
-
     /// Writes the diagnostics found in `file`.
     pub fn diagnostics(&mut self, file: &SourceFile, diagnostics: &[Diagnostic]) {
         for d in diagnostics.iter().filter(|d| d.is_error()) {

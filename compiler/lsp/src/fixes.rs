@@ -12,7 +12,6 @@ use crate::setup::Setup;
 use crate::text::{Encoding, Text};
 use lsp_types as lsp;
 use serde_json::{Value, json};
-use std::collections::HashMap;
 use tml_compiler::Span;
 use tml_compiler::compile::Feasibility;
 use tml_compiler::diagnostic::{Applicability, Diagnostic, Edit, Suggestion};
@@ -216,15 +215,9 @@ fn with_edit(r: &Request, mut action: lsp::CodeAction, s: &Suggestion) -> Value 
 fn changes(r: &Request, edits: &[Edit]) -> lsp::WorkspaceEdit {
     let edits = edits
         .iter()
-        .map(|e| lsp::TextEdit {
-            range: r.text.range(e.span, r.encoding),
-            new_text: e.replacement.clone(),
-        })
+        .map(|e| crate::to_lsp::text_edit(e, r.text, r.encoding))
         .collect();
-    lsp::WorkspaceEdit {
-        changes: Some(HashMap::from([(r.uri.clone(), edits)])),
-        ..Default::default()
-    }
+    crate::to_lsp::workspace_edit(r.uri, r.version, edits, false)
 }
 
 /// A workspace edit whose edits are snippets: `$1`, `$2`... at the placeholders, with what they

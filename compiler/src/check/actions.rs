@@ -322,8 +322,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 if arg.label == LabelRule::Write {
                     // A value that reads as a name is the label meant (surely); a point or a
                     // number is a value misplaced, and `label` only maybe what is wanted.
-                    let name = value::parse_point(&v.value).is_err()
-                        && value::parse_number(&v.value).is_err();
+                    let name = value::reads_as_name(&v.value);
                     self.report(
                         Diagnostic::error(
                             codes::EXPECTED_LABEL,

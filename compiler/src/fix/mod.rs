@@ -124,15 +124,7 @@ pub fn apply(text: &str, edits: &[Edit]) -> String {
 /// Edits that turn `old` into `new`, line by line ([`line_diff`]): for an editor, which then
 /// keeps its cursor where nothing changed.
 pub fn edits_between(old: &str, new: &str) -> Vec<Edit> {
-    let starts = |text: &str| -> Vec<usize> {
-        std::iter::once(0)
-            .chain(text.split_inclusive('\n').scan(0, |at, line| {
-                *at += line.len();
-                Some(*at)
-            }))
-            .collect()
-    };
-    let (old_starts, new_starts) = (starts(old), starts(new));
+    let (old_starts, new_starts) = (line_diff::line_starts(old), line_diff::line_starts(new));
     line_diff::hunks(old, new)
         .into_iter()
         .map(|h| {

@@ -106,11 +106,7 @@ impl<'a> Excerpt<'a> {
             }
             previous = Some(line);
 
-            let mut bytes = index.line_range(line);
-            // The file's BOM is no character of its first line.
-            if bytes.start == 0 && source.starts_with('\u{feff}') {
-                bytes.start = 3;
-            }
+            let bytes = index.line_range(line);
             let text = source[bytes.clone()]
                 .strip_suffix('\r')
                 .unwrap_or(&source[bytes.clone()]);

@@ -55,7 +55,11 @@ pub fn preview(text: &str, index: &LineIndex, s: &Suggestion, budget: usize) -> 
     // than twice the budget; where the replacements went.
     let mut fixed = String::new();
     let mut marks: Vec<Range<usize>> = Vec::with_capacity(edits.len());
-    let mut at = index.line_range(first).start;
+    // From the line's start (after a BOM), or from an edit that begins before it.
+    let mut at = index
+        .line_range(first)
+        .start
+        .min(edits.first().map_or(usize::MAX, |e| e.span.start as usize));
     for e in &edits {
         push_original(&mut fixed, text, index, at..e.span.start as usize, budget);
         let from = fixed.len();

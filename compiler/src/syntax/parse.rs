@@ -674,11 +674,13 @@ impl<'a> Parser<'a, '_> {
         for &id in unclosed {
             let start = self.doc.element(id).span.start as usize;
             let own_line = layout.begins_line(start);
+            let own = width(start);
+            // `lines_after` gives only lines that start by `limit`.
             let found = own_line
                 .then(|| {
-                    layout.lines_after(start, limit).find(|&line| {
-                        line <= limit && width(line) <= width(start) && !comment(line)
-                    })
+                    layout
+                        .lines_after(start, limit)
+                        .find(|&line| width(line) <= own && !comment(line))
                 })
                 .flatten();
             let point = match found {

@@ -90,7 +90,6 @@ pub fn svg(scene: &Scene) -> Result<String, PlotError> {
         let root =
             SVGBackend::with_string(&mut out, (layout.width, layout.height)).into_drawing_area();
         canvas::draw(&root, &layout, scene)?;
-        root.present().map_err(canvas::fail)?;
     }
     Ok(out)
 }
@@ -105,7 +104,6 @@ pub fn png(scene: &Scene) -> Result<Vec<u8>, PlotError> {
     {
         let root = bitmap::Bitmap::new(&mut pixels, (w, h))?.into_drawing_area();
         canvas::draw(&root, &layout, scene)?;
-        root.present().map_err(canvas::fail)?;
     }
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, w, h);

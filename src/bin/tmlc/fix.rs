@@ -7,7 +7,7 @@
 //! standard output instead and writes nothing; `-` reads standard input and writes the fixed
 //! text to standard output.
 
-use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, common, read_input};
+use super::{CLEAN, Cli, ERRORS, ErrorFormat, Session, Stop, common, read_input, stdin_once};
 use crate::common::report::Level;
 use crate::{diff, folders};
 use std::io::Write;
@@ -22,9 +22,7 @@ pub fn run(cli: &Cli) -> Result<u8, Stop> {
     if cli.files.is_empty() {
         return Err("no mission file given; try `tmlc --fix mission.xml`".into());
     }
-    if cli.files.iter().filter(|f| *f == "-").count() > 1 {
-        return Err("standard input (`-`) is given more than once".into());
-    }
+    stdin_once(&cli.files)?;
     let Some(mut session) = Session::new(cli)? else {
         return Ok(ERRORS);
     };
@@ -133,11 +131,8 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
         let (level, text) = remaining(&name, errors, warnings);
         reporter.message(level, &text);
     }
-    Ok(if errors > 0 || (session.deny_warnings && warnings > 0) {
-        ERRORS
-    } else {
-        CLEAN
-    })
+    // With `-D warnings` the warnings are errors by now.
+    Ok(if errors > 0 { ERRORS } else { CLEAN })
 }
 
 /// "3 fixes: 2 TML0206, 1 TML0113".

@@ -6,7 +6,7 @@
 //! checker's diagnostics and left as it is; the others are formatted all the same.
 
 use crate::common::report::{Level, Reporter};
-use crate::common::{ColorArg, OutputError, in_place_target, rewrite, write_stdout};
+use crate::common::{ColorArg, in_place_target, rewrite, write_stdout};
 use crate::{CLEAN, ERRORS, ErrorFormat, Stop, TROUBLE};
 use crate::{diff, folders};
 use std::io::Read;
@@ -49,9 +49,7 @@ enum Outcome {
 }
 
 pub fn run(args: &Args) -> Result<u8, Stop> {
-    if args.files.iter().filter(|f| *f == "-").count() > 1 {
-        return Err("standard input (`-`) is given more than once".into());
-    }
+    crate::stdin_once(&args.files)?;
     let mut run = Run {
         args,
         reporter: Reporter::new(args.error_format == ErrorFormat::Json, args.color.when),
@@ -95,19 +93,8 @@ struct Run<'a> {
 
 impl Run<'_> {
     fn failed(&self, message: &str) -> Outcome {
-        let json = self.args.error_format == ErrorFormat::Json;
-        crate::common::report::problem(
-            json,
-            self.args.color.when.on_stderr(),
-            Level::Error,
-            message,
-        );
+        self.reporter.problem(Level::Error, message);
         Outcome::Failed
-    }
-
-    /// What a write to standard output came to: a closed pipe ends the run quietly.
-    fn written(&self, written: Result<(), OutputError>) -> Result<(), Stop> {
-        written.map_err(Stop::from)
     }
 
     fn stdin(&mut self) -> Result<Outcome, Stop> {
@@ -123,12 +110,12 @@ impl Run<'_> {
         let changed = formatted != text;
         if self.args.check {
             if changed {
-                self.written(write_stdout(
+                write_stdout(
                     diff::unified(name, "original", text, "formatted", &formatted).as_bytes(),
-                ))?;
+                )?;
             }
         } else {
-            self.written(write_stdout(formatted.as_bytes()))?;
+            write_stdout(formatted.as_bytes())?;
         }
         Ok(if changed {
             Outcome::Changed
@@ -154,9 +141,9 @@ impl Run<'_> {
             return Ok(Outcome::Unchanged);
         }
         if self.args.check {
-            self.written(write_stdout(
+            write_stdout(
                 diff::unified(&name, "original", text, "formatted", &formatted).as_bytes(),
-            ))?;
+            )?;
             return Ok(Outcome::Changed);
         }
         Ok(match rewrite(&real, &bytes, formatted.as_bytes()) {

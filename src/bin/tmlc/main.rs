@@ -337,9 +337,7 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
         }
         _ => {}
     }
-    if files.iter().filter(|f| **f == "-").count() > 1 {
-        return Err("standard input (`-`) is given more than once".into());
-    }
+    stdin_once(&files)?;
     if cli.strip && matches!(cli.emit, Some(Emit::Ir | Emit::Dot)) {
         return Err("`--strip` applies to the binary and `--emit=asm` only".into());
     }
@@ -365,8 +363,8 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
             if let (Some(a), Some(b)) = (a, b)
                 && a.same_as(b)
             {
-                let same = |f: &str| std::fs::canonicalize(f).ok();
-                if same(files[i]).is_some() && same(files[i]) == same(files[j]) {
+                let real = std::fs::canonicalize(files[i]).ok();
+                if real.is_some() && real == std::fs::canonicalize(files[j]).ok() {
                     return Err(format!("`{}` is given more than once", files[j]).into());
                 }
                 return Err(format!(
@@ -393,7 +391,8 @@ fn compile_one(session: &mut Session, file: &str, output: Option<Output>) -> Res
     };
     let verb = if cli.check { "check" } else { "compile" };
     let findings = session.report(&mission, verb);
-    if findings.errors > 0 || (session.deny_warnings && findings.warnings > 0) {
+    // With `-D warnings` the warnings are errors by now.
+    if findings.errors > 0 {
         return Ok(ERRORS);
     }
     let (Some(output), Some(module)) = (output, &mission.compiled.module) else {
@@ -610,7 +609,7 @@ impl<'c> Session<'c> {
     /// The diagnostics as they are reported: with `-D warnings`, every warning an error, as
     /// rustc reports them.
     fn as_reported<'d>(&self, diagnostics: &'d [Diagnostic]) -> std::borrow::Cow<'d, [Diagnostic]> {
-        if self.denied(diagnostics) == 0 {
+        if !self.deny_warnings || !diagnostics.iter().any(|d| d.severity == Severity::Warning) {
             return std::borrow::Cow::Borrowed(diagnostics);
         }
         let promote = |d: &Diagnostic| match d.severity {
@@ -622,17 +621,6 @@ impl<'c> Session<'c> {
             _ => d.clone(),
         };
         std::borrow::Cow::Owned(diagnostics.iter().map(promote).collect())
-    }
-
-    /// How many warnings `-D warnings` makes errors.
-    fn denied(&self, diagnostics: &[Diagnostic]) -> usize {
-        match self.deny_warnings {
-            true => diagnostics
-                .iter()
-                .filter(|d| d.severity == Severity::Warning)
-                .count(),
-            false => 0,
-        }
     }
 
     /// Writes the mission's diagnostics and, for people, its summary.
@@ -650,7 +638,7 @@ impl<'c> Session<'c> {
                 .count()
         };
         let findings = Findings {
-            errors: mission.compiled.error_count() + self.denied(&mission.compiled.diagnostics),
+            errors: count(Severity::Error),
             warnings: count(Severity::Warning),
         };
         if findings.errors > 0 || findings.warnings > 0 {
@@ -785,6 +773,14 @@ fn summary(verb: &str, what: &str, errors: usize, warnings: usize) -> (Level, St
                 plural(w, "warning")
             ),
         ),
+    }
+}
+
+/// Refuses standard input (`-`) given more than once among `files`.
+fn stdin_once<S: AsRef<str>>(files: &[S]) -> Result<(), Stop> {
+    match files.iter().filter(|f| f.as_ref() == "-").count() {
+        0 | 1 => Ok(()),
+        _ => Err("standard input (`-`) is given more than once".into()),
     }
 }
 

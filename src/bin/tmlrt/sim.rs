@@ -201,7 +201,8 @@ fn fly<'p>(
         for &(event, _) in &t.fired[fired..] {
             marks.push(mark(at, &t.event_name(event), MarkKind::Event));
         }
-        if let Some(p) = &mut t.progress {
+        // Most ticks start no task: nothing to write then, nor to flush.
+        if let Some(p) = t.progress.as_mut().filter(|p| !p.is_empty()) {
             progress.write(p.as_bytes())?;
             p.clear();
         }

@@ -600,8 +600,7 @@ pub(crate) fn argument_label(
         None if def.label == LabelUse::Write => {
             let attr = tree.attr_index(arg, "value")?;
             let text = tree.value(tree.attr_at(attr));
-            let name = value::parse_point(&text).is_err() && value::parse_number(&text).is_err();
-            name.then_some(attr)?
+            value::reads_as_name(&text).then_some(attr)?
         }
         None => return None,
     };
@@ -931,7 +930,7 @@ pub(crate) fn role(tree: &Tree, profile: &Profile, e: usize, attr: usize) -> Rol
 /// A profile action JUMP_TO_TASK's `task` argument: its value is a task reference. (The
 /// built-in profile has no such action: JUMP_TO_TASK is a termination mode there.)
 fn is_jump_target(action: &profile::Action, argument: &profile::Argument) -> bool {
-    profile::names_fold(&action.name) == "jump to task" && argument.name == "task"
+    argument.name == "task" && profile::names_fold(&action.name) == "jump to task"
 }
 
 #[cfg(test)]
