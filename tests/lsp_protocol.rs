@@ -441,6 +441,43 @@ fn fix_all_gives_what_tmlc_fix_gives() {
     client.shutdown();
 }
 
+/// "Fix all" is computed once per check, and a change is fixed anew.
+#[test]
+fn fix_all_follows_the_document_as_it_changes() {
+    let (mut client, dir) = start("fix-all-changes");
+    let uri = mission_url(&dir, "m.xml");
+    let fixed_by = |text: &str| {
+        tml_compiler::fix::fix(
+            text,
+            &Profile::builtin(),
+            &Limits::default(),
+            compile::Feasibility::WithoutWorld,
+        )
+        .text
+    };
+    let first = "<mission name=\"m\"><task name=\"t\"><action name=\"land\"/></task></mission>\n";
+    let second =
+        "<mission name=\"m\"><task name=\"t\"><action name=\"take_off\"/></task></mission>\n";
+    client.open(&uri, first);
+    for _ in 0..2 {
+        let actions = fix_all(&mut client, &uri);
+        let edits = actions[0]["edit"]["changes"][uri.as_str()]
+            .as_array()
+            .unwrap();
+        assert_eq!(apply_edits(first, edits), fixed_by(first));
+    }
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": second}]}),
+    );
+    let actions = fix_all(&mut client, &uri);
+    let edits = actions[0]["edit"]["changes"][uri.as_str()]
+        .as_array()
+        .unwrap();
+    assert_eq!(apply_edits(second, edits), fixed_by(second));
+    client.shutdown();
+}
+
 /// A client that resolves edits gets "fix all" without its edit, which costs a check per round,
 /// and the edit when it resolves the action; not for a version that is gone.
 #[test]

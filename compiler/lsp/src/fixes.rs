@@ -78,7 +78,13 @@ pub struct Request<'a> {
     pub client: Client,
     pub range: Span,
     pub only: Option<&'a [lsp::CodeActionKind]>,
+    /// The document's "fix all", kept until its next check: a code action is asked for at
+    /// every move of the cursor, and fixing runs the checker round after round.
+    pub fix_all: &'a FixAll,
 }
+
+/// "Fix all" of one checked text: how many fixes, and the edit; none when nothing changes.
+pub type FixAll = std::cell::OnceCell<Option<(usize, lsp::WorkspaceEdit)>>;
 
 pub fn code_actions(r: &Request) -> Vec<Value> {
     let wants = |kind: &lsp::CodeActionKind| {
@@ -142,8 +148,7 @@ fn fix_all(r: &Request) -> Option<Value> {
         };
         return serde_json::to_value(action).ok();
     }
-    let (fixed, edit) = fixed(r)?;
-    let n = fixed.count();
+    let (n, edit) = fixed(r)?;
     let action = lsp::CodeAction {
         title: format!(
             "Apply every sure fix in the file ({n} fix{})",
@@ -156,9 +161,13 @@ fn fix_all(r: &Request) -> Option<Value> {
     serde_json::to_value(action).ok()
 }
 
-/// `tmlc --fix` on the document, and the edit from its text to the fixed one; none when
-/// nothing changes.
-fn fixed(r: &Request) -> Option<(fix::Fixed, lsp::WorkspaceEdit)> {
+/// `tmlc --fix` on the document: how many fixes, and the edit from its text to the fixed one;
+/// none when nothing changes. Computed once per check.
+fn fixed(r: &Request) -> Option<(usize, lsp::WorkspaceEdit)> {
+    r.fix_all.get_or_init(|| fix_document(r)).clone()
+}
+
+fn fix_document(r: &Request) -> Option<(usize, lsp::WorkspaceEdit)> {
     let feasibility = r
         .setup
         .world
@@ -170,7 +179,7 @@ fn fixed(r: &Request) -> Option<(fix::Fixed, lsp::WorkspaceEdit)> {
         return None;
     }
     let edit = changes(r, &fix::edits_between(text, &fixed.text));
-    Some((fixed, edit))
+    Some((fixed.count(), edit))
 }
 
 /// The document a "fix all" to resolve was offered for, and its version then.

@@ -49,6 +49,8 @@ struct Document {
     diagnostics: Vec<(Diagnostic, lsp::Diagnostic)>,
     /// The setup the last check used, to publish its problems only when it changes.
     setup: Option<Rc<Setup>>,
+    /// "Fix all" of the last check, computed the first time a code action asks for it.
+    fix_all: fixes::FixAll,
 }
 
 pub struct Server {
@@ -455,6 +457,7 @@ impl Server {
                         due: Some(Instant::now()),
                         diagnostics: Vec::new(),
                         setup: None,
+                        fix_all: fixes::FixAll::default(),
                     },
                 );
             }
@@ -589,6 +592,7 @@ impl Server {
             doc.diagnostics = published;
             doc.due = None;
             doc.setup = Some(setup);
+            doc.fix_all = fixes::FixAll::default();
         }
     }
 
@@ -923,6 +927,7 @@ impl Server {
             client: self.fix_client,
             range: doc.text.span(range, self.encoding),
             only,
+            fix_all: &doc.fix_all,
         };
         Ok(f(&request))
     }
