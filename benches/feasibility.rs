@@ -25,7 +25,7 @@ use tml_compiler::feasibility;
 use tml_compiler::ir::Module;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
-use tml_sim::world::{World, default_world};
+use tml_vehicle::world::{World, default_world};
 
 const SIZES: [usize; 3] = [100, 1_000, 10_000];
 const LEAVES: usize = 10;
@@ -169,7 +169,7 @@ fn unoptimized(text: &str, profile: &Profile) -> Module {
 }
 
 /// One check as `tmlc` runs it, on a thread of its own: the planner's cache
-/// (`tml_sim::feasibility::functions`, one per thread) starts empty. Only the check is timed.
+/// (`tml_vehicle::feasibility::functions`, one per thread) starts empty. Only the check is timed.
 fn cold(module: &Module, profile: &Profile, world: &World) -> Duration {
     std::thread::scope(|s| {
         s.spawn(|| {

@@ -19,7 +19,7 @@ use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
 use tml_runtime::vm::{Machine, StepResult, VmEvent};
 use tml_sim::Sim;
-use tml_sim::world::{self, World};
+use tml_vehicle::world::{self, World};
 
 fn read(path: &str) -> String {
     std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR")))

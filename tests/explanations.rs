@@ -6,13 +6,13 @@
 //! - a ```xml Example draws its code with the stated severity, and no code the prose does not
 //!   name (a cascade the reader is told of); a ```xml Fix checks with no diagnostic at all;
 //! - a ```toml Example (profile codes) fails to load with its code; a ```toml Fix loads;
-//! - for the world file codes (TML09xx), the same through `tml_sim::world::parse`;
+//! - for the world file codes (TML09xx), the same through `tml_vehicle::world::parse`;
 //! - for the project file codes (TML11xx), the same through `project::load`, in a folder that
 //!   holds a profile and a world (`project_codes`).
 //!
 //! The graph checks' examples (TML08xx) go through the whole compiler (`compile::compile_source`),
 //! since their findings need the lowered mission; the feasibility checks' (TML10xx) through it
-//! too, in the default world (`tml_sim::world::default_world()`) with the built-in profile's
+//! too, in the default world (`tml_vehicle::world::default_world()`) with the built-in profile's
 //! vehicle; the others through `check` alone.
 
 mod support;
@@ -138,7 +138,7 @@ fn check_xml(code: Code, text: &str) -> Vec<Diagnostic> {
     if code.0 / 100 == 8 {
         compile::compile_source(text, &profile, &limits, Options::default()).diagnostics
     } else if code.0 / 100 == 10 {
-        let world = tml_sim::world::default_world();
+        let world = tml_vehicle::world::default_world();
         let feasibility = compile::Feasibility::In(&world);
         compile::compile_source_in(text, &profile, &limits, Options::default(), feasibility)
             .diagnostics
@@ -161,7 +161,7 @@ fn project_codes(text: &str) -> Vec<Diagnostic> {
     let dir = support::temp_dir("tml-explain", "project");
     for (file, source) in [
         ("profiles/quad.toml", profile::BUILTIN_SOURCE),
-        ("worlds/hall.toml", tml_sim::world::DEFAULT_WORLD),
+        ("worlds/hall.toml", tml_vehicle::world::DEFAULT_WORLD),
     ] {
         let file = dir.join(file);
         std::fs::create_dir_all(file.parent().unwrap()).unwrap();
@@ -180,7 +180,7 @@ fn project_codes(text: &str) -> Vec<Diagnostic> {
 
 /// The codes a world file draws, or `None` when it reads.
 fn world_codes(text: &str) -> Option<Vec<&'static str>> {
-    tml_sim::world::parse(text)
+    tml_vehicle::world::parse(text)
         .err()
         .map(|errors| errors.iter().map(|e| e.code).collect())
 }
@@ -277,7 +277,7 @@ fn the_world_codes_are_the_simulators() {
         .filter(|info| is_world(info.code))
         .map(|info| info.code.to_string())
         .collect();
-    assert_eq!(registered, tml_sim::world::codes::ALL);
+    assert_eq!(registered, tml_vehicle::world::codes::ALL);
 }
 
 #[test]

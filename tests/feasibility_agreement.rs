@@ -17,8 +17,8 @@ use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
 use tml_runtime::vm::{Machine, StepResult};
-use tml_sim::world::{self, World};
 use tml_sim::{Sim, SimFaultKind};
+use tml_vehicle::world::{self, World};
 
 const PAIRS: usize = 1000;
 const SEED: u64 = 0x7e57_fea5;

@@ -1,6 +1,6 @@
 //! The feasibility checks (TML10xx, `tmlc --world`) as data: `missions/infeasible/` holds our own
 //! missions with one infeasible action each, checked in the default world
-//! (`tml_sim::world::DEFAULT_WORLD`) with the built-in profile.
+//! (`tml_vehicle::world::DEFAULT_WORLD`) with the built-in profile.
 //!
 //! A file's first line is `<!-- expect: TML10nn "text" line N -->`: the mission draws that code,
 //! and no other diagnostic at all, with its primary span covering exactly the text on line N and the numbers in
@@ -14,7 +14,7 @@ use support::root;
 use tml_compiler::compile::{self, Compiled, Feasibility, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
-use tml_sim::world::{self, World};
+use tml_vehicle::world::{self, World};
 
 fn default_world() -> World {
     world::parse(world::DEFAULT_WORLD).expect("the default world reads")

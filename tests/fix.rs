@@ -466,7 +466,7 @@ const STRAIGHT: &str = "<mission name=\"m\">\n  <task name=\"Take off\">\n    <a
 
 #[test]
 fn avoid_obstacles_is_added_to_the_task_after_its_skills() {
-    let world = tml_sim::world::default_world();
+    let world = tml_vehicle::world::default_world();
     let leak = |s: String| -> &'static str { Box::leak(s.into_boxed_str()) };
     let skill = "    <skill name=\"AVOID_OBSTACLES\"/>\n";
     let other = "    <skill name=\"SAY_OUT_LOUD_CURRENT_TASK\"/>\n";

@@ -12,7 +12,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 use support::{root, text};
-use tml_sim::world::{self, Shape, World};
+use tml_vehicle::world::{self, Shape, World};
 
 /// A fresh directory for one test's files.
 fn temp_dir(test: &str) -> PathBuf {

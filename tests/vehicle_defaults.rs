@@ -2,7 +2,7 @@
 //! built-in profile and flown in the default world must meet the same limits in both.
 
 use tml_compiler::profile::{Profile, Vehicle};
-use tml_sim::world::default_world;
+use tml_vehicle::world::default_world;
 
 #[test]
 fn the_profile_vehicle_is_the_default_worlds() {
@@ -60,6 +60,6 @@ fn the_profile_vehicle_is_the_default_worlds() {
 fn the_built_in_profile_is_the_default_vehicle() {
     assert_eq!(Profile::builtin().vehicle, Vehicle::default());
     let world = default_world();
-    assert_eq!(world.vehicle, tml_sim::world::VehicleSpec::default());
-    assert_eq!(world.battery, tml_sim::world::BatterySpec::default());
+    assert_eq!(world.vehicle, tml_vehicle::world::VehicleSpec::default());
+    assert_eq!(world.battery, tml_vehicle::world::BatterySpec::default());
 }

@@ -129,7 +129,7 @@ codes! {
     ANALYSIS_SKIPPED = 805, "TML0805", "the graph checks were skipped: too many events watch too many tasks";
 
     // World files of the simulator (`tmlrt --sim --world`, `docs/world.md`): found by
-    // `tml_sim::world`, listed here so that `tmlc --explain` explains every code.
+    // `tml_vehicle::world`, listed here so that `tmlc --explain` explains every code.
     WORLD_SYNTAX = 900, "TML0900", "the world file is not TOML";
     WORLD_UNKNOWN_KEY = 901, "TML0901", "the world file has a key or section the format does not have";
     WORLD_WRONG_TYPE = 902, "TML0902", "a world file value is of the wrong kind";

@@ -7,7 +7,7 @@ use crate::ir::{self, Module};
 use crate::limits::Limits;
 use crate::profile::Profile;
 use crate::{analysis, feasibility, opt};
-use tml_sim::world::World;
+use tml_vehicle::world::World;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Options {

@@ -36,3 +36,6 @@ pub mod xsd;
 
 pub use diagnostic::{Diagnostic, Severity};
 pub use span::Span;
+/// The vehicle model the checks weigh missions against; its world is what `--world` and
+/// `tml.toml` name.
+pub use tml_vehicle as vehicle;

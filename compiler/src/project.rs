@@ -12,7 +12,7 @@ use crate::profile::{self, Profile};
 use crate::span::Span;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use tml_sim::world::{self, World};
+use tml_vehicle::world::{self, World};
 
 pub const FILE_NAME: &str = "tml.toml";
 

@@ -5,33 +5,28 @@
 use crate::binding::{Bound, Direction, Kind};
 use crate::explore;
 use crate::faults::ticks;
-use crate::feasibility::Motion;
 use crate::flight_checks::Step;
-use crate::geometry::{V3, wrap_deg};
-use crate::guidance::{ARRIVE_SPEED, ARRIVE_YAW};
-use crate::planner;
 use crate::sensors;
 use crate::sim::Sim;
 use crate::state::FlightMode;
 use tml_runtime::program::NONE;
 use tml_runtime::vm::{ArgRef, CallRef, Status};
+use tml_vehicle::feasibility::Motion;
+use tml_vehicle::geometry::{V3, wrap_deg};
+use tml_vehicle::physics::{
+    ARRIVE_SPEED, ARRIVE_YAW, FLIP_MIN_ALTITUDE, FLIP_TIME, PICK_MAX_ALTITUDE, STABILIZE_MAX,
+    THROUGH,
+};
+use tml_vehicle::planner;
 
-/// FLIP needs this altitude, m (below the take-off altitude, so a flip right after take-off
-/// works), and takes this long, s.
-pub(crate) const FLIP_MIN_ALTITUDE: f64 = 0.5;
-pub const FLIP_TIME: f64 = 1.0;
 /// PICK_UP_ITEM reaches this far beyond the recognition footprint, m: a point memorized when an
 /// item came into the footprint is reached only to within the arrival tolerance.
 const PICK_REACH: f64 = 0.1;
-/// PICK_UP_ITEM works below this altitude, m; picking up and dropping take these times, s.
-pub(crate) const PICK_MAX_ALTITUDE: f64 = 1.5;
+/// Picking up and dropping take these times, s.
 const PICK_TIME: f64 = 1.0;
 const DROP_TIME: f64 = 0.5;
 /// STABILIZE: steady below `ARRIVE_SPEED` for this long, s, or done anyway after `STABILIZE_MAX`.
 const STEADY_TIME: f64 = 0.5;
-pub const STABILIZE_MAX: f64 = 3.0;
-/// GO_TO_RECTANGLE flies through the frame: from this far before its centre to this far beyond.
-pub const THROUGH: f64 = 1.0;
 
 /// The action the vehicle is running.
 #[derive(Debug, Clone)]
@@ -457,7 +452,7 @@ impl Sim {
 
     fn bucket_below(&self) -> Option<usize> {
         let carried = self.carrying.map(|i| self.items[i].name.as_str());
-        let of_name = |b: &crate::world::Bucket| Some(b.name.as_str()) == carried;
+        let of_name = |b: &tml_vehicle::world::Bucket| Some(b.name.as_str()) == carried;
         let below = |same: bool| {
             self.nearest_below(
                 self.world

@@ -4,9 +4,9 @@
 //! uses and the simulator does not know stays unbound: such an action fails when requested,
 //! such a parameter has no value.
 
-use crate::world::World;
 use tml_runtime::Program;
 use tml_runtime::program::NONE;
+use tml_vehicle::world::World;
 
 /// The behaviours the simulator carries out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -4,9 +4,9 @@
 //! where it passes within `radius + clearance` of an obstacle, and its free runs are flown in
 //! turn, alternating direction, starting from the corner nearest the vehicle.
 
-use crate::geometry::{V2, V3};
-use crate::planner::Field;
-use crate::world::World;
+use tml_vehicle::geometry::{V2, V3};
+use tml_vehicle::planner::Field;
+use tml_vehicle::world::World;
 
 /// The points to fly through, in order: each free run's two ends.
 pub(crate) fn sweep(world: &World, present: &[bool], from: V3) -> Vec<V3> {
@@ -82,7 +82,7 @@ fn area(world: &World, p: V2) -> (V2, V2) {
         .iter()
         .filter(|z| z.min.x <= p.x && p.x <= z.max.x && z.min.y <= p.y && p.y <= z.max.y)
         .min_by(|a, b| {
-            let size = |z: &crate::world::Zone| (z.max.x - z.min.x) * (z.max.y - z.min.y);
+            let size = |z: &tml_vehicle::world::Zone| (z.max.x - z.min.x) * (z.max.y - z.min.y);
             size(a).total_cmp(&size(b))
         })
         .map_or((world.bounds.min.coords, world.bounds.max.coords), |z| {
@@ -93,9 +93,9 @@ fn area(world: &World, p: V2) -> (V2, V2) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_world::room;
-    use crate::world::Zone;
     use nalgebra::Point2;
+    use tml_vehicle::test_world::room;
+    use tml_vehicle::world::Zone;
 
     #[test]
     fn rows_cover_a_zone_and_skip_the_pole() {

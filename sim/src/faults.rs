@@ -2,9 +2,9 @@
 //! drain, an armed action failure) and effects that last a while (a wind gust, a localisation
 //! drift, a marker dropout). Obstacles that appear are handled with the obstacles.
 
-use crate::geometry::V2;
-use crate::world::{FaultKind, World};
 use tml_runtime::Program;
+use tml_vehicle::geometry::V2;
+use tml_vehicle::world::{FaultKind, World};
 
 /// Which requests an armed failure matches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

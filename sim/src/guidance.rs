@@ -7,8 +7,9 @@
 //! facing the way it was going. Limits are applied by scaling the whole vector, so that
 //! straight legs stay straight.
 
-use crate::geometry::{V3, wrap_deg};
-use crate::world::VehicleSpec;
+use tml_vehicle::geometry::{V3, wrap_deg};
+use tml_vehicle::physics::{ARRIVE_DIST, ARRIVE_SPEED, ARRIVE_YAW, TURN_MIN};
+use tml_vehicle::world::VehicleSpec;
 
 /// Position gain near the target, 1/s.
 const KP: f64 = 1.5;
@@ -20,12 +21,6 @@ const BRAKE: f64 = 0.8;
 const PASS: f64 = 0.02;
 /// The last waypoint is closed in proportionally from this distance, m.
 const CLOSE: f64 = 0.1;
-/// Arrival: within this distance, m, slower than this speed, m/s, heading within this, deg.
-pub(crate) const ARRIVE_DIST: f64 = 0.05;
-pub(crate) const ARRIVE_SPEED: f64 = 0.05;
-pub(crate) const ARRIVE_YAW: f64 = 1.0;
-/// Segments shorter than this, m, do not turn the heading when facing the travel.
-const TURN_MIN: f64 = 0.3;
 
 #[derive(Debug, Clone)]
 pub(crate) struct Guide {
@@ -190,7 +185,7 @@ fn limit(v: V3, spec: &VehicleSpec) -> V3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_world::room;
+    use tml_vehicle::test_world::room;
 
     #[test]
     fn commands_respect_the_limits() {

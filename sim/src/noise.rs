@@ -7,10 +7,10 @@
 //! vehicle does), so a stream's n-th draw always belongs to the same tick and the same thing, and
 //! turning one source on or off leaves every other source's draws as they were.
 
-use crate::geometry::V3;
-use crate::world::SensorSpec;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
+use tml_vehicle::geometry::V3;
+use tml_vehicle::world::SensorSpec;
 
 /// The key's last 24 bytes: fixed, so that a seed means the same noise in every build.
 const KEY_TAG: [u8; 24] = *b"tml-sim sensor noise v1\0";

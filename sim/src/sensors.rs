@@ -2,8 +2,8 @@
 //! (field of view, range, the marker's facing, occlusion by obstacles), items and buckets through
 //! the downward footprint.
 
-use crate::geometry::{V3, segment_hits, wrap_deg};
-use crate::world::{Frame, Marker, World};
+use tml_vehicle::geometry::{V3, segment_hits, wrap_deg};
+use tml_vehicle::world::{Frame, Marker, World};
 
 /// The camera's pose: the vehicle's true position and heading.
 #[derive(Debug, Clone, Copy)]
@@ -90,8 +90,8 @@ pub(crate) fn below(world: &World, pos: V3, target: V3, extra: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_world::room;
     use nalgebra::Point3;
+    use tml_vehicle::test_world::room;
 
     fn marker(x: f64, y: f64, facing: f64) -> Marker {
         Marker {

@@ -7,15 +7,15 @@
 use crate::actions::Running;
 use crate::binding::Names;
 use crate::faults::{Applied, Faults, ticks};
-use crate::feasibility::Limits;
-use crate::geometry::{V3, solid_distance, wrap_deg};
 use crate::guidance::Guide;
 use crate::noise::Noise;
 use crate::sensors::{self, Camera};
 use crate::state::{FlightMode, ItemState, Note, Sample, SimFault, SimFaultKind};
-use crate::world::World;
 use tml_runtime::Program;
 use tml_runtime::vm::Status;
+use tml_vehicle::feasibility::Limits;
+use tml_vehicle::geometry::{V3, solid_distance, wrap_deg};
+use tml_vehicle::world::World;
 
 pub struct Sim {
     pub(crate) world: World,

@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+pub mod flying;
 pub mod generated;
 
 use std::path::{Path, PathBuf};

@@ -11,7 +11,7 @@ use std::rc::Rc;
 use std::time::SystemTime;
 use tml_compiler::profile::Profile;
 use tml_compiler::project::{self, FileProblems, Problem};
-use tml_sim::world::World;
+use tml_compiler::vehicle::world::World;
 
 /// The editor's settings: `initializationOptions`, or `settings.tml` of
 /// `workspace/didChangeConfiguration`.

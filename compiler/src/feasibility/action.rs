@@ -1,5 +1,5 @@
 //! One action checked from one point of the walk: its step asked of the section 3 model
-//! (`tml_sim::feasibility::check`), each violation reported, and the flight advanced, by the
+//! (`tml_vehicle::feasibility::check`), each violation reported, and the flight advanced, by the
 //! prediction when the action is feasible, else as if it had flown (so that one finding does
 //! not cascade into the actions after it).
 
@@ -7,8 +7,8 @@ use super::motion::{Flight, Step, facing, step};
 use super::report::{self, Context, Place, Reporter, Site, Start};
 use crate::ir::{ActionCall, Handle, Module};
 use crate::profile::{Profile, SkillId};
-use tml_sim::feasibility::{self as model, Constraint, Limits, Motion, Prediction, State};
-use tml_sim::world::World;
+use tml_vehicle::feasibility::{self as model, Constraint, Limits, Motion, Prediction, State};
+use tml_vehicle::world::World;
 
 /// What the checks run against: the mission, the world and the limits.
 pub struct Checker<'a> {

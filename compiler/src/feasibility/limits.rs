@@ -5,8 +5,8 @@
 //! clearance, the higher drain and reserve, the shorter timeout.
 
 use crate::profile::Vehicle;
-use tml_sim::feasibility::{Geofence, Limits};
-use tml_sim::world::World;
+use tml_vehicle::feasibility::{Geofence, Limits};
+use tml_vehicle::world::World;
 
 /// The limits the checks weigh actions against: the profile's alone without a world.
 pub fn limits(vehicle: &Vehicle, world: Option<&World>) -> Limits {
@@ -51,7 +51,7 @@ fn within(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tml_sim::world::default_world;
+    use tml_vehicle::world::default_world;
 
     #[test]
     fn without_a_world_the_profile_alone() {

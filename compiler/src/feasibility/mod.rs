@@ -3,7 +3,7 @@
 //! ([`walk`]: the main line from the world's start, repeats multiplied; then every event handler
 //! from the worst state in its scope, and the flight on from where each handler's termination
 //! leads, [`handlers`]), each action asked of the section 3 model
-//! that the runtime asks in flight (`tml_sim::feasibility`), and every violation reported on
+//! that the runtime asks in flight (`tml_vehicle::feasibility`), and every violation reported on
 //! the action with the numbers. `docs/feasibility.md` ("At compile time") describes the checks.
 //!
 //! A constraint is one code: TML1000 clearance at the destination (c1), TML1001 battery (c2),
@@ -32,8 +32,8 @@ use crate::ir::Module;
 use crate::profile::Profile;
 use action::Checker;
 use motion::Flight;
-use tml_sim::feasibility::State;
-use tml_sim::world::World;
+use tml_vehicle::feasibility::State;
+use tml_vehicle::world::World;
 
 /// Every feasibility finding for the (unoptimized) mission in `world`, in source order.
 pub fn check(module: &Module, profile: &Profile, world: &World) -> Vec<Diagnostic> {
@@ -60,7 +60,7 @@ pub fn check(module: &Module, profile: &Profile, world: &World) -> Vec<Diagnosti
 /// The checks that need no world: the destinations given absolutely against the profile's
 /// fence and ceiling. Where the vehicle starts, and what stands in the room, are not known.
 pub fn check_without_world(module: &Module, profile: &Profile) -> Vec<Diagnostic> {
-    let mut world = tml_sim::world::default_world();
+    let mut world = tml_vehicle::world::default_world();
     world.obstacles.clear();
     let cx = Checker::new(module, profile, &world, limits(&profile.vehicle, None));
     let start = Flight {

@@ -7,12 +7,14 @@ use crate::ir::ActionCall;
 use crate::mission::{ArgValue, LabelId};
 use crate::profile::{Category, Flight as FlightUse, Profile};
 use std::rc::Rc;
-use tml_sim::feasibility::{Motion, State};
-use tml_sim::world::World;
+use tml_vehicle::feasibility::{Motion, State};
+use tml_vehicle::world::World;
 
 // How long STABILIZE holds at most and FLIP takes, and how far GO_TO_RECTANGLE flies through its
 // frame: the simulator's own figures.
-use tml_sim::{FLIP_TIME as FLIP_SECONDS, STABILIZE_MAX as STABILIZE_SECONDS, THROUGH};
+use tml_vehicle::physics::{
+    FLIP_TIME as FLIP_SECONDS, STABILIZE_MAX as STABILIZE_SECONDS, THROUGH, TURN_MIN,
+};
 
 /// What the walk knows of the vehicle at a point of the mission.
 #[derive(Debug, Clone)]
@@ -201,13 +203,13 @@ fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// The heading after flying `trajectory` facing along it: its last segment long enough to
-/// turn to (the simulator's `TURN_MIN`), else `heading`.
+/// turn to (`TURN_MIN`), else `heading`.
 pub fn facing(trajectory: &[[f64; 3]], heading: f64) -> f64 {
     trajectory
         .windows(2)
         .rev()
         .map(|w| (w[1][0] - w[0][0], w[1][1] - w[0][1]))
-        .find(|(dx, dy)| dx.hypot(*dy) > 0.3)
+        .find(|(dx, dy)| dx.hypot(*dy) > TURN_MIN)
         .map_or(heading, |(dx, dy)| dy.atan2(dx).to_degrees())
 }
 

@@ -6,8 +6,8 @@ use crate::diagnostic::Diagnostic;
 use crate::ir::{EventTransition, Handle, Module, State as IrState};
 use crate::span::Span;
 use std::collections::BTreeSet;
-use tml_sim::feasibility::{Constraint, State as ModelState, Violation, functions};
-use tml_sim::world::World;
+use tml_vehicle::feasibility::{Constraint, State as ModelState, Violation, functions};
+use tml_vehicle::world::World;
 
 /// Where an action runs: in a task of the main line, in a handler firing during one, or in a
 /// task reached after a handler (on the path its termination takes).

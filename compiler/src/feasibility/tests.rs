@@ -3,7 +3,7 @@
 use crate::compile::{Feasibility, Options, compile_source_in};
 use crate::limits::Limits;
 use crate::profile::Profile;
-use tml_sim::world::default_world;
+use tml_vehicle::world::default_world;
 
 /// Every diagnostic of compiling `text` in the default world with the built-in profile.
 pub(super) fn in_default_world(text: &str) -> Vec<crate::Diagnostic> {

@@ -16,7 +16,7 @@ use crate::ir::{
     ActionCall, Effect, EventTransition, Handle, State as IrState, StateKind, Termination,
 };
 use std::collections::BTreeMap;
-use tml_sim::feasibility as model;
+use tml_vehicle::feasibility as model;
 
 /// Actions checked from a known position at most; beyond, the position counts as not known.
 const MAX_STEPS: usize = 100_000;

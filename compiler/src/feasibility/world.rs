@@ -5,7 +5,7 @@
 use crate::codes::{self, Code};
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
-use tml_sim::world::WorldError;
+use tml_vehicle::world::WorldError;
 
 /// The world file's errors as diagnostics on its text (spans are byte ranges into it).
 pub fn diagnostics(errors: &[WorldError]) -> Vec<Diagnostic> {
@@ -37,7 +37,7 @@ mod tests {
     fn a_world_error_keeps_its_code_span_labels_and_help() {
         let text = "[world]\nname = \"x\"\n[bounds]\nx = [0.0, 9.0]\ny = [0.0, 9.0]\n\
                     ceiling = 3.0\n[start]\nposition = [4.0, 4.0, 0.0]\n[vehicle]\nmax_sped = 1.0\n";
-        let errors = tml_sim::world::parse(text).expect_err("a misspelt key");
+        let errors = tml_vehicle::world::parse(text).expect_err("a misspelt key");
         let found = diagnostics(&errors);
         assert_eq!(found.len(), errors.len());
         let d = &found[0];
@@ -49,7 +49,7 @@ mod tests {
 
     #[test]
     fn every_world_code_is_registered() {
-        for c in tml_sim::world::codes::ALL {
+        for c in tml_vehicle::world::codes::ALL {
             assert_eq!(code(c).to_string(), c);
         }
     }

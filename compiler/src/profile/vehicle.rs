@@ -9,9 +9,9 @@
 //! agree.
 
 /// The profile's `[vehicle]` is read straight into the checker's parameters, so that the two
-/// cannot drift apart: [`Vehicle`] is `tml_sim::feasibility::Limits`, whose fields document
+/// cannot drift apart: [`Vehicle`] is `tml_vehicle::feasibility::Limits`, whose fields document
 /// units and meanings, and whose `Default` is the built-in AR.Drone 2.0.
-pub use tml_sim::feasibility::{Geofence, Limits as Vehicle};
+pub use tml_vehicle::feasibility::{Geofence, Limits as Vehicle};
 
 #[cfg(test)]
 mod tests {

@@ -5,11 +5,11 @@
 use super::placement::Rect;
 use super::style::{self, FONT};
 use super::{PlotError, Scene, layers};
-use crate::world::Bounds;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use tml_vehicle::world::Bounds;
 
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 

@@ -6,9 +6,9 @@ use super::canvas::{Chart, fail};
 use super::placement::{self, Label, Rect};
 use super::style::{self, FONT};
 use super::{MarkKind, PlotError, Scene};
-use crate::world::{Obstacle, Shape, World};
 use plotters::element::{DashedPathElement, Drawable, PointCollection};
 use plotters::prelude::*;
+use tml_vehicle::world::{Obstacle, Shape, World};
 
 type Result = std::result::Result<(), PlotError>;
 
@@ -145,7 +145,7 @@ fn corners(shape: &Shape) -> ((f64, f64), (f64, f64)) {
 /// A bar across the opening in the frame's colour, and a tick along its facing.
 fn frame<DB: DrawingBackend>(
     chart: &mut Chart<DB>,
-    f: &crate::world::Frame,
+    f: &tml_vehicle::world::Frame,
     labels: &mut Labels,
 ) -> Result {
     let at = (f.center.x, f.center.y);

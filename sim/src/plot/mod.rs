@@ -14,8 +14,8 @@ mod layers;
 mod placement;
 mod style;
 
-use crate::world::World;
 use plotters::prelude::{IntoDrawingArea, SVGBackend};
+use tml_vehicle::world::World;
 
 /// What to draw.
 #[derive(Debug, Clone)]

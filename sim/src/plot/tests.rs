@@ -1,8 +1,8 @@
 use super::*;
 use super::{canvas, placement};
-use crate::world::{self, default_world};
 use quick_xml::Reader;
 use quick_xml::events::Event;
+use tml_vehicle::world::{self, default_world};
 
 fn scene(world: &World) -> Scene<'_> {
     Scene {

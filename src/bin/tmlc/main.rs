@@ -34,7 +34,7 @@ use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
 use tml_compiler::render::SourceFile;
-use tml_sim::world::{self, World};
+use tml_vehicle::world::{self, World};
 
 #[derive(Parser)]
 #[command(

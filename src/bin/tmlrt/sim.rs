@@ -16,8 +16,8 @@ use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
 use tml_runtime::vm::{Machine, StepResult, VmEvent};
 use tml_sim::plot::{self, Mark, MarkKind, Scene};
-use tml_sim::world::World;
 use tml_sim::{Sim, SimFaultKind};
+use tml_vehicle::world::World;
 
 /// How to fly.
 pub struct Options {

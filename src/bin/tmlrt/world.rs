@@ -6,7 +6,7 @@ use crate::common::read_text;
 use crate::common::report::{Level, Reporter};
 use tml_compiler::feasibility;
 use tml_compiler::render::SourceFile;
-use tml_sim::world::{self, MAX_BYTES, World, WorldError};
+use tml_vehicle::world::{self, MAX_BYTES, World, WorldError};
 
 /// Why the world could not be had.
 pub enum Refusal {

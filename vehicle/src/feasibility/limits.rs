@@ -2,7 +2,7 @@
 //! what it has). The compiler fills [`Limits`] from the vehicle profile; [`Limits::of_world`]
 //! takes them from a world's vehicle and battery, the simulator's truth.
 
-use crate::guidance::ARRIVE_DIST;
+use crate::physics::ARRIVE_DIST;
 use crate::world::World;
 
 /// The parameters k_i: the vehicle's physical limits, as the vehicle profile's optional

@@ -1,10 +1,4 @@
 //! Flying compiled missions in the simulator, as the integration's driver will.
-#![allow(dead_code)]
-
-#[path = "../../src/test_world.rs"]
-pub mod test_world;
-
-pub use tml_sim::world;
 
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::limits::Limits;
@@ -12,8 +6,8 @@ use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
 use tml_runtime::program::Outcome;
 use tml_runtime::vm::{Machine, Status, StepResult, VmEvent};
-use tml_sim::world::World;
 use tml_sim::{Note, Sample, Sim, SimFault};
+use tml_vehicle::world::World;
 
 /// A mission of tasks (each `(name, action xml)`) and event handlers, compiled and verified.
 pub fn compile(xml: &str) -> Verified {

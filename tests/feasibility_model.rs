@@ -2,13 +2,13 @@
 //! each predicted from the state the simulator was really in when the action began. The
 //! predicted time and drain must be at least what the simulator spends (`timing`'s margins).
 
-use super::*;
-use crate::Sim;
-use crate::world::{Obstacle, Shape, default_world};
 use nalgebra::{Point2, Vector2};
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::profile::Profile;
 use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_sim::Sim;
+use tml_vehicle::feasibility::*;
+use tml_vehicle::world::{Obstacle, Shape, World, default_world};
 
 /// What the simulator was at when an action began and ended.
 #[derive(Debug, Clone, Copy)]

@@ -3,10 +3,10 @@
 
 mod support;
 
-use support::test_world::{empty_room, room};
-use support::{compile, fly, fly_unchecked, mission, tasks};
+use support::flying::{compile, fly, fly_unchecked, mission, tasks};
 use tml_runtime::program::Outcome;
 use tml_sim::{FlightMode, SimFaultKind};
+use tml_vehicle::test_world::{empty_room, room};
 
 const TAKE_OFF: &str = r#"<action name="TAKE_OFF"/>"#;
 const LAND: &str = r#"<action name="LAND"/>"#;

@@ -1,6 +1,6 @@
-//! The paper's section 5.1 room, built in code for tests (shared with `sim/tests` by `#[path]`).
+//! The paper's section 5.1 room, built in code for tests.
 
-use super::world::*;
+use crate::world::*;
 use nalgebra::{Point2, Point3, Vector2};
 
 /// The 9 x 14 m room (x 0..9, y -1..13), start (4, 4, 0) facing +x, the pole at (5.0, 3.8).

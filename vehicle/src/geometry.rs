@@ -5,11 +5,11 @@
 use crate::world::{Obstacle, Shape};
 use nalgebra::{Vector2, Vector3};
 
-pub(crate) type V3 = Vector3<f64>;
-pub(crate) type V2 = Vector2<f64>;
+pub type V3 = Vector3<f64>;
+pub type V2 = Vector2<f64>;
 
 /// The horizontal distance from `p` to the shape's footprint; negative inside.
-pub(crate) fn footprint_distance(shape: &Shape, p: V2) -> f64 {
+pub fn footprint_distance(shape: &Shape, p: V2) -> f64 {
     match *shape {
         Shape::Box { center, size } => {
             let dx = (p.x - center.x).abs() - size.x / 2.0;
@@ -25,7 +25,7 @@ pub(crate) fn footprint_distance(shape: &Shape, p: V2) -> f64 {
 }
 
 /// The distance from `p` to the solid (0 inside).
-pub(crate) fn solid_distance(obstacle: &Obstacle, p: V3) -> f64 {
+pub fn solid_distance(obstacle: &Obstacle, p: V3) -> f64 {
     let h = footprint_distance(&obstacle.shape, p.xy()).max(0.0);
     let v = if p.z > obstacle.height {
         p.z - obstacle.height
@@ -38,7 +38,7 @@ pub(crate) fn solid_distance(obstacle: &Obstacle, p: V3) -> f64 {
 }
 
 /// Whether the segment from `a` to `b` passes through the solid.
-pub(crate) fn segment_hits(obstacle: &Obstacle, a: V3, b: V3) -> bool {
+pub fn segment_hits(obstacle: &Obstacle, a: V3, b: V3) -> bool {
     let d = b - a;
     // The parameter range in [0, 1] inside the height slab, then inside the footprint.
     let Some((t0, t1)) = slab(a.z, d.z, 0.0, obstacle.height, (0.0, 1.0)) else {
@@ -87,7 +87,7 @@ fn slab(start: f64, delta: f64, lo: f64, hi: f64, range: (f64, f64)) -> Option<(
 }
 
 /// An angle in degrees brought into (-180, 180].
-pub(crate) fn wrap_deg(a: f64) -> f64 {
+pub fn wrap_deg(a: f64) -> f64 {
     let r = a.rem_euclid(360.0);
     if r > 180.0 { r - 360.0 } else { r }
 }

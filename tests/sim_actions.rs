@@ -3,12 +3,12 @@
 mod support;
 
 use nalgebra::{Point2, Point3, Vector2};
-use support::test_world::{empty_room, room};
-use support::world::{Bucket, Fault, FaultKind, Frame, Item, Marker, Obstacle, Shape, Zone};
-use support::{compile, fly, fly_unchecked, mission, reason, tasks};
+use support::flying::{compile, fly, fly_unchecked, mission, reason, tasks};
 use tml_runtime::program::{NONE, Outcome};
 use tml_runtime::vm::Status;
 use tml_sim::FlightMode;
+use tml_vehicle::test_world::{empty_room, room};
+use tml_vehicle::world::{Bucket, Fault, FaultKind, Frame, Item, Marker, Obstacle, Shape, Zone};
 
 const TAKE_OFF: &str = r#"<action name="TAKE_OFF"/>"#;
 const LAND: &str = r#"<action name="LAND"/>"#;
@@ -34,7 +34,7 @@ fn go(x: f64, y: f64, z: f64) -> String {
 fn search_square() -> Option<String> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/corpus/aerostack/d1_search_in_a_square_gregale.xml"
+        "/../shared/corpus/aerostack/d1_search_in_a_square_gregale.xml"
     );
     let text = std::fs::read_to_string(path).ok();
     if text.is_none() {
@@ -127,7 +127,7 @@ fn a_scripted_take_off_failure_fails_the_take_off() {
 }
 
 /// How the last of `actions` ended (those before it must succeed: a failure ends the mission).
-fn last_status(world: &support::world::World, actions: &[&str]) -> (Status, u32) {
+fn last_status(world: &tml_vehicle::world::World, actions: &[&str]) -> (Status, u32) {
     let v = compile(&mission(&tasks(actions), ON_FAILURE));
     let run = fly(world, &v, 0, 60.0);
     let statuses = run.statuses();
@@ -140,7 +140,7 @@ fn last_status(world: &support::world::World, actions: &[&str]) -> (Status, u32)
     (statuses[actions.len() - 1], reason(&v, "general"))
 }
 
-fn fails(world: &support::world::World, actions: &[&str], why: &str) {
+fn fails(world: &tml_vehicle::world::World, actions: &[&str], why: &str) {
     let v = compile(&mission(&tasks(actions), ON_FAILURE));
     let run = fly(world, &v, 0, 60.0);
     let (status, general) = last_status(world, actions);
@@ -215,7 +215,7 @@ fn flip_needs_height() {
     assert_eq!(done.0, Status::Done, "at the take-off altitude");
 }
 
-fn item_world() -> support::world::World {
+fn item_world() -> tml_vehicle::world::World {
     let mut w = empty_room();
     w.items.push(Item {
         name: "A".into(),

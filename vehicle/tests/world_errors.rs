@@ -4,7 +4,7 @@
 //! quoted text (empty for a span of no width), and no diagnostic of another code.
 
 use std::path::{Path, PathBuf};
-use tml_sim::world::{self, WorldError, codes};
+use tml_vehicle::world::{self, WorldError, codes};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

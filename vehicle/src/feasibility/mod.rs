@@ -9,13 +9,11 @@
 //! describes the model.
 
 mod categories;
-mod constraints;
+pub mod constraints;
 pub mod functions;
 mod limits;
 pub mod timing;
 
-#[cfg(test)]
-mod agreement;
 #[cfg(test)]
 mod tests;
 

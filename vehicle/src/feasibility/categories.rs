@@ -6,7 +6,7 @@ use super::constraints::{self as c, Violation};
 use super::functions::{length, trajectory};
 use super::timing::{self, TICKS, TIME_FACTOR};
 use super::{Limits, Prediction, State};
-use crate::actions::PICK_MAX_ALTITUDE;
+use crate::physics::PICK_MAX_ALTITUDE;
 use crate::world::World;
 
 /// Seconds a manipulation takes at most: centring over the item or bucket (within the

@@ -1,4 +1,4 @@
-//! AVOID_OBSTACLES's path planner: A* (the `pathfinding` crate) on a grid of `grid_cell` metres
+//! AVOID_OBSTACLES's path planner: A* on a grid of `grid_cell` metres
 //! over the bounds, 8-connected with integer costs (10 straight, 14 diagonal, no corner cutting),
 //! then shortened by line-of-sight shortcuts. The search is deterministic: the same world and
 //! endpoints always give the same path.
@@ -10,10 +10,11 @@
 
 use crate::geometry::{V2, V3, footprint_distance};
 use crate::world::World;
-use pathfinding::directed::astar::astar;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 
 /// The horizontal clearance field at one altitude.
-pub(crate) struct Field<'w> {
+pub struct Field<'w> {
     world: &'w World,
     present: &'w [bool],
     /// Obstacles whose top is below this altitude minus the margin are ignored.
@@ -21,17 +22,17 @@ pub(crate) struct Field<'w> {
 }
 
 impl<'w> Field<'w> {
-    pub(crate) fn new(world: &'w World, present: &'w [bool], z: f64) -> Self {
+    pub fn new(world: &'w World, present: &'w [bool], z: f64) -> Self {
         Field { world, present, z }
     }
 
     /// The wanted distance from obstacles and walls: `radius + clearance`.
-    pub(crate) fn margin(&self) -> f64 {
+    pub fn margin(&self) -> f64 {
         self.world.vehicle.radius + self.world.vehicle.clearance
     }
 
     /// The horizontal distance from `p` to the nearest obstacle that matters or wall.
-    pub(crate) fn distance(&self, p: V2) -> f64 {
+    pub fn distance(&self, p: V2) -> f64 {
         let b = &self.world.bounds;
         let mut d = (p.x - b.min.x)
             .min(b.max.x - p.x)
@@ -47,7 +48,7 @@ impl<'w> Field<'w> {
     }
 
     /// Whether the segment keeps at least `keep` everywhere (sampled at a quarter cell).
-    pub(crate) fn segment_keeps(&self, a: V2, b: V2, keep: f64) -> bool {
+    pub fn segment_keeps(&self, a: V2, b: V2, keep: f64) -> bool {
         let step = self.world.vehicle.grid_cell / 4.0;
         let n = ((b - a).norm() / step).ceil().max(1.0) as usize;
         (0..=n).all(|k| self.distance(a + (b - a) * (k as f64 / n as f64)) >= keep)
@@ -105,7 +106,7 @@ const STEPS: [(i32, i32); 8] = [
 
 /// A collision-free path from `from` to `to`: the waypoints after `from`, ending at `to`, with
 /// the altitude changing linearly along the way; `None` when there is none.
-pub(crate) fn plan(world: &World, present: &[bool], from: V3, to: V3) -> Option<Vec<V3>> {
+pub fn plan(world: &World, present: &[bool], from: V3, to: V3) -> Option<Vec<V3>> {
     let field = Field::new(world, present, from.z.min(to.z));
     let (a, b) = (from.xy(), to.xy());
     let (d_from, d_to) = (field.distance(a), field.distance(b));
@@ -147,7 +148,7 @@ fn search(world: &World, field: &Field<'_>, a: V2, b: V2, keep: f64) -> Option<V
         let (dx, dy) = ((i - goal.0).unsigned_abs(), (j - goal.1).unsigned_abs());
         STRAIGHT * dx.max(dy) + (DIAGONAL - STRAIGHT) * dx.min(dy)
     };
-    let (cells, _) = astar(&start, successors, heuristic, |&c| c == goal)?;
+    let cells = astar(&grid, start, goal, successors, heuristic)?;
     let mut points = Vec::with_capacity(cells.len() + 1);
     points.push(a);
     points.extend(
@@ -157,6 +158,102 @@ fn search(world: &World, field: &Field<'_>, a: V2, b: V2, keep: f64) -> Option<V
     );
     points.push(b);
     Some(points)
+}
+
+/// A cell waiting to be expanded: ordered by the smallest estimate, then the largest cost so far
+/// (the deeper of two equal estimates first); `seen` is the cell's place in [`astar`]'s tables
+/// and takes no part in the order.
+struct Open {
+    estimate: u32,
+    cost: u32,
+    seen: usize,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, other: &Self) -> bool {
+        (self.estimate, self.cost) == (other.estimate, other.cost)
+    }
+}
+
+impl Eq for Open {}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .estimate
+            .cmp(&self.estimate)
+            .then(self.cost.cmp(&other.cost))
+    }
+}
+
+/// The cheapest path of cells from `start` to `goal` (both included). A cell is entered in the
+/// tables when first reached and its entry improved when reached more cheaply; a popped entry
+/// that is no longer the cell's best is skipped. The tables are indexed by the grid, so a
+/// search costs no hashing, and the order of expansion (hence the path among equals) depends
+/// only on the grid and the order of `successors`.
+fn astar<I>(
+    grid: &Grid,
+    start: (i32, i32),
+    goal: (i32, i32),
+    successors: impl Fn(&(i32, i32)) -> I,
+    heuristic: impl Fn(&(i32, i32)) -> u32,
+) -> Option<Vec<(i32, i32)>>
+where
+    I: Iterator<Item = ((i32, i32), u32)>,
+{
+    const UNSEEN: usize = usize::MAX;
+    let mut place = vec![UNSEEN; grid.nx as usize * grid.ny as usize];
+    // Per cell reached, in the order reached: the cell, its parent's place and its best cost.
+    let mut seen: Vec<((i32, i32), usize, u32)> = vec![(start, UNSEEN, 0)];
+    place[grid.index(start)] = 0;
+    let mut open = BinaryHeap::new();
+    open.push(Open {
+        estimate: 0,
+        cost: 0,
+        seen: 0,
+    });
+    while let Some(Open { cost, seen: at, .. }) = open.pop() {
+        let (cell, _, best) = seen[at];
+        if cell == goal {
+            let mut path = vec![cell];
+            let mut parent = seen[at].1;
+            while parent != UNSEEN {
+                path.push(seen[parent].0);
+                parent = seen[parent].1;
+            }
+            path.reverse();
+            return Some(path);
+        }
+        if cost > best {
+            continue;
+        }
+        for (next, step) in successors(&cell) {
+            let cost = cost + step;
+            let slot = &mut place[grid.index(next)];
+            let n = if *slot == UNSEEN {
+                *slot = seen.len();
+                seen.push((next, at, cost));
+                *slot
+            } else if seen[*slot].2 > cost {
+                seen[*slot] = (next, at, cost);
+                *slot
+            } else {
+                continue;
+            };
+            open.push(Open {
+                estimate: cost + heuristic(&next),
+                cost,
+                seen: n,
+            });
+        }
+    }
+    None
 }
 
 /// Greedy line-of-sight simplification: from each kept point, the farthest one in view.

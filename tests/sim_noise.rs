@@ -5,14 +5,14 @@
 mod support;
 
 use nalgebra::Point3;
-use support::test_world::{empty_room, room};
-use support::world::{self, Item, Marker, World};
-use support::{compile, fly, mission, tasks};
+use support::flying::{compile, fly, mission, tasks};
 use tml_runtime::vm::{Machine, ParamRef, StepResult, Vehicle, VmEvent};
 use tml_sim::{FlightMode, Sim};
+use tml_vehicle::test_world::{empty_room, room};
+use tml_vehicle::world::{self, Item, Marker, World};
 
-const SEARCH: &str = include_str!("../../missions/search_5_1.xml");
-const NOISY_ROOM: &str = include_str!("../../missions/worlds/noisy_room.toml");
+const SEARCH: &str = include_str!("../missions/search_5_1.xml");
+const NOISY_ROOM: &str = include_str!("../missions/worlds/noisy_room.toml");
 
 fn noisy(mut w: World, position_noise: f64, marker_miss: f64, item_miss: f64) -> World {
     w.sensors.position_noise = position_noise;
@@ -49,7 +49,8 @@ fn another_seed_flies_other_noise() {
     let w = subject_north(noisy(room(), 0.02, 0.3, 0.0));
     let v = compile(SEARCH);
     let (a, b) = (fly(&w, &v, 42, 120.0), fly(&w, &v, 43, 120.0));
-    let estimates = |r: &support::Run| r.samples.iter().map(|s| s.estimate).collect::<Vec<_>>();
+    let estimates =
+        |r: &support::flying::Run| r.samples.iter().map(|s| s.estimate).collect::<Vec<_>>();
     assert_ne!(estimates(&a), estimates(&b));
     assert_ne!(a.samples, b.samples);
 }
@@ -194,7 +195,7 @@ fn turning_one_noise_source_on_leaves_the_others_alone() {
     assert_eq!(a.samples, b.samples);
 }
 
-fn first_sighting(run: &support::Run) -> f64 {
+fn first_sighting(run: &support::flying::Run) -> f64 {
     run.notes
         .iter()
         .find(|n| n.text == "marker 1 seen")

@@ -1,0 +1,108 @@
+//! The simulator's feasibility checks in flight: a leg the model refuses is failed with the
+//! reason `infeasible` before the vehicle moves, and flown when it is clear.
+
+mod support;
+
+use nalgebra::{Point2, Vector2};
+use support::flying::reason;
+use tml_compiler::compile::{Options, compile_source};
+use tml_compiler::profile::Profile;
+use tml_runtime::Verified;
+use tml_runtime::program::NONE;
+use tml_runtime::vm::{Machine, Status, StepResult, VmEvent};
+use tml_sim::Sim;
+use tml_vehicle::test_world::room;
+use tml_vehicle::world::{Obstacle, Shape, World};
+
+/// Take off, fly to (4, 4, 1), then straight to `to`; `events` may name ACTION_FAILURE.
+fn program(to: &str, events: &str) -> Verified {
+    let xml = format!(
+        r#"<mission name="m"><task name="a"><action name="TAKE_OFF"/></task>
+        <task name="b"><action name="GO_TO_POINT"><argument name="coordinates" value="(4, 4, 1)"/></action></task>
+        <task name="c"><action name="GO_TO_POINT"><argument name="coordinates" value="{to}"/></action></task>
+        <event_handling>{events}</event_handling></mission>"#
+    );
+    let profile = Profile::builtin();
+    let compiled = compile_source(&xml, &profile, &Default::default(), Options::default());
+    let module = compiled.module.expect("compiles");
+    tml_runtime::verify(tml_compiler::back::emit(&module, &profile, None)).expect("verifies")
+}
+
+const ON_INFEASIBLE: &str = r#"<event name="e"><condition parameter="ACTION_FAILURE" comparison="equal" value="infeasible"/><action name="LAND"/><termination mode="ABORT_MISSION"/></event>"#;
+
+/// Flies for at most 30 s: the statuses of the actions that ended, the sim.
+fn fly(world: &World, v: &Verified, checks: bool) -> (Vec<Status>, Sim) {
+    let mut sim = Sim::new(world, v.program(), 0);
+    sim.set_flight_checks(checks);
+    let mut machine = Machine::new(v);
+    let mut ends = Vec::new();
+    while sim.ticks() < 30 * Sim::HZ && sim.fault().is_none() {
+        let mut sink = |_: u64, e: VmEvent<'_>| {
+            if let VmEvent::ActionEnd { status, .. } = e {
+                ends.push(status);
+            }
+        };
+        if machine.step(&mut sim, &mut sink) != StepResult::Running {
+            break;
+        }
+        sim.tick();
+    }
+    (ends, sim)
+}
+
+fn noted(sim: &mut Sim, text: &str) -> bool {
+    sim.take_notes().any(|n| n.text.contains(text))
+}
+
+#[test]
+fn a_straight_leg_past_the_pole_is_refused_and_not_flown() {
+    let v = program("(6, 4, 1)", ON_INFEASIBLE);
+    let infeasible = reason(&v, "infeasible");
+    assert_ne!(infeasible, NONE);
+    let (ends, mut sim) = fly(&room(), &v, true);
+    assert_eq!(
+        ends[..3],
+        [Status::Done, Status::Done, Status::Failed(infeasible)]
+    );
+    assert!(sim.fault().is_none(), "{:?}", sim.fault());
+    assert!(sim.state().pos[0] < 4.1, "it never left for the leg");
+    assert!(noted(
+        &mut sim,
+        "GO_TO_POINT fails: infeasible: c1 path clearance (needs 0.20, has -0.20)"
+    ));
+}
+
+#[test]
+fn without_the_checks_the_same_leg_crashes() {
+    let (_, sim) = fly(&room(), &program("(6, 4, 1)", ON_INFEASIBLE), false);
+    assert!(sim.fault().is_some());
+}
+
+#[test]
+fn a_clear_leg_is_flown_and_one_that_appeared_is_seen() {
+    let v = program("(4, 7, 1)", ON_INFEASIBLE);
+    let (ends, sim) = fly(&room(), &v, true);
+    assert_eq!(ends, [Status::Done; 3]);
+    assert!(sim.fault().is_none());
+    let mut w = room();
+    w.obstacles.push(Obstacle {
+        name: "crate".into(),
+        shape: Shape::Box {
+            center: Point2::new(4.0, 5.5),
+            size: Vector2::new(0.4, 0.4),
+        },
+        height: 2.0,
+        appears_at: Some(2.0),
+    });
+    let (ends, mut sim) = fly(&w, &v, true);
+    assert_eq!(ends[2], Status::Failed(reason(&v, "infeasible")));
+    assert!(noted(&mut sim, "obstacle crate"));
+}
+
+#[test]
+fn a_program_without_the_word_gets_no_reason() {
+    let v = program("(6, 4, 1)", "");
+    let (ends, sim) = fly(&room(), &v, true);
+    assert_eq!(ends[2], Status::Failed(NONE));
+    assert!(sim.fault().is_none());
+}
