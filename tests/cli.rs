@@ -719,7 +719,7 @@ fn errors_write_no_binary() {
 fn a_project_file_picks_the_profile_and_its_errors_stop_tmlc() {
     let dir = support::temp_dir("tml-cli", "project");
     let sprayer = format!(
-        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\n",
+        "{}\n[[action]]\nname = \"SPRAY\"\nbehavior = \"stabilize\"\n",
         tml_compiler::profile::BUILTIN_SOURCE
     );
     std::fs::create_dir_all(dir.join("profiles")).unwrap();

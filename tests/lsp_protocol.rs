@@ -66,7 +66,7 @@ fn published(diagnostics: &[Value]) -> Vec<(String, u64)> {
 /// The built-in profile with one more action, SPRAY.
 fn sprayer_profile() -> String {
     format!(
-        "{}\n[[action]]\nname = \"SPRAY\"\ncategory = \"hover\"\ndoc = \"Spray the field.\"\n",
+        "{}\n[[action]]\nname = \"SPRAY\"\nbehavior = \"stabilize\"\ndoc = \"Spray the field.\"\n",
         tml_compiler::profile::BUILTIN_SOURCE
     )
 }

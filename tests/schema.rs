@@ -604,7 +604,7 @@ fn a_profile_with_another_action_gives_another_schema() {
 [[action]]
 name = "SPRAY_FIELD"
 aliases = ["spray"]
-category = "hover"
+behavior = "stabilize"
 doc = "Spray the field below the vehicle."
 
 [[action.argument]]
@@ -660,11 +660,11 @@ description = "Two actions and nothing else"
 
 [[action]]
 name = "TAKE_OFF"
-category = "takeoff_landing"
+behavior = "take_off"
 
 [[action]]
 name = "LAND"
-category = "takeoff_landing"
+behavior = "land"
 "#;
     profile::load(profile_text).unwrap_or_else(|d| panic!("the profile loads: {d:?}"));
     let profile_path = dir.join("bare.toml");

@@ -25,7 +25,12 @@ fn program(to: &str, events: &str) -> Verified {
     let profile = Profile::builtin();
     let compiled = compile_source(&xml, &profile, &Default::default(), Options::default());
     let module = compiled.module.expect("compiles");
-    tml_runtime::verify(tml_compiler::back::emit(&module, &profile, None)).expect("verifies")
+    let debug = tml_compiler::back::DebugInput {
+        file: "test.xml",
+        source: &xml,
+    };
+    tml_runtime::verify(tml_compiler::back::emit(&module, &profile, Some(&debug)))
+        .expect("verifies")
 }
 
 const ON_INFEASIBLE: &str = r#"<event name="e"><condition parameter="ACTION_FAILURE" comparison="equal" value="infeasible"/><action name="LAND"/><termination mode="ABORT_MISSION"/></event>"#;

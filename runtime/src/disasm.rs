@@ -4,6 +4,7 @@
 //! events with their terminations; each with `file:line:col` when the debug section is there.
 //! Deterministic, and it only reads what the verifier has checked.
 
+use crate::behavior::Role;
 use crate::program::{
     self, ArgValue, Comparison, Condition, Effect, Location, NONE, Outcome, ParamType, Program,
     Range, Source, StateKind, Termination, Value,
@@ -57,8 +58,13 @@ impl Listing<'_> {
         let v = &self.p.vocabulary;
         out.push_str("\nvocabulary\n");
         for (i, action) in v.actions.iter().enumerate() {
-            _ = write!(out, "  action {i} {}", action.name);
-            if !action.commands_vehicle {
+            _ = write!(
+                out,
+                "  action {i} {} ({})",
+                action.name,
+                action.behavior.word()
+            );
+            if !action.commands_vehicle() {
                 out.push_str(" (instant: does not command the vehicle)");
             }
             out.push('\n');
@@ -66,6 +72,9 @@ impl Listing<'_> {
                 _ = write!(out, "    argument {j} {}", arg.name);
                 if !arg.values.is_empty() {
                     _ = write!(out, " {{{}}}", program::join(&arg.values, ", "));
+                }
+                if arg.role != Role::Other {
+                    _ = write!(out, " ({})", arg.role.word());
                 }
                 if arg.writes_label {
                     out.push_str(" (writes a label)");

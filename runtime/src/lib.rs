@@ -5,6 +5,7 @@
 //! ──▶ the VM. Only a `Verified` program can be run, so the VM never checks an index again (as in
 //! wasmi: untrusted code is validated once, up front).
 
+pub mod behavior;
 pub mod binary;
 pub mod disasm;
 pub mod program;

@@ -6,6 +6,8 @@
 //! A `Program` may be built by anyone and so may be wrong; only a [`crate::Verified`] one (every
 //! index in range, every range inside its table, the tree a tree) can be run.
 
+pub use crate::behavior::{Behavior, Role};
+
 /// "No such index": the root's parent, a last child's sequence transition.
 pub const NONE: u32 = u32::MAX;
 
@@ -128,10 +130,25 @@ pub struct Vocabulary {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Action {
     pub name: Name,
-    /// Whether it commands the vehicle: false for MEMORIZE_POINT, which an event performs at once
-    /// without preempting the running action (`docs/semantics.md` S9a).
-    pub commands_vehicle: bool,
+    /// What it does physically: a vehicle binds the action by this, never by its name.
+    pub behavior: Behavior,
     pub arguments: Vec<ArgumentDef>,
+}
+
+impl Action {
+    /// Whether it commands the vehicle: false for a memorizing action, which an event performs
+    /// at once without preempting the running action (`docs/semantics.md` S9a).
+    pub fn commands_vehicle(&self) -> bool {
+        self.behavior.commands_vehicle()
+    }
+
+    /// The index of the argument playing `role` in the behaviour, if any.
+    pub fn argument_for(&self, role: Role) -> Option<u32> {
+        self.arguments
+            .iter()
+            .position(|a| a.role == role)
+            .map(|i| i as u32)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -139,6 +156,8 @@ pub struct ArgumentDef {
     pub name: Name,
     /// A label given to this argument is written when the action is done (MEMORIZE_POINT).
     pub writes_label: bool,
+    /// What it means to the action's behaviour.
+    pub role: Role,
     /// For enumeration arguments, the words by index.
     pub values: Vec<Name>,
 }

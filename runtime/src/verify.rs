@@ -5,8 +5,8 @@
 //! loading slow.
 
 use crate::program::{
-    ArgValue, Condition, Effect, NONE, Name, ParamType, Program, Range, StateKind, Termination,
-    Value,
+    Action, ArgValue, Condition, Effect, NONE, Name, ParamType, Program, Range, Role, StateKind,
+    Termination, Value,
 };
 
 /// The deepest active path, the root included: the VM preallocates its path stack from it.
@@ -172,6 +172,7 @@ fn vocabulary(p: &Program) -> Result<(), VerifyError> {
                 argument.values.iter(),
             )?;
         }
+        roles(action)?;
     }
     for parameter in &v.parameters {
         unique(
@@ -188,6 +189,37 @@ fn vocabulary(p: &Program) -> Result<(), VerifyError> {
             parameter.name,
             parameter.skill,
             v.skills.len()
+        );
+    }
+    Ok(())
+}
+
+/// Each argument plays a role of its action's behaviour, or none, and no role twice: a vehicle
+/// binds the behaviour's inputs by role.
+fn roles(action: &Action) -> Result<(), VerifyError> {
+    let allowed = action.behavior.roles();
+    for (i, argument) in action.arguments.iter().enumerate() {
+        let role = argument.role;
+        if role == Role::Other {
+            continue;
+        }
+        ensure!(
+            allowed.contains(&role),
+            Vocabulary,
+            None,
+            "argument `{}` of action `{}` plays the role `{}`, which the behaviour `{}` does not have",
+            argument.name,
+            action.name,
+            role.word(),
+            action.behavior.word()
+        );
+        ensure!(
+            action.arguments[..i].iter().all(|a| a.role != role),
+            Vocabulary,
+            None,
+            "two arguments of action `{}` play the role `{}`",
+            action.name,
+            role.word()
         );
     }
     Ok(())

@@ -68,7 +68,7 @@ fn the_header_fields() {
     assert_refused(
         &patch(&good, 4, &1u16.to_le_bytes()),
         4,
-        "format version 1 is not supported (this reader reads version 2)",
+        "format version 1 is not supported (this reader reads version 3)",
     );
     assert_refused(
         &patch(&good, 6, &3u16.to_le_bytes()),
@@ -244,7 +244,7 @@ fn hostile_counts_are_refused_before_allocating() {
     // A header and a section table claiming 2^32 - 1 sections in 5 bytes.
     let mut tiny = vec![0u8; 21];
     tiny[..4].copy_from_slice(b"TMLB");
-    tiny[4..6].copy_from_slice(&2u16.to_le_bytes());
+    tiny[4..6].copy_from_slice(&binary::VERSION.to_le_bytes());
     tiny[8..12].copy_from_slice(&21u32.to_le_bytes());
     tiny[16..21].copy_from_slice(&[0xff, 0xff, 0xff, 0xff, 0x0f]);
     programs::fix_checksum(&mut tiny);

@@ -33,7 +33,7 @@ proptest! {
         flags in 0u16..2,
     ) {
         let mut bytes = b"TMLB".to_vec();
-        bytes.extend_from_slice(&2u16.to_le_bytes());
+        bytes.extend_from_slice(&binary::VERSION.to_le_bytes());
         bytes.extend_from_slice(&flags.to_le_bytes());
         bytes.extend_from_slice(&[0; 8]);
         bytes.push(count);

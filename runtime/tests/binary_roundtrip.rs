@@ -102,7 +102,7 @@ fn the_disassembly_lists_every_table_with_locations() {
     for needle in [
         "mission \"test mission\" from mission.xml",
         "12 states, ",
-        "action 3 MEMORIZE_POINT (instant: does not command the vehicle)",
+        "action 3 MEMORIZE_POINT (memorize) (instant: does not command the vehicle)",
         "argument 0 direction {front, back, left, right}",
         "parameter 1 aruco_visual_markers: set of numbers from the vehicle, while skill RECOGNIZE_ARUCO_MARKERS is on",
         "point 2 = (8.25, 3, 2)",

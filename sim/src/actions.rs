@@ -2,13 +2,15 @@
 //! is done or fails for a physical reason (`docs/simulator.md` lists them). A failure found at
 //! the request is reported at the next status read, like any other.
 
-use crate::binding::{Bound, Direction, Kind};
+use crate::binding::Bound;
 use crate::explore;
 use crate::faults::ticks;
 use crate::flight_checks::Step;
 use crate::sensors;
 use crate::sim::Sim;
 use crate::state::FlightMode;
+use std::sync::Arc;
+use tml_runtime::behavior::{Behavior, Direction};
 use tml_runtime::program::NONE;
 use tml_runtime::vm::{ArgRef, CallRef, Status};
 use tml_vehicle::feasibility::Motion;
@@ -31,7 +33,7 @@ const STEADY_TIME: f64 = 0.5;
 /// The action the vehicle is running.
 #[derive(Debug, Clone)]
 pub(crate) struct Running {
-    pub name: &'static str,
+    pub name: Arc<str>,
     pub started: u64,
     /// Set once it ended; reported at the next status read.
     pub outcome: Option<Status>,
@@ -107,7 +109,7 @@ impl Sim {
         let Some(bound) = self.names.actions.get(action).cloned().flatten() else {
             self.note("an action the simulator does not know fails".into());
             self.action = Some(Running {
-                name: "?",
+                name: "?".into(),
                 started: self.tick,
                 outcome: Some(Status::Failed(general)),
                 task: Task::Instant,
@@ -116,13 +118,13 @@ impl Sim {
             return;
         };
         let mut run = Running {
-            name: bound.name,
+            name: bound.name.clone(),
             started: self.tick,
             outcome: None,
             task: Task::Instant,
             timed: !matches!(
                 bound.kind,
-                Kind::Wait | Kind::ExploreSpace | Kind::Stabilize | Kind::Memorize
+                Behavior::Hover | Behavior::Explore | Behavior::Stabilize | Behavior::Memorize
             ),
         };
         let started = if self.fault.is_some() {
@@ -223,8 +225,8 @@ impl Sim {
             })
         };
         Ok(match kind {
-            Kind::Memorize => Task::Instant,
-            Kind::TakeOff => {
+            Behavior::Memorize => Task::Instant,
+            Behavior::TakeOff => {
                 if self.mode != FlightMode::Landed {
                     return Err(self.fail("the vehicle is already airborne"));
                 }
@@ -235,13 +237,13 @@ impl Sim {
                     z,
                 }
             }
-            Kind::Land => Task::Land,
-            Kind::Stabilize => Task::Stabilize { steady: 0 },
-            Kind::Wait => Task::Hold {
+            Behavior::Land => Task::Land,
+            Behavior::Stabilize => Task::Stabilize { steady: 0 },
+            Behavior::Hover => Task::Hold {
                 end: self.tick + ticks(number(0).unwrap_or(0.0)),
                 then: Then::Done,
             },
-            Kind::GoToPoint => {
+            Behavior::GoToPoint => {
                 let to = match (arg(0), arg(1)) {
                     (Some(ArgRef::Point(p)), _) => V3::from(p),
                     (Some(ArgRef::Label { point: Some(p), .. }), _) => V3::from(p),
@@ -253,7 +255,7 @@ impl Sim {
                 };
                 route(to, true)
             }
-            Kind::Move => {
+            Behavior::Move => {
                 let to = match (arg(0), arg(1), number(2)) {
                     (Some(ArgRef::Point(d)), _, _) => est + V3::from(d),
                     (_, Some(ArgRef::Enum(w)), Some(dist)) => {
@@ -266,13 +268,13 @@ impl Sim {
                 };
                 route(to, false)
             }
-            Kind::MoveForwards => {
+            Behavior::MoveForwards => {
                 let Some(dist) = number(0) else {
                     return Err(self.fail("no distance given"));
                 };
                 route(est + heading * dist, false)
             }
-            Kind::RotateYaw => {
+            Behavior::Turn => {
                 let target = match (number(0), number(1)) {
                     (Some(a), _) => self.yaw + wrap_deg(a - self.yaw),
                     (_, Some(a)) => self.yaw + a,
@@ -280,7 +282,7 @@ impl Sim {
                 };
                 Task::Rotate { yaw: target }
             }
-            Kind::Flip => {
+            Behavior::Flip => {
                 if self.pos.z < FLIP_MIN_ALTITUDE {
                     return Err(self.fail("too low to flip"));
                 }
@@ -289,7 +291,7 @@ impl Sim {
                     then: Then::Done,
                 }
             }
-            Kind::GoToRectangle => {
+            Behavior::FlyThroughFrame => {
                 let Some(ArgRef::Enum(word)) = arg(0) else {
                     return Err(self.fail("no frame colour given"));
                 };
@@ -299,7 +301,7 @@ impl Sim {
                     last: self.yaw,
                 }
             }
-            Kind::ExploreSpace => {
+            Behavior::Explore => {
                 let legs = explore::sweep(&self.world, &self.present, est);
                 if legs.is_empty() {
                     return Err(self.fail("no free space to explore"));
@@ -313,7 +315,7 @@ impl Sim {
                     then: Then::Done,
                 })
             }
-            Kind::PickUp => {
+            Behavior::PickUp => {
                 if self.carrying.is_some() {
                     return Err(self.fail("already carrying an item"));
                 }
@@ -326,7 +328,7 @@ impl Sim {
                 let at = V3::from(self.items[i].position);
                 self.centre_over(at, Then::PickUp(i))
             }
-            Kind::Drop => {
+            Behavior::Drop => {
                 if self.carrying.is_none() {
                     return Err(self.fail("carrying nothing"));
                 }
@@ -343,9 +345,9 @@ impl Sim {
 
     /// An airborne action requested while taking off or landing takes over, even if it then
     /// fails or is refused: the vehicle is flying.
-    fn take_over(&mut self, kind: Kind) {
+    fn take_over(&mut self, kind: Behavior) {
         let taken = matches!(self.mode, FlightMode::TakingOff | FlightMode::Landing);
-        if airborne_only(kind) && kind != Kind::Land && taken {
+        if airborne_only(kind) && kind != Behavior::Land && taken {
             self.mode = FlightMode::Flying;
         }
     }
@@ -743,8 +745,11 @@ impl Sim {
 }
 
 /// MEMORIZE_POINT, WAIT and TAKE_OFF work on the ground; every other action needs the air.
-fn airborne_only(kind: Kind) -> bool {
-    !matches!(kind, Kind::TakeOff | Kind::Wait | Kind::Memorize)
+fn airborne_only(kind: Behavior) -> bool {
+    !matches!(
+        kind,
+        Behavior::TakeOff | Behavior::Hover | Behavior::Memorize
+    )
 }
 
 /// The motions of a route: centring for a manipulation, each leg in turn for a translation.

@@ -1,90 +1,25 @@
-//! The program's names bound once, at `Sim::new`, to what the simulator knows: actions to
-//! behaviours with their argument indices, skills, parameters to sensed values, failure reasons.
-//! Only the vocabulary's lookup methods are used (names may be stored hashed). A name the program
-//! uses and the simulator does not know stays unbound: such an action fails when requested,
-//! such a parameter has no value.
+//! The program bound once, at `Sim::new`, to what the simulator knows: actions by their
+//! behaviour and their arguments by role (never by name: every behaviour is one the simulator
+//! flies), skills and parameters to sensed values by the profile's names, failure reasons.
+//! Only the vocabulary's lookup methods are used (names may be stored hashed). A skill or
+//! parameter the simulator does not know stays unbound: such a parameter has no value.
 
+use std::sync::Arc;
 use tml_runtime::Program;
+use tml_runtime::behavior::{Behavior, Direction, Role};
 use tml_runtime::program::NONE;
 use tml_vehicle::world::World;
 
-/// The behaviours the simulator carries out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Kind {
-    TakeOff,
-    Land,
-    Stabilize,
-    Wait,
-    GoToPoint,
-    Move,
-    MoveForwards,
-    RotateYaw,
-    Flip,
-    GoToRectangle,
-    ExploreSpace,
-    PickUp,
-    Drop,
-    Memorize,
-}
-
-/// The actions by profile name, with the names of the arguments the simulator reads.
-const ACTIONS: [(&str, Kind, &[&str]); 14] = [
-    ("TAKE_OFF", Kind::TakeOff, &[]),
-    ("LAND", Kind::Land, &[]),
-    ("STABILIZE", Kind::Stabilize, &[]),
-    ("WAIT", Kind::Wait, &["duration"]),
-    (
-        "GO_TO_POINT",
-        Kind::GoToPoint,
-        &["coordinates", "relative coordinates"],
-    ),
-    (
-        "MOVE",
-        Kind::Move,
-        &["coordinates", "direction", "distance"],
-    ),
-    ("MOVE_FORWARDS", Kind::MoveForwards, &["distance"]),
-    (
-        "ROTATE_YAW",
-        Kind::RotateYaw,
-        &["orientation angle", "rotation angle"],
-    ),
-    ("FLIP", Kind::Flip, &["direction"]),
-    ("GO_TO_RECTANGLE", Kind::GoToRectangle, &["frame color"]),
-    ("EXPLORE_SPACE", Kind::ExploreSpace, &[]),
-    ("PICK_UP_ITEM", Kind::PickUp, &[]),
-    ("DROP_ITEM", Kind::Drop, &[]),
-    ("MEMORIZE_POINT", Kind::Memorize, &[]),
-];
-
-/// MOVE's directions, relative to the heading.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Direction {
-    Forward,
-    Backward,
-    Left,
-    Right,
-    Up,
-    Down,
-}
-
-const DIRECTIONS: [(&str, Direction); 6] = [
-    ("forward", Direction::Forward),
-    ("backward", Direction::Backward),
-    ("left", Direction::Left),
-    ("right", Direction::Right),
-    ("up", Direction::Up),
-    ("down", Direction::Down),
-];
-
-/// An action the simulator knows.
+/// An action the simulator knows: every behaviour is one.
 #[derive(Debug, Clone)]
 pub(crate) struct Bound {
-    pub name: &'static str,
-    pub kind: Kind,
-    /// By position in `ACTIONS`' argument list: the argument's index, or [`NONE`].
+    /// The action's name for notes: its text, or `#` and its hash in a stripped program.
+    pub name: Arc<str>,
+    pub kind: Behavior,
+    /// By position in the behaviour's roles (`Behavior::roles`): the argument's index, or
+    /// [`NONE`].
     pub args: [u32; 3],
-    /// MOVE: (word index, direction).
+    /// A direction argument's words: (word index, direction).
     pub directions: Vec<(u32, Direction)>,
 }
 
@@ -133,29 +68,32 @@ impl Names {
         let v = &program.vocabulary;
         let mut actions = vec![None; v.actions.len()];
         let mut frame_words = vec![None; world.frames.len()];
-        for (name, kind, arguments) in ACTIONS {
-            let Some(a) = v.action(name) else { continue };
-            let def = &v.actions[a as usize];
+        for (a, def) in v.actions.iter().enumerate() {
+            let kind = def.behavior;
             let mut args = [NONE; 3];
-            for (slot, arg) in args.iter_mut().zip(arguments) {
-                *slot = def.argument(arg).unwrap_or(NONE);
+            for (slot, &role) in args.iter_mut().zip(kind.roles()) {
+                *slot = def.argument_for(role).unwrap_or(NONE);
             }
-            let words = |slot: usize| args[slot] != NONE;
-            let directions = if kind == Kind::Move && words(1) {
-                let d = &def.arguments[args[1] as usize];
-                DIRECTIONS
+            let directions = match def.argument_for(Role::Direction) {
+                Some(d) => def.arguments[d as usize]
+                    .values
                     .iter()
-                    .filter_map(|&(w, dir)| d.value(w).map(|i| (i, dir)))
-                    .collect()
-            } else {
-                Vec::new()
+                    .enumerate()
+                    .filter_map(|(i, w)| {
+                        Direction::ALL
+                            .into_iter()
+                            .find(|d| w.is(d.word()))
+                            .map(|d| (i as u32, d))
+                    })
+                    .collect(),
+                None => Vec::new(),
             };
-            if kind == Kind::GoToRectangle && words(0) {
-                let d = &def.arguments[args[0] as usize];
+            if let Some(f) = def.argument_for(Role::FrameColor) {
+                let d = &def.arguments[f as usize];
                 frame_words = world.frames.iter().map(|f| d.value(&f.color)).collect();
             }
-            actions[a as usize] = Some(Bound {
-                name,
+            actions[a] = Some(Bound {
+                name: def.name.to_string().into(),
                 kind,
                 args,
                 directions,

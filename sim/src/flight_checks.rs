@@ -1,4 +1,4 @@
-//! The feasibility checks in flight (issue 6, item 4): before a motion action starts, the
+//! The feasibility checks in flight: before a motion action starts, the
 //! simulator's vehicle asks the same checker as the compiler (`feasibility::check`) with the
 //! state it is in now and the obstacles present now, so that an obstacle that appeared makes a
 //! straight leg through it infeasible. A refused action does not start: it fails with the

@@ -16,7 +16,12 @@ pub fn compile(xml: &str) -> Verified {
     let Some(module) = compiled.module else {
         panic!("does not compile: {:#?}\n{xml}", compiled.diagnostics);
     };
-    let program = tml_compiler::back::emit(&module, &profile, None);
+    // With the debug section: the simulator's notes name the actions.
+    let debug = tml_compiler::back::DebugInput {
+        file: "test.xml",
+        source: xml,
+    };
+    let program = tml_compiler::back::emit(&module, &profile, Some(&debug));
     tml_runtime::verify(program).expect("verifies")
 }
 

@@ -84,9 +84,9 @@ fn the_vocabulary_names_only_what_is_used_in_first_use_order() {
         hashes(["RECOGNIZED_ARUCO_MARKERS", "BATTERY_CHARGE_PERCENTAGE"])
     );
     let memorize = &v.actions[2];
-    assert!(!memorize.commands_vehicle);
+    assert!(!memorize.commands_vehicle());
     assert!(memorize.arguments.iter().any(|a| a.writes_label));
-    assert!(v.actions[3].commands_vehicle);
+    assert!(v.actions[3].commands_vehicle());
     assert!(!v.actions[3].arguments.iter().any(|a| a.writes_label));
     let flip = &v.actions[5];
     assert_eq!(flip.arguments[0].value("front"), Some(0));

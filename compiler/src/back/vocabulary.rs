@@ -42,13 +42,14 @@ impl<'p> Pools<'p> {
             *slot = program.vocabulary.actions.len() as u32;
             program.vocabulary.actions.push(rt::Action {
                 name: rt::Name::new(&def.name),
-                commands_vehicle: def.commands_vehicle(),
+                behavior: def.behavior,
                 arguments: def
                     .arguments
                     .iter()
                     .map(|a| rt::ArgumentDef {
                         name: rt::Name::new(&a.name),
                         writes_label: a.label == LabelUse::Write,
+                        role: a.role,
                         values: names(&a.values),
                     })
                     .collect(),

@@ -1,4 +1,4 @@
-//! Physical feasibility at compile time (`tmlc --world W`, issue 6): can the mission be flown
+//! Physical feasibility at compile time (`tmlc --world W`): can the mission be flown
 //! at all, in this world, by the vehicle of the profile? The mission is walked as it flies
 //! ([`walk`]: the main line from the world's start, repeats multiplied; then every event handler
 //! from the worst state in its scope, and the flight on from where each handler's termination

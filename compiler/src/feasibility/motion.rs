@@ -1,11 +1,12 @@
 //! What an action asks of the vehicle, from its category and arguments: the `Motion` the
 //! section 3 model checks, and what the action does to what the walk knows (the heading, the
-//! memorized points, the carried item). Translations are told apart by name, as the simulator
-//! does (`sim/src/binding.rs`): GO_TO_POINT's `coordinates` are absolute, MOVE's a displacement.
+//! memorized points, the carried item). Actions are told apart by their behaviour and their
+//! arguments by their role (`tml_runtime::behavior`), as the simulator and the scripted vehicle
+//! tell them apart: never by name.
 
 use crate::ir::ActionCall;
 use crate::mission::{ArgValue, LabelId};
-use crate::profile::{Category, Flight as FlightUse, Profile};
+use crate::profile::{Action, Behavior, Direction, Profile, Role};
 use std::rc::Rc;
 use tml_vehicle::feasibility::{Motion, State};
 use tml_vehicle::world::World;
@@ -60,19 +61,16 @@ pub enum Step {
     Nothing,
 }
 
-/// The step `call` is, from `flight`.
+/// The step `call` is, from `flight`: by the action's behaviour and its arguments' roles,
+/// never by its name.
 pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight) -> Step {
     let Some(def) = profile.actions.get(call.action.0 as usize) else {
         return Step::Nothing;
     };
-    let args = Args {
-        profile,
-        call,
-        names: def.arguments.iter().map(|a| a.name.as_str()).collect(),
-    };
+    let args = Args { def, call };
     let at = flight.state.position;
     let hover = |seconds| plain(Motion::Hover { seconds });
-    // GO_TO_POINT faces along its flight; MOVE and MOVE_FORWARDS keep the heading.
+    // A flight to a point faces along it; moves by an offset keep the heading.
     let go = |to: [f64; 3], absolute: bool| Step::Move {
         motion: Motion::GoTo {
             to,
@@ -91,68 +89,58 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         carry: None,
         absolute: false,
     };
-    match (def.category, def.name.as_str()) {
-        (Category::TakeoffLanding, _) => match def.flight {
-            FlightUse::TakeOff => plain(Motion::TakeOff),
-            FlightUse::Land => plain(Motion::Land),
-            _ => Step::Nothing,
-        },
-        (Category::Hover, "STABILIZE") => hover(STABILIZE_SECONDS),
-        (Category::Hover, _) => hover(args.number("duration").unwrap_or(0.0)),
-        (Category::Rotation, "FLIP") => hover(FLIP_SECONDS),
-        (Category::Rotation, _) => Step::Rotate {
-            heading: match (
-                args.number("orientation angle"),
-                args.number("rotation angle"),
-            ) {
+    let handle = |carry| Step::Move {
+        motion: Motion::Manipulate,
+        face: false,
+        absolute: false,
+        carry,
+    };
+    match def.behavior {
+        Behavior::TakeOff => plain(Motion::TakeOff),
+        Behavior::Land => plain(Motion::Land),
+        Behavior::Stabilize => hover(STABILIZE_SECONDS),
+        Behavior::Hover => hover(args.number(Role::Duration).unwrap_or(0.0)),
+        Behavior::Flip => hover(FLIP_SECONDS),
+        Behavior::Turn => Step::Rotate {
+            heading: match (args.number(Role::Heading), args.number(Role::Angle)) {
                 (Some(a), _) => a,
                 (_, Some(a)) => flight.heading + a,
                 _ => flight.heading,
             },
         },
-        (Category::Manipulation, name) => Step::Move {
-            motion: Motion::Manipulate,
-            face: false,
-            absolute: false,
-            carry: match name {
-                "PICK_UP_ITEM" => Some(true),
-                "DROP_ITEM" => Some(false),
-                _ => None,
-            },
-        },
-        (Category::Memory, _) => Step::Memorize(call.written_labels(profile).collect()),
-        (Category::Translation, "GO_TO_POINT") => {
-            match (args.get("coordinates"), args.point("relative coordinates")) {
-                (Some(ArgValue::Point(p)), _) => go(*p, true),
-                (Some(ArgValue::Label(l)), _) => match flight.labels.get(l.0 as usize) {
-                    Some(Some(p)) => go(*p, true),
-                    _ => Step::Lose,
-                },
-                (_, Some(d)) => go(add(at, d), false),
+        Behavior::PickUp => handle(Some(true)),
+        Behavior::Drop => handle(Some(false)),
+        Behavior::Memorize => Step::Memorize(call.written_labels(profile).collect()),
+        Behavior::GoToPoint => match (args.get(Role::Point), args.point(Role::Offset)) {
+            (Some(ArgValue::Point(p)), _) => go(*p, true),
+            (Some(ArgValue::Label(l)), _) => match flight.labels.get(l.0 as usize) {
+                Some(Some(p)) => go(*p, true),
                 _ => Step::Lose,
-            }
-        }
-        (Category::Translation, "MOVE") => {
-            let offset = match (args.point("coordinates"), args.word("direction")) {
+            },
+            (_, Some(d)) => go(add(at, d), false),
+            _ => Step::Lose,
+        },
+        Behavior::Move => {
+            let offset = match (args.point(Role::Offset), args.word(Role::Direction)) {
                 (Some(d), _) => Some(d),
-                (_, Some(word)) => direction(word, flight.heading)
-                    .map(|u| u.map(|c| c * args.number("distance").unwrap_or(0.0))),
+                (_, Some(word)) => Direction::from_word(word).map(|u| {
+                    let distance = args.number(Role::Distance).unwrap_or(0.0);
+                    u.world(flight.heading).map(|c| c * distance)
+                }),
                 _ => None,
             };
             offset.map_or(Step::Lose, by)
         }
-        (Category::Translation, "MOVE_FORWARDS") => {
-            let d = args.number("distance").unwrap_or(0.0);
-            let u = direction("forward", flight.heading).unwrap_or_default();
-            by(u.map(|c| c * d))
+        Behavior::MoveForwards => {
+            let d = args.number(Role::Distance).unwrap_or(0.0);
+            by(Direction::Forward.world(flight.heading).map(|c| c * d))
         }
-        (Category::Translation, "GO_TO_RECTANGLE") => args
-            .word("frame color")
+        Behavior::FlyThroughFrame => args
+            .word(Role::FrameColor)
             .and_then(|colour| through(world, colour, at))
             .unwrap_or(Step::Lose),
-        // EXPLORE_SPACE and translations the simulator does not know: where they end is not
-        // known before flying.
-        (Category::Translation, _) => Step::Lose,
+        // Where an exploration ends is not known before flying.
+        Behavior::Explore => Step::Lose,
     }
 }
 
@@ -184,20 +172,6 @@ fn through(world: &World, colour: &str, at: [f64; 3]) -> Option<Step> {
     })
 }
 
-/// MOVE's directions as unit vectors, relative to the heading.
-fn direction(word: &str, heading: f64) -> Option<[f64; 3]> {
-    let (s, c) = heading.to_radians().sin_cos();
-    Some(match word {
-        "forward" => [c, s, 0.0],
-        "backward" => [-c, -s, 0.0],
-        "left" => [-s, c, 0.0],
-        "right" => [s, -c, 0.0],
-        "up" => [0.0, 0.0, 1.0],
-        "down" => [0.0, 0.0, -1.0],
-        _ => return None,
-    })
-}
-
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
@@ -213,42 +187,41 @@ pub fn facing(trajectory: &[[f64; 3]], heading: f64) -> f64 {
         .map_or(heading, |(dx, dy)| dy.atan2(dx).to_degrees())
 }
 
-/// An action's arguments by profile name.
+/// An action's arguments by the role they play.
 struct Args<'a> {
-    profile: &'a Profile,
+    def: &'a Action,
     call: &'a ActionCall,
-    names: Vec<&'a str>,
 }
 
 impl<'a> Args<'a> {
-    fn get(&self, name: &str) -> Option<&'a ArgValue> {
+    fn get(&self, role: Role) -> Option<&'a ArgValue> {
+        let index = self.def.argument_for(role)?;
         self.call
             .arguments
             .iter()
-            .find(|a| self.names.get(a.index) == Some(&name))
+            .find(|a| a.index == index)
             .map(|a| &a.value)
     }
 
-    fn number(&self, name: &str) -> Option<f64> {
-        match self.get(name)? {
+    fn number(&self, role: Role) -> Option<f64> {
+        match self.get(role)? {
             ArgValue::Number(x) => Some(*x),
             _ => None,
         }
     }
 
-    fn point(&self, name: &str) -> Option<[f64; 3]> {
-        match self.get(name)? {
+    fn point(&self, role: Role) -> Option<[f64; 3]> {
+        match self.get(role)? {
             ArgValue::Point(p) => Some(*p),
             _ => None,
         }
     }
 
-    fn word(&self, name: &str) -> Option<&'a str> {
-        let ArgValue::Enum(i) = self.get(name)? else {
+    fn word(&self, role: Role) -> Option<&'a str> {
+        let ArgValue::Enum(i) = self.get(role)? else {
             return None;
         };
-        let def = &self.profile.actions[self.call.action.0 as usize];
-        let arg = def.arguments.iter().find(|a| a.name == name)?;
+        let arg = &self.def.arguments[self.def.argument_for(role)?];
         arg.values.get(*i).map(String::as_str)
     }
 }

@@ -38,8 +38,13 @@ pub struct ActionDef {
     pub legacy: Vec<LegacyActionDef>,
     #[serde(default)]
     pub doc: String,
-    pub category: Category,
-    /// What the action needs of, or does to, the vehicle's flight; the category's default if absent.
+    /// What the action does physically (`tml_runtime::behavior`): the vehicles and the
+    /// feasibility checks bind it by this, never by its name.
+    pub behavior: Spanned<String>,
+    /// The behaviour's category when absent; when given, it must be the behaviour's.
+    #[serde(default)]
+    pub category: Option<Spanned<Category>>,
+    /// What the action needs of, or does to, the vehicle's flight; the behaviour's default if absent.
     #[serde(default)]
     pub flight: Option<Flight>,
     #[serde(default)]
@@ -83,16 +88,6 @@ pub enum Flight {
     Any,
 }
 
-impl Category {
-    /// The flight relation of an action of this category that does not state one.
-    pub fn default_flight(self) -> Flight {
-        match self {
-            Category::Memory | Category::TakeoffLanding => Flight::Any,
-            _ => Flight::Airborne,
-        }
-    }
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArgumentDef {
@@ -113,6 +108,9 @@ pub struct ArgumentDef {
     pub required: bool,
     #[serde(default)]
     pub label: LabelUse,
+    /// The part it plays in the action's behaviour (`tml_runtime::behavior::Role`); none if absent.
+    #[serde(default)]
+    pub role: Option<Spanned<String>>,
     #[serde(default)]
     pub min: Option<f64>,
     #[serde(default)]

@@ -5,8 +5,8 @@
 use super::file::{self, ArgType, ParamType, ProfileFile, Source};
 use super::names::NameIndex;
 use super::{
-    Action, Argument, LegacyAction, LegacyArgument, LegacyParameter, Parameter, Profile, Skill,
-    SkillId,
+    Action, Argument, Behavior, LegacyAction, LegacyArgument, LegacyParameter, Parameter, Profile,
+    Role, Skill, SkillId, behavior_load,
 };
 use crate::codes;
 use crate::diagnostic::Diagnostic;
@@ -209,8 +209,13 @@ impl Builder {
     }
 
     fn action(&mut self, def: file::ActionDef) -> Action {
+        let (known, category, default_flight) =
+            behavior_load::behavior(&def, &mut self.diagnostics);
+        // An unknown behaviour is reported; the action is read on as one that reads nothing.
+        let behavior = known.unwrap_or(Behavior::Stabilize);
         let mut argument_names = NameIndex::default();
         let mut arguments = Vec::new();
+        let mut role_spans = Vec::new();
         for (i, arg) in def.argument.into_iter().enumerate() {
             let id = i as u32;
             self.add_name(&mut argument_names, "argument", &arg.name, id);
@@ -220,7 +225,20 @@ impl Builder {
             for (l, legacy) in arg.legacy.iter().enumerate() {
                 self.add_legacy(&mut argument_names, "argument", &legacy.name, id, l);
             }
-            arguments.push(self.argument(arg));
+            let role = behavior_load::role(known, def.name.get_ref(), &arg, &mut self.diagnostics);
+            role_spans.push(arg.role.as_ref().map(span_of));
+            let mut argument = self.argument(arg);
+            argument.role = role;
+            arguments.push(argument);
+        }
+        if let Some(behavior) = known {
+            behavior_load::complete(
+                behavior,
+                &def.name,
+                &arguments,
+                &role_spans,
+                &mut self.diagnostics,
+            );
         }
         let mut one_of = Vec::new();
         for group in def.one_of {
@@ -271,8 +289,9 @@ impl Builder {
             aliases: strings(def.aliases),
             legacy,
             doc: def.doc,
-            category: def.category,
-            flight: def.flight.unwrap_or(def.category.default_flight()),
+            behavior,
+            category,
+            flight: def.flight.unwrap_or(default_flight),
             arguments,
             one_of,
             argument_names,
@@ -332,6 +351,7 @@ impl Builder {
             default: None,
             required: def.required,
             label: def.label,
+            role: Role::Other,
             min: def.min,
             max: def.max,
             doc: def.doc,

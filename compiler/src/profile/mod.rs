@@ -5,6 +5,7 @@
 //! vocabulary. The checker knows no action by name: all it knows comes from here. The same file
 //! gives the vehicle's physical limits ([`Vehicle`]), which the feasibility checks use.
 
+mod behavior_load;
 pub mod describe;
 mod file;
 mod load;
@@ -15,6 +16,7 @@ mod vehicle_load;
 pub use file::{ArgType, Category, Flight, LabelUse, ParamType, Source};
 pub use load::load;
 pub use names::{Found, NameIndex, fold as names_fold};
+pub use tml_runtime::behavior::{Behavior, Direction, Role};
 pub use vehicle::{Geofence, Vehicle};
 
 /// The default profile's source, embedded in the compiler.
@@ -47,6 +49,8 @@ pub struct Action {
     pub aliases: Vec<String>,
     pub legacy: Vec<LegacyAction>,
     pub doc: String,
+    /// What it does physically; the category follows from it.
+    pub behavior: Behavior,
     pub category: Category,
     pub flight: Flight,
     pub arguments: Vec<Argument>,
@@ -73,6 +77,8 @@ pub struct Argument {
     pub default: Option<String>,
     pub required: bool,
     pub label: LabelUse,
+    /// The part it plays in the action's behaviour.
+    pub role: Role,
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub doc: String,
@@ -168,7 +174,12 @@ impl Action {
     /// Whether this action commands the vehicle (and so preempts, or is preempted by, another).
     /// Actions that do not (MEMORIZE_POINT) complete at once in an event's actions.
     pub fn commands_vehicle(&self) -> bool {
-        !matches!(self.category, Category::Memory)
+        self.behavior.commands_vehicle()
+    }
+
+    /// The index of the argument that plays `role`, if any.
+    pub fn argument_for(&self, role: Role) -> Option<usize> {
+        self.arguments.iter().position(|a| a.role == role)
     }
 
     /// Whether this action changes the vehicle's position, altitude or heading.

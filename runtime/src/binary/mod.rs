@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 pub const MAGIC: [u8; 4] = *b"TMLB";
 /// The one format version this reader reads.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 /// Header flag: the debug section is present.
 pub const FLAG_DEBUG: u16 = 1;
 pub const HEADER_LEN: usize = 16;

@@ -7,6 +7,7 @@
 use super::leb;
 use super::write::{DEBUG_LEVEL, EFFECTS, GUARDED, LEAF, REPEATED};
 use super::{FLAG_DEBUG, HEADER_LEN, Layout, LoadError, MAGIC, Section, TaskPrefixes, VERSION};
+use crate::behavior::{Behavior, Role};
 use crate::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Comparison, Condition, Debug, Effect, Event,
     Location, NONE, Name, Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind,
@@ -275,20 +276,28 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
     let mut actions = Vec::with_capacity(count);
     for _ in 0..count {
         let name = c.name()?;
-        let (count, commands_vehicle) = c.count_and_flag()?;
+        let at = c.at();
+        let (count, low) = c.count_and_bits(4)?;
+        let behavior = Behavior::from_u8(low as u8)
+            .ok_or_else(|| c.error_at(at, format!("unknown action behaviour {low}")))?;
         let mut arguments = Vec::with_capacity(count);
         for _ in 0..count {
             let name = c.name()?;
-            let (count, writes_label) = c.count_and_flag()?;
+            let at = c.at();
+            let (count, low) = c.count_and_bits(5)?;
+            let writes_label = low & 1 == 1;
+            let role = Role::from_u8((low >> 1) as u8)
+                .ok_or_else(|| c.error_at(at, format!("unknown argument role {}", low >> 1)))?;
             arguments.push(ArgumentDef {
                 name,
                 writes_label,
+                role,
                 values: (0..count).map(|_| c.name()).collect::<Result<_, _>>()?,
             });
         }
         actions.push(Action {
             name,
-            commands_vehicle,
+            behavior,
             arguments,
         });
     }
@@ -839,11 +848,11 @@ impl Cursor<'_> {
         Ok(x)
     }
 
-    /// A varint holding a count and, in its lowest bit, a flag.
-    fn count_and_flag(&mut self) -> Result<(usize, bool), LoadError> {
+    /// A varint holding a count above its `bits` lowest bits, and those bits.
+    fn count_and_bits(&mut self, bits: u32) -> Result<(usize, u64), LoadError> {
         let at = self.at();
-        let code = self.varint_bits(33)?;
-        let count = (code >> 1) as usize;
+        let code = self.varint_bits(32 + bits)?;
+        let count = (code >> bits) as usize;
         if count > self.left() {
             return Err(self.error_at(
                 at,
@@ -853,7 +862,7 @@ impl Cursor<'_> {
                 ),
             ));
         }
-        Ok((count, code & 1 == 1))
+        Ok((count, code & ((1 << bits) - 1)))
     }
 
     fn varint_bits(&mut self, bits: u32) -> Result<u64, LoadError> {

@@ -80,10 +80,14 @@ fn vocabulary(out: &mut Out, vocabulary: &Vocabulary) {
     out.varint(vocabulary.actions.len() as u32);
     for action in &vocabulary.actions {
         out.u32(action.name.hash);
-        out.varint64((action.arguments.len() as u64) << 1 | u64::from(action.commands_vehicle));
+        out.varint64((action.arguments.len() as u64) << 4 | action.behavior as u64);
         for argument in &action.arguments {
             out.u32(argument.name.hash);
-            out.varint64((argument.values.len() as u64) << 1 | u64::from(argument.writes_label));
+            out.varint64(
+                (argument.values.len() as u64) << 5
+                    | (argument.role as u64) << 1
+                    | u64::from(argument.writes_label),
+            );
             argument.values.iter().for_each(|n| out.u32(n.hash));
         }
     }

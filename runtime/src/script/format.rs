@@ -114,7 +114,7 @@ pub(super) fn parse(text: &str, program: &Program) -> Result<Script, ScriptError
         .actions
         .iter()
         .map(|a| {
-            if a.commands_vehicle {
+            if a.commands_vehicle() {
                 fallback.clone()
             } else {
                 // Memory actions take no time of their own.

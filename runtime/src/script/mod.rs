@@ -18,8 +18,6 @@ mod vehicle;
 
 pub use vehicle::ScriptedVehicle;
 
-use motion::Role;
-
 /// A script bound to one program's vocabulary.
 #[derive(Debug, Clone)]
 pub struct Script {
@@ -41,8 +39,8 @@ pub struct Script {
     changes: Vec<Change>,
     /// By call index: who makes the request.
     sites: Vec<Site>,
-    /// By action index: what each argument means to the kinematics, and the action's motion.
-    motions: Vec<(motion::Kind, Vec<Role>)>,
+    /// By action index: its behaviour and what each argument means to it.
+    motions: Vec<motion::Bound>,
     /// The task paths of the debug section (by task index), for overrides by task.
     task_paths: Vec<String>,
     /// How many parameters the vocabulary has.

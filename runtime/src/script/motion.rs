@@ -1,131 +1,93 @@
-//! The scripted vehicle's kinematics: what each action of the built-in vocabulary does to the
-//! position and heading. Bound once by name (actions and their arguments); at a request the
-//! target is computed from the arguments, and the vehicle moves to it linearly over the action's
-//! duration. Headings are in degrees, counter-clockwise from the x axis; `forward` is along the
-//! heading, `left` 90° counter-clockwise from it, `up` is +z.
+//! The scripted vehicle's kinematics: what each behaviour does to the position and heading.
+//! Bound once by behaviour and argument role (never by name); at a request the target is
+//! computed from the arguments, and the vehicle moves to it linearly over the action's duration.
+//! Headings are in degrees, counter-clockwise from the x axis; directions as
+//! [`Direction::world`] turns them.
 
-use crate::program::{Action, ArgumentDef};
+use crate::behavior::{Behavior, Direction, Role};
+use crate::program::Action;
 use crate::vm::{ArgRef, CallRef};
 
-/// What an action does to the vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Kind {
-    Still,
-    TakeOff,
-    Land,
-    /// GO_TO_POINT: `coordinates` absolute (or a label), `relative coordinates` relative.
-    GoTo,
-    /// MOVE: `coordinates` relative, or `direction` and `distance`.
-    Move,
-    /// MOVE_FORWARDS: `distance` along the heading.
-    Forwards,
-    /// ROTATE_YAW: `orientation angle` absolute, `rotation angle` relative.
-    Rotate,
-}
-
-/// What one argument means to the kinematics.
+/// An action as the kinematics see it: its behaviour, each argument's role and, for a direction
+/// argument, the direction of each of its words.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) enum Role {
-    Other,
-    Absolute,
-    Relative,
-    /// By enumeration word: the unit direction in the vehicle's frame.
-    Direction(Vec<Option<[f64; 3]>>),
-    Distance,
-    Orientation,
-    Rotation,
+pub(super) struct Bound {
+    pub behavior: Behavior,
+    roles: Vec<(Role, Vec<Option<Direction>>)>,
 }
 
-const KINDS: [(&str, Kind); 6] = [
-    ("TAKE_OFF", Kind::TakeOff),
-    ("LAND", Kind::Land),
-    ("GO_TO_POINT", Kind::GoTo),
-    ("MOVE", Kind::Move),
-    ("MOVE_FORWARDS", Kind::Forwards),
-    ("ROTATE_YAW", Kind::Rotate),
-];
-
-const DIRECTIONS: [(&str, [f64; 3]); 6] = [
-    ("forward", [1.0, 0.0, 0.0]),
-    ("backward", [-1.0, 0.0, 0.0]),
-    ("left", [0.0, 1.0, 0.0]),
-    ("right", [0.0, -1.0, 0.0]),
-    ("up", [0.0, 0.0, 1.0]),
-    ("down", [0.0, 0.0, -1.0]),
-];
-
-/// Binds an action of the vocabulary by its name and its arguments' names.
-pub(super) fn bind(action: &Action) -> (Kind, Vec<Role>) {
-    let kind = KINDS
+/// Binds an action of the vocabulary by its behaviour and its arguments' roles.
+pub(super) fn bind(action: &Action) -> Bound {
+    let roles = action
+        .arguments
         .iter()
-        .find(|(name, _)| action.name.is(name))
-        .map_or(Kind::Still, |&(_, kind)| kind);
-    let roles = action.arguments.iter().map(|a| role(kind, a)).collect();
-    (kind, roles)
-}
-
-fn role(kind: Kind, argument: &ArgumentDef) -> Role {
-    let named = |name: &str| argument.name.is(name);
-    match kind {
-        Kind::GoTo if named("coordinates") => Role::Absolute,
-        Kind::GoTo if named("relative coordinates") => Role::Relative,
-        Kind::Move if named("coordinates") => Role::Relative,
-        Kind::Move if named("direction") => Role::Direction(
-            argument
-                .values
-                .iter()
-                .map(|w| DIRECTIONS.iter().find(|(d, _)| w.is(d)).map(|&(_, v)| v))
-                .collect(),
-        ),
-        Kind::Move | Kind::Forwards if named("distance") => Role::Distance,
-        Kind::Rotate if named("orientation angle") => Role::Orientation,
-        Kind::Rotate if named("rotation angle") => Role::Rotation,
-        _ => Role::Other,
+        .map(|a| {
+            let words = match a.role {
+                Role::Direction => a
+                    .values
+                    .iter()
+                    .map(|w| Direction::ALL.into_iter().find(|d| w.is(d.word())))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            (a.role, words)
+        })
+        .collect();
+    Bound {
+        behavior: action.behavior,
+        roles,
     }
 }
 
 /// Where a request takes the vehicle: the position (None: it stays) and the heading (None: it
 /// keeps it).
 pub(super) fn target(
-    kind: Kind,
-    roles: &[Role],
+    bound: &Bound,
     call: &CallRef<'_>,
     here: [f64; 3],
     yaw: f64,
     take_off_altitude: f64,
 ) -> (Option<[f64; 3]>, Option<f64>) {
-    let heading = |v: [f64; 3]| {
-        let (s, c) = yaw.to_radians().sin_cos();
-        [v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]
-    };
     let plus = |d: [f64; 3]| [here[0] + d[0], here[1] + d[1], here[2] + d[2]];
     let mut to = None;
     let mut turn = None;
     let (mut unit, mut distance) = (None, None);
     for (index, value) in call.arguments() {
-        let role = roles.get(index as usize).unwrap_or(&Role::Other);
-        match (role, value) {
-            (Role::Absolute, ArgRef::Point(p)) => to = Some(p),
-            (Role::Absolute, ArgRef::Label { point, .. }) => to = point,
-            (Role::Relative, ArgRef::Point(d)) => to = Some(plus(d)),
-            (Role::Relative, ArgRef::Label { point, .. }) => to = point.map(plus),
-            (Role::Direction(units), ArgRef::Enum(v)) => {
-                unit = units.get(v as usize).copied().flatten();
+        let Some((role, words)) = bound.roles.get(index as usize) else {
+            continue;
+        };
+        match (bound.behavior, role, value) {
+            (_, Role::Point, ArgRef::Point(p)) => to = Some(p),
+            (_, Role::Point, ArgRef::Label { point, .. }) => to = point,
+            (_, Role::Offset, ArgRef::Point(d)) => to = Some(plus(d)),
+            (_, Role::Offset, ArgRef::Label { point, .. }) => to = point.map(plus),
+            (_, Role::Direction, ArgRef::Enum(v)) => {
+                unit = words.get(v as usize).copied().flatten();
             }
-            (Role::Distance, ArgRef::Number(d)) => distance = Some(d),
-            (Role::Orientation, ArgRef::Number(a)) => turn = Some(a),
-            (Role::Rotation, ArgRef::Number(a)) => turn = Some(yaw + a),
+            (_, Role::Distance, ArgRef::Number(d)) => distance = Some(d),
+            (_, Role::Heading, ArgRef::Number(a)) => turn = Some(a),
+            (_, Role::Angle, ArgRef::Number(a)) => turn = Some(yaw + a),
             _ => {}
         }
     }
-    match kind {
-        Kind::TakeOff => to = Some([here[0], here[1], take_off_altitude]),
-        Kind::Land => to = Some([here[0], here[1], 0.0]),
-        Kind::Forwards => unit = Some([1.0, 0.0, 0.0]),
-        _ => {}
+    match bound.behavior {
+        Behavior::TakeOff => to = Some([here[0], here[1], take_off_altitude]),
+        Behavior::Land => to = Some([here[0], here[1], 0.0]),
+        Behavior::MoveForwards => unit = Some(Direction::Forward),
+        Behavior::Stabilize
+        | Behavior::Hover
+        | Behavior::GoToPoint
+        | Behavior::Move
+        | Behavior::Turn
+        | Behavior::Flip
+        | Behavior::FlyThroughFrame
+        | Behavior::Explore
+        | Behavior::PickUp
+        | Behavior::Drop
+        | Behavior::Memorize => {}
     }
     if let (Some(u), Some(d)) = (unit, distance) {
-        let u = heading(u);
+        let u = u.world(yaw);
         to = Some(plus([u[0] * d, u[1] * d, u[2] * d]));
     }
     (to, turn.map(|a| a.rem_euclid(360.0)))

@@ -2,21 +2,38 @@
 //! action and by request, parameter changes over time, the battery and the kinematics.
 
 use super::Script;
+use crate::behavior::{Behavior, Role};
 use crate::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Debug, NONE, ParamType, Parameter, Program,
     Range, Source, Vocabulary,
 };
 use crate::vm::{CallRef, ParamRef, Status, Vehicle};
 
+/// An action of the built-in profile's, with its behaviour and roles as that profile gives them.
 fn action(name: &str, arguments: &[&str]) -> Action {
+    let behavior = match name {
+        "TAKE_OFF" => Behavior::TakeOff,
+        "LAND" => Behavior::Land,
+        "GO_TO_POINT" => Behavior::GoToPoint,
+        "MEMORIZE_POINT" => Behavior::Memorize,
+        "WAIT" => Behavior::Hover,
+        _ => Behavior::Stabilize,
+    };
+    let role = |argument: &str| match (behavior, argument) {
+        (Behavior::GoToPoint, "coordinates") => Role::Point,
+        (Behavior::GoToPoint, "relative coordinates") => Role::Offset,
+        (Behavior::Hover, "duration") => Role::Duration,
+        _ => Role::Other,
+    };
     Action {
         name: name.into(),
-        commands_vehicle: name != "MEMORIZE_POINT",
+        behavior,
         arguments: arguments
             .iter()
             .map(|a| ArgumentDef {
                 name: (*a).into(),
                 writes_label: name == "MEMORIZE_POINT",
+                role: role(a),
                 values: Vec::new(),
             })
             .collect(),

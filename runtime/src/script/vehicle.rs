@@ -2,7 +2,7 @@
 //! step, which applies the parameter changes due, drains the battery and moves the vehicle along
 //! its running action; the VM then sees one consistent observation for the whole step.
 
-use super::motion::{self, Kind};
+use super::motion;
 use super::{Ending, NEVER, Reply, Script, Site, Value};
 use crate::program::NONE;
 use crate::vm::{CallRef, ParamRef, Status, Vehicle};
@@ -164,19 +164,16 @@ impl Vehicle for ScriptedVehicle<'_> {
     fn request(&mut self, call: CallRef<'_>) {
         let action = call.action();
         let reply = self.reply(call.call(), action);
-        let (kind, roles) = self
-            .script
-            .motions
-            .get(action as usize)
-            .map_or((Kind::Still, &[][..]), |(k, r)| (*k, &r[..]));
-        let (to, turn) = motion::target(
-            kind,
-            roles,
-            &call,
-            self.pos,
-            self.yaw,
-            self.script.take_off_altitude,
-        );
+        let (to, turn) = match self.script.motions.get(action as usize) {
+            Some(bound) => motion::target(
+                bound,
+                &call,
+                self.pos,
+                self.yaw,
+                self.script.take_off_altitude,
+            ),
+            None => (None, None),
+        };
         self.running = Some(Running {
             started: self.step,
             reply,

@@ -342,7 +342,7 @@ impl<'p> Machine<'p> {
             h.next += 1;
             let by = By::Event(h.event);
             let action = program.calls[call as usize].action;
-            if program.vocabulary.actions[action as usize].commands_vehicle {
+            if program.vocabulary.actions[action as usize].commands_vehicle() {
                 h.preempted |= h.interrupted == Status::Running;
                 h.waiting = call;
                 self.announce(io, call, by);

@@ -4,6 +4,7 @@
 //! compiler. Use with `#[path = "support/programs.rs"] mod programs;`.
 #![allow(dead_code)]
 
+use tml_runtime::behavior::{Behavior, Role};
 use tml_runtime::binary;
 use tml_runtime::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Condition, Debug, Effect, Event, Location, NONE,
@@ -15,11 +16,17 @@ pub fn vocabulary() -> Vocabulary {
     let arg = |name: &str, values: &[&str], writes_label: bool| ArgumentDef {
         name: name.into(),
         writes_label,
+        role: Role::Other,
         values: values.iter().map(|&v| v.into()).collect(),
     };
     let action = |name: &str, commands_vehicle: bool, arguments: Vec<ArgumentDef>| Action {
         name: name.into(),
-        commands_vehicle,
+        // The behaviour matters here only for whether the action commands the vehicle.
+        behavior: if commands_vehicle {
+            Behavior::Stabilize
+        } else {
+            Behavior::Memorize
+        },
         arguments,
     };
     let param = |name: &str, ty, source, skill, values: &[&str]| Parameter {

@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 use std::fmt::Write;
+use tml_runtime::behavior::{Behavior, Role};
 use tml_runtime::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Comparison, Condition, Effect, Event, NONE,
     Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind, Termination, Value,
@@ -138,11 +139,17 @@ fn vocabulary() -> Vocabulary {
     let arg = |name: &str, writes_label| ArgumentDef {
         name: name.into(),
         writes_label,
+        role: Role::Other,
         values: Vec::new(),
     };
     let action = |name: &str, commands_vehicle, arguments| Action {
         name: name.into(),
-        commands_vehicle,
+        // The behaviour matters here only for whether the action commands the vehicle.
+        behavior: if commands_vehicle {
+            Behavior::Stabilize
+        } else {
+            Behavior::Memorize
+        },
         arguments,
     };
     let parameter = |name: &str, ty, source, skill, values: &[&str]| Parameter {

@@ -167,7 +167,7 @@ mod tests {
     #[test]
     fn a_jump_action_in_the_profile() {
         let source = format!(
-            "{}\n[[action]]\nname = \"JUMP_TO_TASK\"\ncategory = \"hover\"\n\n[[action.argument]]\nname = \"task\"\ntype = \"text\"\nrequired = true\n",
+            "{}\n[[action]]\nname = \"JUMP_TO_TASK\"\nbehavior = \"stabilize\"\n\n[[action.argument]]\nname = \"task\"\ntype = \"text\"\nrequired = true\n",
             tml_compiler::profile::BUILTIN_SOURCE
         );
         let profile = tml_compiler::profile::load(&source).unwrap();
