@@ -6,6 +6,7 @@
 //! children as first-child / next-sibling so that building it allocates nothing per element.
 
 mod parse;
+pub mod tolerant;
 
 pub use parse::{decode, parse};
 

@@ -11,7 +11,7 @@
 //! with what is typed, then holds it, then holds its characters in order), the list marked
 //! incomplete so that the editor asks again as more is typed (as clangd does).
 
-use super::context::{self, At, Role, Tree};
+use super::context::{self, At, Role};
 use super::{Completion, CompletionKind, Completions, hover};
 use std::collections::{HashMap, HashSet};
 use tml_compiler::Span;
@@ -19,6 +19,7 @@ use tml_compiler::check::schema;
 use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::describe::{self, Style};
 use tml_compiler::profile::{ActionId, ArgType, Found, ParamType, ParameterId, Profile, SkillId};
+use tml_compiler::syntax::tolerant::Tree;
 
 /// The most of the document's own tasks or labels offered at once.
 pub const MAX_DOCUMENT_ITEMS: usize = 1000;

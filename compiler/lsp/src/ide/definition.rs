@@ -5,9 +5,10 @@
 //! stops at the first XML error: a reference still finds a task written after a half-typed tag.
 //! References resolve as the checker resolves them (`check::references::resolve_path`).
 
-use super::context::{self, At, LabelRole, Role, Tree};
+use super::context::{self, At, LabelRole, Role};
 use tml_compiler::Span;
 use tml_compiler::profile::Profile;
+use tml_compiler::syntax::tolerant::Tree;
 
 pub fn definition(text: &str, offset: usize, profile: &Profile) -> Vec<Span> {
     let tree = Tree::new(text);

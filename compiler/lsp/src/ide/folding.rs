@@ -5,8 +5,8 @@
 //! but for a line that has more text after the element, which stays showing too (clients fold
 //! whole lines). Read with the tolerant scan, so an element left open folds to where it ends.
 
-use super::context::Tree;
 use super::{Fold, FoldKind};
+use tml_compiler::syntax::tolerant::Tree;
 
 pub fn folding_ranges(text: &str) -> Vec<Fold> {
     let tree = Tree::new(text);

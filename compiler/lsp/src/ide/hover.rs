@@ -1,10 +1,11 @@
 //! Hover: what the attribute value under the cursor means, from the profile and the document.
 
 use super::Hover;
-use super::context::{self, At, LabelRole, Role, Tree};
+use super::context::{self, At, LabelRole, Role};
 use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::describe::{self, Style};
 use tml_compiler::profile::{self, ActionId, Found, ParameterId, Profile, SkillId};
+use tml_compiler::syntax::tolerant::Tree;
 
 pub fn hover(text: &str, offset: usize, profile: &Profile) -> Option<Hover> {
     let tree = Tree::new(text);

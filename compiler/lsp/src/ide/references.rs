@@ -17,12 +17,13 @@
 //! references. Everything is found with the tolerant scan of [`context`], so references are
 //! found in a mission that does not parse.
 
-use super::context::{self, At, LabelRole, Role, Tree};
+use super::context::{self, At, LabelRole, Role};
 use super::{Reference, ReferenceKind};
 use std::collections::BTreeSet;
 use tml_compiler::Span;
 use tml_compiler::check::references::resolve_path;
 use tml_compiler::profile::{Profile, names_fold};
+use tml_compiler::syntax::tolerant::Tree;
 
 /// What a value under the cursor names.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -10,12 +10,13 @@
 //! escaped for their attribute (`&amp;`, `&lt;`, the quote), and only the name is replaced: the
 //! white space around it and the rest of a path stay as they were.
 
-use super::context::{self, Tree};
+use super::context;
 use super::references::{self, Found, Target};
 use tml_compiler::Span;
 use tml_compiler::check::references::resolve_path;
 use tml_compiler::diagnostic::Edit;
 use tml_compiler::profile::{Profile, names_fold};
+use tml_compiler::syntax::tolerant::Tree;
 
 /// What a rename at `offset` would change, and the name written there (to offer as the new
 /// name's start); or why nothing can be renamed there.

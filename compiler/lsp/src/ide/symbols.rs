@@ -7,9 +7,10 @@
 //! A leaf's action is its detail, not a child: a child would repeat it, and double the outline
 //! of a large mission (the outline of 10,000 tasks is 2 MB of JSON).
 
-use super::context::{self, Tree};
+use super::context;
 use super::{Named, Symbol, SymbolKind};
 use tml_compiler::Span;
+use tml_compiler::syntax::tolerant::Tree;
 
 pub fn symbols(text: &str) -> Vec<Symbol> {
     let tree = Tree::new(text);
