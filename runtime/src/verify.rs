@@ -415,7 +415,8 @@ fn states(p: &Program) -> Result<(), VerifyError> {
             && entry.iter().rev().zip(exit).all(|(e, x)| match (*e, *x) {
                 (Effect::SkillOn(a), Effect::SkillOff(b))
                 | (Effect::SkillOff(a), Effect::SkillOn(b)) => a == b,
-                _ => false,
+                (Effect::SkillOn(_), Effect::SkillOn(_))
+                | (Effect::SkillOff(_), Effect::SkillOff(_)) => false,
             });
         ensure!(
             undone,

@@ -145,7 +145,10 @@ impl Index {
                     name: item.name.clone(),
                     kind: match item.kind {
                         SymbolKind::Event => lsp::SymbolKind::EVENT,
-                        _ => lsp::SymbolKind::NAMESPACE,
+                        SymbolKind::Mission
+                        | SymbolKind::Task
+                        | SymbolKind::Action
+                        | SymbolKind::EventHandling => lsp::SymbolKind::NAMESPACE,
                     },
                     tags: None,
                     deprecated: None,

@@ -93,7 +93,7 @@ impl Cfg {
                     let first = children.first().map_or(exit, |c| node(tree.entry(*c)));
                     graph.add_edge(entry, first, Edge::Enter(s));
                 }
-                _ => {
+                StateKind::Leaf(_) | StateKind::Final(_) => {
                     let running = node(tree.running(s));
                     graph.add_edge(entry, running, Edge::Request(s));
                     graph.add_edge(running, exit, Edge::Done(s));
@@ -146,7 +146,10 @@ impl Cfg {
             Termination::Repeat(Some(s)) | Termination::Jump(s) => Some(tree.entry(s)),
             Termination::Abort(Some(s)) => Some(tree.succ(module, s)),
             Termination::Final(_) => return,
-            _ => None,
+            Termination::Repeat(None)
+            | Termination::Abort(None)
+            | Termination::Next
+            | Termination::Continue => None,
         };
         if start == end || target == Some(NONE) {
             return;
@@ -168,7 +171,9 @@ impl Cfg {
                 Termination::Continue => (tree.exit(leaf), Edge::Finish(e)),
                 Termination::Next => (tree.exit(leaf), Edge::Handler(e)),
                 Termination::Repeat(_) => (tree.entry(leaf), Edge::Handler(e)),
-                _ => (tree.succ(module, leaf), Edge::Handler(e)),
+                Termination::Abort(_) | Termination::Jump(_) | Termination::Final(_) => {
+                    (tree.succ(module, leaf), Edge::Handler(e))
+                }
             };
             self.graph.add_edge(running, node(to), edge);
             if event.termination == Termination::Continue {
@@ -198,7 +203,13 @@ impl Cfg {
     pub fn live(&self, edge: Edge) -> bool {
         match edge {
             Edge::Enter(s) | Edge::Request(s) => !self.dead[s.index()],
-            _ => true,
+            Edge::Flow
+            | Edge::Done(_)
+            | Edge::Repeat
+            | Edge::Fire(_)
+            | Edge::Handler(_)
+            | Edge::Finish(_)
+            | Edge::Resume(_) => true,
         }
     }
 

@@ -42,11 +42,11 @@ pub fn report(
             && match edge {
                 Edge::Request(s) => match module.states[s].kind {
                     StateKind::Leaf(a) => !moves(a),
-                    _ => true,
+                    StateKind::Compound(_) | StateKind::Final(_) => true,
                 },
                 Edge::Fire(e) | Edge::Handler(e) | Edge::Finish(e) => !handler_moves[e.index()],
                 Edge::Resume(_) => false,
-                _ => true,
+                Edge::Flow | Edge::Enter(_) | Edge::Done(_) | Edge::Repeat => true,
             }
     };
     let loops: Vec<EdgeIndex> = cfg
@@ -60,7 +60,14 @@ pub fn report(
                         Termination::Jump(_) | Termination::Repeat(_)
                     )
             }
-            _ => false,
+            Edge::Flow
+            | Edge::Enter(_)
+            | Edge::Request(_)
+            | Edge::Done(_)
+            | Edge::Repeat
+            | Edge::Fire(_)
+            | Edge::Finish(_)
+            | Edge::Resume(_) => false,
         })
         .map(|e| e.id())
         .collect();
@@ -133,13 +140,18 @@ fn diagnostic(
         Termination::Repeat(Some(s)) => {
             format!("`REPEAT_TASK` starts `{}` again", module.state_path(s))
         }
-        _ => "`REPEAT_TASK` starts the interrupted task again".to_string(),
+        // Only jumps and repeats close a loop.
+        Termination::Repeat(None)
+        | Termination::Next
+        | Termination::Continue
+        | Termination::Abort(_)
+        | Termination::Final(_) => "`REPEAT_TASK` starts the interrupted task again".to_string(),
     };
     let mut leaves: Vec<u32> = nodes
         .iter()
         .filter_map(|&n| match cfg.graph[n] {
             Node::Running(s) => Some(tree.entry(s)),
-            _ => None,
+            Node::Entry(_) | Node::Exit(_) | Node::End | Node::Hub(_) => None,
         })
         .collect();
     leaves.sort_unstable();

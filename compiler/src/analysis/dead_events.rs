@@ -174,7 +174,7 @@ fn never_holds(cx: &Context, event: &EventTransition, c: Handle<Condition>) -> D
             .parameters
             .get(parameter.0 as usize)
             .and_then(|def| Some((def, &p.skills.get(def.skill?.0 as usize)?.name))),
-        _ => None,
+        Condition::Known { .. } | Condition::InState { .. } | Condition::Const(_) => None,
     };
     let Some((def, skill)) = skilled else {
         return Diagnostic::warning(

@@ -126,7 +126,7 @@ fn diagnostic(module: &Module, profile: &Profile, s: Handle<State>, why: &Why) -
                     .labels
                     .get(label.0 as usize)
                     .map_or("?", String::as_str),
-                _ => "?",
+                Condition::Compare { .. } | Condition::InState { .. } | Condition::Const(_) => "?",
             };
             let mut d = Diagnostic::warning(
                 codes::DEAD_TASK,

@@ -64,8 +64,10 @@ impl State {
 
     /// The action requested (while it runs).
     fn request(self, flight: Flight, a: Handle<ActionCall>) -> State {
+        if self.bits == 0 {
+            return self;
+        }
         match flight {
-            _ if self.bits == 0 => self,
             Flight::TakeOff => State {
                 bits: AIR,
                 took_off: a.index() as u32,
@@ -75,7 +77,7 @@ impl State {
                 bits: (self.bits & !ON_GROUND) | RECOVERED,
                 ..self
             },
-            _ => self,
+            Flight::Airborne | Flight::Land | Flight::Any => self,
         }
     }
 
@@ -87,7 +89,9 @@ impl State {
                 took_off: NONE,
                 landed: a.index() as u32,
             },
-            _ => self.request(flight, a),
+            Flight::Land | Flight::TakeOff | Flight::Airborne | Flight::Any => {
+                self.request(flight, a)
+            }
         }
     }
 }
@@ -109,7 +113,7 @@ impl Flow<'_> {
     fn leaf_action(&self, s: Handle<crate::ir::State>) -> Option<Handle<ActionCall>> {
         match self.module.states[s].kind {
             StateKind::Leaf(a) => Some(a),
-            _ => None,
+            StateKind::Compound(_) | StateKind::Final(_) => None,
         }
     }
 
@@ -134,7 +138,7 @@ impl Flow<'_> {
                     let done = self.leaf_action(s).map_or(f, |a| f.done(self.flight(a), a));
                     self.handler(e, done)
                 }
-                _ => self.handler(e, f),
+                Node::Entry(_) | Node::Exit(_) | Node::End | Node::Hub(_) => self.handler(e, f),
             },
             Edge::Resume(e) => {
                 let after = self.handler(e, f);
@@ -142,7 +146,7 @@ impl Flow<'_> {
                     Node::Running(s) => self
                         .leaf_action(s)
                         .map_or(after, |a| after.request(self.flight(a), a)),
-                    _ => after,
+                    Node::Entry(_) | Node::Exit(_) | Node::End | Node::Hub(_) => after,
                 }
             }
             Edge::Flow | Edge::Enter(_) | Edge::Repeat | Edge::Fire(_) => f,

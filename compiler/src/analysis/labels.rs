@@ -113,7 +113,7 @@ fn earliest_reach(tree: &Tree, cfg: &Cfg) -> Vec<u32> {
                 Some(t) => t,
                 None => continue,
             },
-            _ => to,
+            Node::Entry(_) | Node::Running(_) | Node::Exit(_) | Node::End => to,
         };
         if from < n && to < n && to < best[from] as usize {
             best[from] = to as u32;

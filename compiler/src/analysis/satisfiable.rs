@@ -205,7 +205,11 @@ impl Seen {
                         .or_default()
                         .add(comparison, v, c)
                         .map(|first| Contradiction::Pair { first, second: c }),
-                    _ => None,
+                    // A value of another type than the parameter's.
+                    (ParamType::Number | ParamType::Set, Value::Enum(_) | Value::Bool(_))
+                    | (ParamType::Enum, Value::Number(_) | Value::Bool(_))
+                    | (ParamType::Bool, Value::Number(_) | Value::Enum(_))
+                    | (ParamType::Task, Value::Number(_) | Value::Enum(_) | Value::Bool(_)) => None,
                 }
             }
         }
@@ -352,7 +356,11 @@ impl Discrete {
                     return self.first_excluded;
                 }
             }
-            _ => {}
+            Comparison::Less
+            | Comparison::LessOrEqual
+            | Comparison::Greater
+            | Comparison::GreaterOrEqual
+            | Comparison::Includes => {}
         }
         None
     }
@@ -392,7 +400,13 @@ impl Elements {
                 self.includes.push((v, c));
                 None
             }
-            _ => None,
+            (
+                Comparison::Less
+                | Comparison::LessOrEqual
+                | Comparison::Greater
+                | Comparison::GreaterOrEqual,
+                _,
+            ) => None,
         }
     }
 }

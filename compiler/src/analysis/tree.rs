@@ -137,7 +137,9 @@ impl Skills {
                 crate::ir::Condition::Compare { parameter, .. } => {
                     profile.parameters.get(parameter.0 as usize)?.skill
                 }
-                _ => None,
+                crate::ir::Condition::Known { .. }
+                | crate::ir::Condition::InState { .. }
+                | crate::ir::Condition::Const(_) => None,
             })
             .collect();
         needed.sort();

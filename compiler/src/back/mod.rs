@@ -222,7 +222,7 @@ impl Emitter<'_, '_> {
                     ir::Outcome::Failed => rt::Outcome::Failed,
                 }),
                 // Not a final state (an invalid module): a jump the verifier refuses.
-                _ => rt::Termination::Jump(NONE),
+                StateKind::Compound(_) | StateKind::Leaf(_) => rt::Termination::Jump(NONE),
             },
         };
         self.program.events.push(rt::Event {

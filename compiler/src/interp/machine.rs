@@ -233,7 +233,9 @@ impl<'a> Machine<'a> {
             Termination::Continue => match (&h.interrupted, h.preempted) {
                 (Status::Done, _) => self.walk(Walk::BodyDone),
                 (Status::Running, false) => {}
-                _ => self.request(self.leaf_action(), self.leaf_by()),
+                (Status::Running, true) | (Status::Failed(_), _) => {
+                    self.request(self.leaf_action(), self.leaf_by())
+                }
             },
             // S11c
             Termination::Repeat(target) => {
@@ -251,7 +253,7 @@ impl<'a> Machine<'a> {
             // S11f, S11g
             Termination::Final(state) => match self.module.states[state].kind {
                 StateKind::Final(outcome) => self.end(outcome),
-                _ => self.end(Outcome::Failed),
+                StateKind::Compound(_) | StateKind::Leaf(_) => self.end(Outcome::Failed),
             },
         }
     }
@@ -392,7 +394,9 @@ impl<'a> Machine<'a> {
         let leaf = self.path.last().expect("a leaf is active").state;
         match self.module.states[leaf].kind {
             StateKind::Leaf(action) => action,
-            _ => unreachable!("the top of the path is a leaf while an action runs"),
+            StateKind::Compound(_) | StateKind::Final(_) => {
+                unreachable!("the top of the path is a leaf while an action runs")
+            }
         }
     }
 
@@ -480,11 +484,11 @@ impl<'a> Machine<'a> {
             Source::ActionOutcome => match &self.reported {
                 Some(Status::Done) => index("success"),
                 Some(Status::Failed(_)) => index("failure"),
-                _ => None,
+                Some(Status::Running) | None => None,
             },
             Source::ActionFailure => match &self.reported {
                 Some(Status::Failed(reason)) if def.ty == ParamType::Enum => index(reason),
-                _ => None,
+                Some(Status::Failed(_) | Status::Done | Status::Running) | None => None,
             },
         }
     }
@@ -501,10 +505,16 @@ fn compare(actual: &ParamValue, comparison: Comparison, expected: Value) -> bool
                 Comparison::Includes => items.contains(&b),
                 Comparison::Equal => items.as_slice() == [b],
                 Comparison::NotEqual => items.as_slice() != [b],
-                _ => false,
+                Comparison::Less
+                | Comparison::LessOrEqual
+                | Comparison::Greater
+                | Comparison::GreaterOrEqual => false,
             };
         }
-        _ => None,
+        // A value of another type than the parameter's.
+        (ParamValue::Number(_) | ParamValue::Set(_), Value::Enum(_) | Value::Bool(_))
+        | (ParamValue::Enum(_), Value::Number(_) | Value::Bool(_))
+        | (ParamValue::Bool(_), Value::Number(_) | Value::Enum(_)) => None,
     };
     let Some(ordering) = ordering else {
         return false;
@@ -528,6 +538,6 @@ fn tests_outcome(module: &Module, profile: &Profile, event: &EventTransition) ->
             profile.parameter(parameter).source,
             Source::ActionOutcome | Source::ActionFailure
         ),
-        _ => false,
+        Condition::Known { .. } | Condition::InState { .. } | Condition::Const(_) => false,
     })
 }

@@ -52,7 +52,7 @@ impl Trace {
     pub fn end(&self) -> Option<End> {
         match self.entries.last() {
             Some(Entry::End { end, .. }) => Some(*end),
-            _ => None,
+            Some(Entry::Request { .. } | Entry::Fire { .. }) | None => None,
         }
     }
 

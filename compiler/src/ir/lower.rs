@@ -103,7 +103,7 @@ fn link_siblings(states: &mut Arena<State>) {
     for s in states.handles() {
         let count = match &states[s].kind {
             StateKind::Compound(children) => children.len(),
-            _ => 0,
+            StateKind::Leaf(_) | StateKind::Final(_) => 0,
         };
         for i in 1..count {
             if let StateKind::Compound(c) = &states[s].kind {
@@ -265,7 +265,10 @@ impl Lowering<'_> {
                     state,
                     negated: false,
                 } if within(scope, state) => {}
-                _ => guard.push(c),
+                Condition::InState { .. }
+                | Condition::Compare { .. }
+                | Condition::Known { .. }
+                | Condition::Const(_) => guard.push(c),
             }
         }
         (scope, scope_condition, guard)

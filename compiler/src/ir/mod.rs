@@ -143,7 +143,12 @@ impl ActionCall {
                 {
                     Some(label)
                 }
-                _ => None,
+                crate::mission::ArgValue::Label(_)
+                | crate::mission::ArgValue::Number(_)
+                | crate::mission::ArgValue::Point(_)
+                | crate::mission::ArgValue::Enum(_)
+                | crate::mission::ArgValue::Bool(_)
+                | crate::mission::ArgValue::Text(_) => None,
             })
     }
 
@@ -205,7 +210,7 @@ impl Module {
     pub fn children(&self, state: Handle<State>) -> &[Handle<State>] {
         match &self.states[state].kind {
             StateKind::Compound(children) => children,
-            _ => &[],
+            StateKind::Leaf(_) | StateKind::Final(_) => &[],
         }
     }
 

@@ -118,7 +118,11 @@ fn pinned(module: &Module, live_events: &[bool]) -> Vec<bool> {
             Termination::Repeat(Some(t)) | Termination::Abort(Some(t)) if t != event.scope => {
                 Some(t)
             }
-            _ => None,
+            Termination::Repeat(_)
+            | Termination::Abort(_)
+            | Termination::Next
+            | Termination::Continue
+            | Termination::Final(_) => None,
         };
         let mut at = target;
         while let Some(s) = at {

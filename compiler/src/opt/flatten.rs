@@ -36,7 +36,7 @@ pub fn run(module: &mut Module, profile: &Profile) -> bool {
             Termination::Abort(Some(t)) => targets[t.index()].abort = true,
             Termination::Repeat(None) => repeat_leaf = true,
             Termination::Abort(None) => abort_leaf = true,
-            _ => {}
+            Termination::Next | Termination::Continue | Termination::Final(_) => {}
         }
     }
     let order = module.tree();
@@ -65,7 +65,7 @@ pub fn run(module: &mut Module, profile: &Profile) -> bool {
                         .any(|e| matches!(*e, Effect::SkillOn(j) | Effect::SkillOff(j) if j == k))
                 })
             }
-            _ => false,
+            Condition::Known { .. } | Condition::InState { .. } | Condition::Const(_) => false,
         });
         let tests_x = outer.guard.iter().any(|g| {
             matches!(module.conditions[*g],

@@ -217,7 +217,11 @@ impl Folder<'_> {
                 }
                 (ParamType::Set, Value::Number(v)) => v.is_nan() || ordering,
                 (ParamType::Enum, Value::Enum(_)) | (ParamType::Bool, Value::Bool(_)) => ordering,
-                _ => true,
+                // A value of another type than the parameter's.
+                (ParamType::Number | ParamType::Set, Value::Enum(_) | Value::Bool(_))
+                | (ParamType::Enum, Value::Number(_) | Value::Bool(_))
+                | (ParamType::Bool, Value::Number(_) | Value::Enum(_))
+                | (ParamType::Task, Value::Number(_) | Value::Enum(_) | Value::Bool(_)) => true,
             };
         never.then_some(false)
     }

@@ -27,7 +27,8 @@ pub fn redirect_states(module: &mut Module, to: impl Fn(Handle<State>) -> Handle
             Termination::Repeat(t) => Termination::Repeat(t.map(&to)),
             Termination::Abort(t) => Termination::Abort(t.map(&to)),
             Termination::Jump(t) => Termination::Jump(to(t)),
-            other => other,
+            // Final states are never merged.
+            other @ (Termination::Next | Termination::Continue | Termination::Final(_)) => other,
         };
     }
 }
@@ -174,7 +175,7 @@ pub fn compact(module: &mut Module) {
                     children.iter_mut().for_each(|c| *c = states.get(*c));
                 }
                 StateKind::Leaf(a) => *a = actions.get(*a),
-                _ => {}
+                StateKind::Compound(_) | StateKind::Final(_) => {}
             }
         }
     }
@@ -212,7 +213,7 @@ fn remap_event(
         Termination::Abort(t) => Termination::Abort(t.map(|t| states.get(t))),
         Termination::Jump(t) => Termination::Jump(states.get(t)),
         Termination::Final(f) => Termination::Final(states.get(f)),
-        other => other,
+        other @ (Termination::Next | Termination::Continue) => other,
     };
 }
 

@@ -25,10 +25,16 @@ pub(crate) fn compare(actual: ParamRef<'_>, comparison: Comparison, expected: Ex
                 Comparison::Includes => items.contains(&b),
                 Comparison::Equal => items == [b],
                 Comparison::NotEqual => items != [b],
-                _ => false,
+                Comparison::Less
+                | Comparison::LessOrEqual
+                | Comparison::Greater
+                | Comparison::GreaterOrEqual => false,
             };
         }
-        _ => None,
+        // A value of another type than the parameter's.
+        (ParamRef::Number(_) | ParamRef::Set(_), Expected::Enum(_) | Expected::Bool(_))
+        | (ParamRef::Enum(_), Expected::Number(_) | Expected::Bool(_))
+        | (ParamRef::Bool(_), Expected::Number(_) | Expected::Enum(_)) => None,
     };
     let Some(ordering) = ordering else {
         return false;

@@ -377,7 +377,7 @@ impl<'p> Machine<'p> {
             Termination::Continue => match (h.interrupted, h.preempted) {
                 (Status::Done, _) => self.walk(io, Walk::BodyDone),
                 (Status::Running, false) => {}
-                _ => {
+                (Status::Running, true) | (Status::Failed(_), _) => {
                     self.announce(io, self.leaf_call, By::Task(leaf));
                     self.command(io, self.leaf_call);
                 }
@@ -696,7 +696,7 @@ impl<'p> Machine<'p> {
             Source::ActionOutcome => match self.reported {
                 Some(Status::Done) => word(self.outcome_words[parameter as usize][0]),
                 Some(Status::Failed(_)) => word(self.outcome_words[parameter as usize][1]),
-                _ => None,
+                Some(Status::Running) | None => None,
             },
             Source::ActionFailure => match self.reported {
                 Some(Status::Failed(reason))
@@ -704,7 +704,7 @@ impl<'p> Machine<'p> {
                 {
                     Some(ParamRef::Enum(reason))
                 }
-                _ => None,
+                Some(Status::Failed(_) | Status::Done | Status::Running) | None => None,
             },
         }
     }

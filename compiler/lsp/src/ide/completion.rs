@@ -111,7 +111,7 @@ fn values(
             match arg.ty {
                 ArgType::Enum => words(&arg.values, &slot),
                 ArgType::Bool => yes_no(&slot),
-                _ => Vec::new(),
+                ArgType::Number | ArgType::Integer | ArgType::Point | ArgType::Text => Vec::new(),
             }
         }
         Role::Parameter => parameters(profile, &slot),
@@ -124,7 +124,7 @@ fn values(
             match def.ty {
                 ParamType::Enum => words(&def.values, &slot),
                 ParamType::Bool => yes_no(&slot),
-                _ => Vec::new(),
+                ParamType::Number | ParamType::Set | ParamType::Task => Vec::new(),
             }
         }
         Role::TaskReference => tasks(tree, typed, &slot, incomplete),

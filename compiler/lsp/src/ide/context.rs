@@ -57,7 +57,11 @@ pub(crate) fn locate(tree: &Tree, o: usize) -> At {
         }
         let open = match content(tree, start) {
             At::Content { parent } => parent,
-            _ => None,
+            At::ElementName { .. }
+            | At::EndTagName { .. }
+            | At::AttributeName { .. }
+            | At::AttributeValue { .. }
+            | At::Nowhere => None,
         };
         return At::EndTagName { word: name, open };
     }

@@ -36,7 +36,18 @@ pub fn definition(text: &str, offset: usize, profile: &Profile) -> Vec<Span> {
             .filter(|(label, _)| label == written)
             .filter_map(|(_, a)| tree.attr_at(a).value)
             .collect(),
-        _ => Vec::new(),
+        Role::Label(LabelRole::Write)
+        | Role::Action
+        | Role::Skill
+        | Role::ArgumentName(_)
+        | Role::ArgumentValue(..)
+        | Role::Parameter
+        | Role::Comparison { .. }
+        | Role::ConditionValue { .. }
+        | Role::TaskName
+        | Role::EventName
+        | Role::Mode
+        | Role::Other => Vec::new(),
     }
 }
 

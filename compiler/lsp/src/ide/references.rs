@@ -138,7 +138,15 @@ pub(crate) fn find(
                 name: tree.value(tree.attr_at(attr)).trim().to_string(),
             })
         }
-        _ => Err(NOTHING.to_string()),
+        Role::Action
+        | Role::Skill
+        | Role::ArgumentName(_)
+        | Role::ArgumentValue(..)
+        | Role::Parameter
+        | Role::Comparison { .. }
+        | Role::ConditionValue { .. }
+        | Role::Mode
+        | Role::Other => Err(NOTHING.to_string()),
     }
 }
 
