@@ -1,4 +1,4 @@
-//! The compile-time feasibility checker against the simulator (issue 6): over generated
+//! The compile-time feasibility checker against the simulator: over generated
 //! missions in generated worlds, no mission that `tmlc --world` accepts (no TML1000-TML1005
 //! error) crashes or empties its battery when flown with the in-flight checks off, so that the
 //! compile-time checks alone are what keeps it safe. The share of rejected missions that would
