@@ -4,9 +4,10 @@
 //! events with their terminations; each with `file:line:col` when the debug section is there.
 //! Deterministic, and it only reads what the verifier has checked.
 
+use crate::binary::tags::TerminationKind;
 use crate::program::{
-    self, ArgValue, Comparison, Condition, Effect, Location, NONE, Outcome, ParamType, Program,
-    Range, Source, StateKind, Termination, Value,
+    self, ArgValue, Condition, Effect, Location, NONE, Program, Range, StateKind, Termination,
+    Value,
 };
 use crate::verify::Verified;
 use std::fmt::Write;
@@ -77,20 +78,13 @@ impl Listing<'_> {
             _ = writeln!(out, "  skill {i} {skill}");
         }
         for (i, param) in v.parameters.iter().enumerate() {
-            let ty = match param.ty {
-                ParamType::Number => "number",
-                ParamType::Set => "set of numbers",
-                ParamType::Enum => "enumeration",
-                ParamType::Bool => "yes/no",
-                ParamType::Task => "task",
-            };
-            let source = match param.source {
-                Source::Vehicle => "the vehicle",
-                Source::CurrentTask => "the current task",
-                Source::ActionOutcome => "the action's outcome",
-                Source::ActionFailure => "the action's failure",
-            };
-            _ = write!(out, "  parameter {i} {}: {ty} from {source}", param.name);
+            _ = write!(
+                out,
+                "  parameter {i} {}: {} from {}",
+                param.name,
+                param.ty.name(),
+                param.source.name()
+            );
             if !param.values.is_empty() {
                 _ = write!(out, " {{{}}}", program::join(&param.values, ", "));
             }
@@ -207,22 +201,14 @@ impl Listing<'_> {
                     .collect();
                 _ = write!(line, " do {}", calls.join("; "));
             }
-            let termination = match event.termination {
-                Termination::Next => "next".to_string(),
-                Termination::Continue => "continue".to_string(),
-                Termination::Repeat(s) => format!("repeat {}", self.target(s)),
-                Termination::Abort(s) => format!("abort {}", self.target(s)),
-                Termination::Jump(s) => format!("jump to {}", self.state_name(s)),
-                Termination::End(o) => format!(
-                    "end {}",
-                    match o {
-                        Outcome::Completed => "completed",
-                        Outcome::Aborted => "aborted",
-                        Outcome::Failed => "failed",
-                    }
-                ),
+            let kind = TerminationKind::of(&event.termination).name();
+            let target = match event.termination {
+                Termination::Next | Termination::Continue => String::new(),
+                Termination::Repeat(s) | Termination::Abort(s) => format!(" {}", self.target(s)),
+                Termination::Jump(s) => format!(" {}", self.state_name(s)),
+                Termination::End(o) => format!(" {}", o.name()),
             };
-            _ = write!(line, " then {termination}");
+            _ = write!(line, " then {kind}{target}");
             let location = self.location(|d| d.event_locations.get(e).copied());
             push_line(out, line, location);
         }
@@ -296,15 +282,7 @@ impl Listing<'_> {
                 value,
             } => {
                 let def = &p.vocabulary.parameters[parameter as usize];
-                let op = match comparison {
-                    Comparison::Equal => "=",
-                    Comparison::NotEqual => "!=",
-                    Comparison::Less => "<",
-                    Comparison::LessOrEqual => "<=",
-                    Comparison::Greater => ">",
-                    Comparison::GreaterOrEqual => ">=",
-                    Comparison::Includes => "includes",
-                };
+                let op = comparison.name();
                 let value = match value {
                     Value::Number(n) => p.numbers[n as usize].to_string(),
                     Value::Enum(v) => def.values[v as usize].to_string(),

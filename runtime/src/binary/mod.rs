@@ -9,6 +9,7 @@
 
 mod leb;
 mod read;
+pub mod tags;
 mod write;
 
 pub use read::read;
@@ -26,7 +27,7 @@ pub const VERSION: u16 = 2;
 pub const FLAG_DEBUG: u16 = 1;
 pub const HEADER_LEN: usize = 16;
 
-/// Section kinds, in the order they are stored.
+/// Section kinds, in the order they are stored (`ALL`, `name` and `TryFrom<u8>` in [`tags`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 #[repr(u8)]
 pub enum Section {
@@ -40,40 +41,6 @@ pub enum Section {
     Events = 8,
     Labels = 9,
     Debug = 10,
-}
-
-impl Section {
-    pub const ALL: [Section; 10] = [
-        Section::Vocabulary,
-        Section::Numbers,
-        Section::Points,
-        Section::Texts,
-        Section::Conditions,
-        Section::Calls,
-        Section::States,
-        Section::Events,
-        Section::Labels,
-        Section::Debug,
-    ];
-
-    pub fn from_kind(kind: u8) -> Option<Section> {
-        Section::ALL.get(usize::from(kind).wrapping_sub(1)).copied()
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Section::Vocabulary => "vocabulary",
-            Section::Numbers => "numbers",
-            Section::Points => "points",
-            Section::Texts => "texts",
-            Section::Conditions => "conditions",
-            Section::Calls => "calls",
-            Section::States => "states",
-            Section::Events => "events",
-            Section::Labels => "labels",
-            Section::Debug => "debug",
-        }
-    }
 }
 
 /// Why bytes were refused, and where.

@@ -5,6 +5,7 @@
 //! range starts, exit effects) in the canonical layout.
 
 use super::leb;
+use super::tags::{ArgKind, ConditionKind, TerminationKind, ValueKind};
 use super::write::{DEBUG_LEVEL, EFFECTS, GUARDED, LEAF, REPEATED};
 use super::{FLAG_DEBUG, HEADER_LEN, Layout, LoadError, MAGIC, Section, TaskPrefixes, VERSION};
 use crate::program::{
@@ -217,9 +218,7 @@ fn header_and_table(bytes: &[u8]) -> Result<(u16, Vec<(Section, usize, usize)>),
     for _ in 0..count {
         let at = c.at();
         let kind = c.u8().map_err(|e| table_error(e.offset, e.reason))?;
-        let Some(section) = Section::from_kind(kind) else {
-            return Err(table_error(at, format!("unknown section kind {kind}")));
-        };
+        let section = Section::try_from(kind).map_err(|e| table_error(at, e.to_string()))?;
         if let Some(&(previous, _, _)) = entries.last()
             && section <= previous
         {
@@ -299,21 +298,8 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
         let name = c.name()?;
         let at = c.at();
         let kind = c.u8()?;
-        let ty = match kind & 7 {
-            0 => ParamType::Number,
-            1 => ParamType::Set,
-            2 => ParamType::Enum,
-            3 => ParamType::Bool,
-            4 => ParamType::Task,
-            t => return Err(c.error_at(at, format!("unknown parameter type {t}"))),
-        };
-        let source = match kind >> 3 {
-            0 => Source::Vehicle,
-            1 => Source::CurrentTask,
-            2 => Source::ActionOutcome,
-            3 => Source::ActionFailure,
-            s => return Err(c.error_at(at, format!("unknown parameter source {s}"))),
-        };
+        let ty = ParamType::try_from(kind & 7).map_err(|e| c.error_at(at, e.to_string()))?;
+        let source = Source::try_from(kind >> 3).map_err(|e| c.error_at(at, e.to_string()))?;
         parameters.push(Parameter {
             name,
             ty,
@@ -557,22 +543,19 @@ impl Reader {
             let at = c.at();
             let head = c.u8()?;
             let (kind, outcome) = (head & 7, head >> 3);
-            if kind != 5 && outcome != 0 {
+            let kind = TerminationKind::try_from(kind);
+            if kind != Ok(TerminationKind::End) && outcome != 0 {
                 return Err(c.error_at(at, format!("unknown termination bits {head:#04x}")));
             }
-            let termination = match kind {
-                0 => Termination::Next,
-                1 => Termination::Continue,
-                2 => Termination::Repeat(c.option()?),
-                3 => Termination::Abort(c.option()?),
-                4 => Termination::Jump(c.varint()?),
-                5 => Termination::End(match outcome {
-                    0 => Outcome::Completed,
-                    1 => Outcome::Aborted,
-                    2 => Outcome::Failed,
-                    o => return Err(c.error_at(at, format!("unknown outcome {o}"))),
-                }),
-                k => return Err(c.error_at(at, format!("unknown termination kind {k}"))),
+            let termination = match kind.map_err(|e| c.error_at(at, e.to_string()))? {
+                TerminationKind::Next => Termination::Next,
+                TerminationKind::Continue => Termination::Continue,
+                TerminationKind::Repeat => Termination::Repeat(c.option()?),
+                TerminationKind::Abort => Termination::Abort(c.option()?),
+                TerminationKind::Jump => Termination::Jump(c.varint()?),
+                TerminationKind::End => Termination::End(
+                    Outcome::try_from(outcome).map_err(|e| c.error_at(at, e.to_string()))?,
+                ),
             };
             let guard = self.guard(c, false)?;
             let count = c.count()?;
@@ -693,29 +676,27 @@ fn condition(c: &mut Cursor) -> Result<Condition, LoadError> {
     if head & 3 != 0 && head >> 3 != 0 {
         return bad(format!("unknown condition bits {head:#04x}"));
     }
-    Ok(match head & 3 {
-        0 => {
+    let kind = match ConditionKind::try_from(head & 3) {
+        Ok(kind) => kind,
+        Err(e) => return bad(e.to_string()),
+    };
+    Ok(match kind {
+        ConditionKind::Compare => {
             if head & 0x80 != 0 {
                 return bad(format!("unknown condition bits {head:#04x}"));
             }
-            let comparison = match head >> 2 & 7 {
-                0 => Comparison::Equal,
-                1 => Comparison::NotEqual,
-                2 => Comparison::Less,
-                3 => Comparison::LessOrEqual,
-                4 => Comparison::Greater,
-                5 => Comparison::GreaterOrEqual,
-                6 => Comparison::Includes,
-                k => return bad(format!("unknown comparison {k}")),
+            let comparison = match Comparison::try_from(head >> 2 & 7) {
+                Ok(comparison) => comparison,
+                Err(e) => return bad(e.to_string()),
             };
             let parameter = c.varint()?;
             let value_at = c.at();
             let payload = c.varint()?;
-            let value = match head >> 5 & 3 {
-                0 => Value::Number(payload),
-                1 => Value::Enum(payload),
-                2 => Value::Bool(boolean(c, value_at, payload)?),
-                k => return bad(format!("unknown value kind {k}")),
+            let value = match ValueKind::try_from(head >> 5 & 3) {
+                Ok(ValueKind::Number) => Value::Number(payload),
+                Ok(ValueKind::Enum) => Value::Enum(payload),
+                Ok(ValueKind::Bool) => Value::Bool(boolean(c, value_at, payload)?),
+                Err(e) => return bad(e.to_string()),
             };
             Condition::Compare {
                 parameter,
@@ -723,15 +704,15 @@ fn condition(c: &mut Cursor) -> Result<Condition, LoadError> {
                 value,
             }
         }
-        1 => Condition::Known {
+        ConditionKind::Known => Condition::Known {
             label: c.varint()?,
             known: flag,
         },
-        2 => Condition::InState {
+        ConditionKind::InState => Condition::InState {
             state: c.varint()?,
             negated: flag,
         },
-        _ => Condition::Const(flag),
+        ConditionKind::Const => Condition::Const(flag),
     })
 }
 
@@ -741,14 +722,14 @@ fn argument(c: &mut Cursor) -> Result<Argument, LoadError> {
     let index = (code >> 3) as u32;
     let payload_at = c.at();
     let payload = c.varint()?;
-    let value = match code & 7 {
-        0 => ArgValue::Number(payload),
-        1 => ArgValue::Point(payload),
-        2 => ArgValue::Enum(payload),
-        3 => ArgValue::Bool(boolean(c, payload_at, payload)?),
-        4 => ArgValue::Text(payload),
-        5 => ArgValue::Label(payload),
-        k => return Err(c.error_at(at, format!("unknown argument kind {k}"))),
+    let kind = ArgKind::try_from((code & 7) as u8).map_err(|e| c.error_at(at, e.to_string()))?;
+    let value = match kind {
+        ArgKind::Number => ArgValue::Number(payload),
+        ArgKind::Point => ArgValue::Point(payload),
+        ArgKind::Enum => ArgValue::Enum(payload),
+        ArgKind::Bool => ArgValue::Bool(boolean(c, payload_at, payload)?),
+        ArgKind::Text => ArgValue::Text(payload),
+        ArgKind::Label => ArgValue::Label(payload),
     };
     Ok(Argument { index, value })
 }

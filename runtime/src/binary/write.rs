@@ -7,6 +7,7 @@
 //! and `write(read(bytes)) == bytes` for every file the reader accepts.
 
 use super::leb::Out;
+use super::tags::{ArgKind, ConditionKind, TerminationKind, ValueKind};
 use super::{FLAG_DEBUG, HEADER_LEN, MAGIC, Section, VERSION};
 use crate::program::{
     ArgValue, Condition, Debug, Effect, Location, Name, Program, StateKind, Termination, Value,
@@ -110,24 +111,29 @@ fn condition(out: &mut Out, condition: &Condition) {
             comparison,
             value,
         } => {
-            let (value_kind, payload) = match value {
-                Value::Number(i) => (0, i),
-                Value::Enum(i) => (1, i),
-                Value::Bool(v) => (2, u32::from(v)),
+            let payload = match value {
+                Value::Number(i) | Value::Enum(i) => i,
+                Value::Bool(v) => u32::from(v),
             };
-            out.0.push((comparison as u8) << 2 | value_kind << 5);
+            out.0.push(
+                ConditionKind::Compare as u8
+                    | (comparison as u8) << 2
+                    | (ValueKind::of(&value) as u8) << 5,
+            );
             out.varint(parameter);
             out.varint(payload);
         }
         Condition::Known { label, known } => {
-            out.0.push(1 | u8::from(known) << 2);
+            out.0
+                .push(ConditionKind::Known as u8 | u8::from(known) << 2);
             out.varint(label);
         }
         Condition::InState { state, negated } => {
-            out.0.push(2 | u8::from(negated) << 2);
+            out.0
+                .push(ConditionKind::InState as u8 | u8::from(negated) << 2);
             out.varint(state);
         }
-        Condition::Const(v) => out.0.push(3 | u8::from(v) << 2),
+        Condition::Const(v) => out.0.push(ConditionKind::Const as u8 | u8::from(v) << 2),
     }
 }
 
@@ -140,14 +146,15 @@ fn calls(out: &mut Out, program: &Program) {
             .unwrap_or(&[]);
         out.varint(arguments.len() as u32);
         for argument in arguments {
-            let (kind, payload) = match argument.value {
-                ArgValue::Number(i) => (0, i),
-                ArgValue::Point(i) => (1, i),
-                ArgValue::Enum(i) => (2, i),
-                ArgValue::Bool(b) => (3, u32::from(b)),
-                ArgValue::Text(i) => (4, i),
-                ArgValue::Label(i) => (5, i),
+            let payload = match argument.value {
+                ArgValue::Number(i)
+                | ArgValue::Point(i)
+                | ArgValue::Enum(i)
+                | ArgValue::Text(i)
+                | ArgValue::Label(i) => i,
+                ArgValue::Bool(b) => u32::from(b),
             };
+            let kind = ArgKind::of(&argument.value) as u64;
             out.varint64(u64::from(argument.index) << 3 | kind);
             out.varint(payload);
         }
@@ -204,15 +211,14 @@ fn states(out: &mut Out, program: &Program) {
 fn events(out: &mut Out, program: &Program) {
     for event in &program.events {
         out.varint(event.scope);
-        let (kind, outcome, target) = match event.termination {
-            Termination::Next => (0, 0, None),
-            Termination::Continue => (1, 0, None),
-            Termination::Repeat(s) => (2, 0, Some(s.wrapping_add(1))),
-            Termination::Abort(s) => (3, 0, Some(s.wrapping_add(1))),
-            Termination::Jump(s) => (4, 0, Some(s)),
-            Termination::End(o) => (5, o as u8, None),
+        let (outcome, target) = match event.termination {
+            Termination::Next | Termination::Continue => (0, None),
+            Termination::Repeat(s) | Termination::Abort(s) => (0, Some(s.wrapping_add(1))),
+            Termination::Jump(s) => (0, Some(s)),
+            Termination::End(o) => (o as u8, None),
         };
-        out.0.push(kind | outcome << 3);
+        out.0
+            .push(TerminationKind::of(&event.termination) as u8 | outcome << 3);
         if let Some(target) = target {
             out.varint(target);
         }
