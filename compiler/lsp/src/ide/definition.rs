@@ -5,9 +5,10 @@
 //! stops at the first XML error: a reference still finds a task written after a half-typed tag.
 //! References resolve as the checker resolves them (`check::references::resolve_path`).
 
-use super::context::{self, At, LabelRole, Role, Tree};
+use super::context::{self, At, LabelRole, Role};
 use tml_compiler::Span;
 use tml_compiler::profile::Profile;
+use tml_compiler::syntax::tolerant::Tree;
 
 pub fn definition(text: &str, offset: usize, profile: &Profile) -> Vec<Span> {
     let tree = Tree::new(text);
@@ -35,7 +36,18 @@ pub fn definition(text: &str, offset: usize, profile: &Profile) -> Vec<Span> {
             .filter(|(label, _)| label == written)
             .filter_map(|(_, a)| tree.attr_at(a).value)
             .collect(),
-        _ => Vec::new(),
+        Role::Label(LabelRole::Write)
+        | Role::Action
+        | Role::Skill
+        | Role::ArgumentName(_)
+        | Role::ArgumentValue(..)
+        | Role::Parameter
+        | Role::Comparison { .. }
+        | Role::ConditionValue { .. }
+        | Role::TaskName
+        | Role::EventName
+        | Role::Mode
+        | Role::Other => Vec::new(),
     }
 }
 
