@@ -42,7 +42,7 @@ fn checked(text: &str) -> Vec<tml_compiler::Diagnostic> {
 
 /// (code, 0-based line) of each finding in `text`, as the server must publish them.
 fn expected(text: &str) -> Vec<(String, u64)> {
-    let index = tml_compiler::span::LineIndex::new(text);
+    let index = tml_compiler::LineIndex::new(text);
     checked(text)
         .iter()
         .map(|d| {

@@ -28,14 +28,12 @@ pub mod opt;
 pub mod profile;
 pub mod project;
 pub mod render;
-pub mod span;
-pub mod suggest;
 pub mod syntax;
 pub mod value;
 pub mod xsd;
 
 pub use diagnostic::{Diagnostic, Severity};
-pub use span::Span;
+pub use tml_diagnostics::{LineIndex, Span, span, suggest};
 /// The vehicle model the checks weigh missions against; its world is what `--world` and
 /// `tml.toml` name.
 pub use tml_vehicle as vehicle;

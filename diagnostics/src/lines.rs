@@ -289,9 +289,17 @@ mod tests {
             let start = before.rfind('\n').map_or(0, |i| i + 1);
             for unit in units {
                 let column = measure(&text[start..offset], unit);
-                assert_eq!(index.position(offset, unit), (line, column), "{offset} {unit:?}");
+                assert_eq!(
+                    index.position(offset, unit),
+                    (line, column),
+                    "{offset} {unit:?}"
+                );
                 if !text[offset..].starts_with('\n') {
-                    assert_eq!(index.offset(line, column, unit), offset, "{offset} {unit:?}");
+                    assert_eq!(
+                        index.offset(line, column, unit),
+                        offset,
+                        "{offset} {unit:?}"
+                    );
                 }
             }
         }

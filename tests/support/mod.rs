@@ -96,7 +96,7 @@ pub fn json(name: &str, text: &str, checked: &Checked) -> String {
 
 /// Codes and 1-based lines of every diagnostic, as `TML0113@11`.
 pub fn codes_and_lines(text: &str, checked: &Checked) -> Vec<String> {
-    let index = tml_compiler::span::LineIndex::new(text);
+    let index = tml_compiler::LineIndex::new(text);
     checked
         .diagnostics
         .iter()

@@ -3,7 +3,7 @@
 //! the mission file.
 
 use crate::ir::Module;
-use crate::span::{LineIndex, Span};
+use crate::{LineIndex, Span};
 use tml_runtime::program::{Debug, Location};
 
 /// The mission file a debug section points into.

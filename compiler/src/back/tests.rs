@@ -1,9 +1,9 @@
 use super::{DebugInput, emit};
+use crate::LineIndex;
 use crate::compile::{Options, compile_source};
 use crate::ir::{self, Module, StateKind};
 use crate::limits::Limits;
 use crate::profile::Profile;
-use crate::span::LineIndex;
 use tml_runtime::program::{self as rt, NONE, Program};
 
 const SEARCH: &str = include_str!("../../../missions/search_5_1.xml");

@@ -33,9 +33,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     format!("the vehicle profile has no action `{written}`"),
                     name_span,
                 );
-                if let Some(better) =
-                    crate::suggest::closest_name(written, &self.profile.action_names)
-                {
+                if let Some(better) = self.profile.action_names.closest(written) {
                     d = d.with_replacement(
                         format!("did you mean `{better}`?"),
                         name_span,
@@ -188,7 +186,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 format!("action `{}` takes no argument `{written}`", def.name),
                 name_span,
             );
-            if let Some(better) = crate::suggest::closest_name(written, &def.argument_names) {
+            if let Some(better) = def.argument_names.closest(written) {
                 d = d.with_replacement(
                     format!("did you mean `{better}`?"),
                     name_span,

@@ -162,9 +162,7 @@ impl<'a> Checker<'_, 'a> {
                 format!("the vehicle profile has no parameter `{written}`"),
                 pspan,
             );
-            if let Some(better) =
-                crate::suggest::closest_name(written, &self.profile.parameter_names)
-            {
+            if let Some(better) = self.profile.parameter_names.closest(written) {
                 d = d.with_replacement(
                     format!("did you mean `{better}`?"),
                     pspan,

@@ -374,9 +374,7 @@ impl<'a> Checker<'_, 'a> {
                     format!("the vehicle profile has no skill `{written}`"),
                     span,
                 );
-                if let Some(better) =
-                    crate::suggest::closest_name(written, &self.profile.skill_names)
-                {
+                if let Some(better) = self.profile.skill_names.closest(written) {
                     d = d.with_replacement(
                         format!("did you mean `{better}`?"),
                         span,

@@ -5,6 +5,10 @@
 /// keyed hash buys nothing: an untrusted name only probes. FxHash is several times cheaper.
 type Map<V> = rustc_hash::FxHashMap<String, V>;
 
+/// Names fold as "did you mean" compares them: case-folded, with runs of spaces and
+/// underscores made one space, so that `go to point`, `Go_To_Point` and `GO_TO_POINT` fold alike.
+pub use crate::suggest::fold;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Found {
     /// The canonical name or a current alias (the paper's spellings): silent.
@@ -80,20 +84,9 @@ impl NameIndex {
     pub fn current_spellings(&self) -> impl Iterator<Item = &str> {
         self.spellings.iter().map(String::as_str)
     }
-}
 
-/// Case-folded form with runs of spaces and underscores made one space, so that
-/// `go to point`, `Go_To_Point` and `GO_TO_POINT` fold alike.
-pub fn fold(name: &str) -> String {
-    let mut out = String::with_capacity(name.len());
-    for word in name
-        .split(|c: char| c.is_whitespace() || c == '_')
-        .filter(|w| !w.is_empty())
-    {
-        if !out.is_empty() {
-            out.push(' ');
-        }
-        out.extend(word.chars().flat_map(char::to_lowercase));
+    /// The current spelling closest to `written`, for "did you mean".
+    pub fn closest(&self, written: &str) -> Option<&str> {
+        crate::suggest::closest(written, self.current_spellings())
     }
-    out
 }

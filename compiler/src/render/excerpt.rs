@@ -9,7 +9,7 @@
 //! the file's [`LineIndex`] and the columns it shows; the file is never scanned.
 
 use super::window::{self, Shown};
-use crate::span::{LineIndex, Span};
+use crate::{LineIndex, Span};
 use codespan_reporting::files::{Error, Files, Location};
 use codespan_reporting::term::Config;
 use std::ops::Range;

@@ -11,7 +11,7 @@ use super::preview::preview;
 use super::shorten::shorten;
 use super::{HumanOptions, SourceFile};
 use crate::diagnostic::{Diagnostic, Severity};
-use crate::span::{LineIndex, Span};
+use crate::{LineIndex, Span};
 use codespan_reporting::diagnostic::{
     Diagnostic as CsDiagnostic, Label as CsLabel, Severity as CsSeverity,
 };

@@ -2,7 +2,7 @@
 
 use super::SourceFile;
 use crate::diagnostic::{Diagnostic, Label, Severity};
-use crate::span::{LineIndex, Span};
+use crate::{LineIndex, Span};
 use serde_json::{Value, json};
 
 fn position(index: &LineIndex, span: Span) -> serde_json::Map<String, Value> {

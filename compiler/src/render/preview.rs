@@ -2,8 +2,8 @@
 //! around the edited text the way [`window`](super::window) cuts the source lines above it.
 
 use super::window::{self, ELLIPSIS, Shown};
+use crate::LineIndex;
 use crate::diagnostic::{Edit, Suggestion};
-use crate::span::LineIndex;
 use std::ops::Range;
 
 /// The most lines a preview shows; a suggestion that spans more is shown by its message alone.
