@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use support::{check_file, display_name, human, json, root};
 use tml_compiler::codes::{self, Code};
 use tml_compiler::render::{self, SourceFile};
-use tml_compiler::{Diagnostic, Severity};
+use tml_compiler::{Diagnostic, Level};
 
 #[derive(Debug)]
 struct Expectation {
@@ -139,7 +139,7 @@ fn every_broken_mission_draws_its_diagnostic() {
         let is_error = checked
             .diagnostics
             .iter()
-            .any(|d| d.code == expect.code && d.severity == Severity::Error);
+            .any(|d| d.code == expect.code && d.level == Level::Error);
         if is_error && checked.mission.is_some() {
             found.push(format!("{}: an error, yet a mission was built", stem(path)));
         }

@@ -23,7 +23,7 @@ use tml_compiler::compile::{self, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
-use tml_compiler::{Diagnostic, Severity};
+use tml_compiler::{Diagnostic, Level};
 
 /// Codes whose Example cannot be written inline and checked with the default limits; their Fix
 /// is still checked. Keep this list minimal: every other code's Example is run.
@@ -86,20 +86,20 @@ fn describe(diagnostics: &[Diagnostic]) -> String {
     }
     let all: Vec<String> = diagnostics
         .iter()
-        .map(|d| format!("{:?} {}: {}", d.severity, d.code, d.message))
+        .map(|d| format!("{:?} {}: {}", d.level, d.code, d.message))
         .collect();
     all.join("; ")
 }
 
 /// The severity the prose states, with its lines joined.
-fn stated_severity(prose: &str) -> Result<Severity, String> {
+fn stated_severity(prose: &str) -> Result<Level, String> {
     let prose = prose.split_whitespace().collect::<Vec<_>>().join(" ");
     match (
         prose.contains("This is an error."),
         prose.contains("This is a warning."),
     ) {
-        (true, false) => Ok(Severity::Error),
-        (false, true) => Ok(Severity::Warning),
+        (true, false) => Ok(Level::Error),
+        (false, true) => Ok(Level::Warning),
         _ => Err(r#"the prose must say either "This is an error." or "This is a warning.""#.into()),
     }
 }
@@ -108,7 +108,7 @@ fn stated_severity(prose: &str) -> Result<Severity, String> {
 fn example_problem(
     code: Code,
     prose: &str,
-    severity: Option<Severity>,
+    severity: Option<Level>,
     found: &[Diagnostic],
 ) -> Option<String> {
     let Some(own) = found.iter().find(|d| d.code == code) else {
@@ -125,7 +125,7 @@ fn example_problem(
         ));
     }
     match severity {
-        Some(stated) if own.severity != stated => Some(format!(
+        Some(stated) if own.level != stated => Some(format!(
             "the prose says {stated:?}, but the Example draws {}",
             describe(found)
         )),
@@ -302,25 +302,31 @@ fn blocks_are_found_in_their_section() {
     assert!(block(text, "Missing").is_err());
 }
 
-/// `docs/diagnostics.md` lists every code, in order, and no other, each with its summary (which
-/// the document may quote code in, or follow with the limit's default).
+/// `docs/diagnostics.md` lists every code, in order, and no other, each with the registry's level
+/// and its summary (which the document may quote code in, or follow with the limit's default).
 #[test]
 fn the_diagnostics_document_lists_every_code() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/diagnostics.md"))
         .expect("docs/diagnostics.md");
-    let listed: Vec<(String, String)> = text
+    let listed: Vec<(String, String, String)> = text
         .lines()
         .filter_map(|line| {
             let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            (cells.len() >= 5 && cells[1].starts_with("TML") && cells[1].len() == 7)
-                .then(|| (cells[1].to_string(), cells[3].to_string()))
+            (cells.len() >= 5 && cells[1].starts_with("TML") && cells[1].len() == 7).then(|| {
+                (
+                    cells[1].to_string(),
+                    cells[2].to_string(),
+                    cells[3].to_string(),
+                )
+            })
         })
         .collect();
     let plain = |s: &str| s.replace('`', "");
-    let codes_listed: Vec<&str> = listed.iter().map(|(c, _)| c.as_str()).collect();
+    let codes_listed: Vec<&str> = listed.iter().map(|(c, _, _)| c.as_str()).collect();
     let registered: Vec<String> = codes::ALL.iter().map(|i| i.code.to_string()).collect();
     assert_eq!(codes_listed, registered);
-    for ((code, summary), info) in listed.iter().zip(codes::ALL) {
+    for ((code, level, summary), info) in listed.iter().zip(codes::ALL) {
+        assert_eq!(level, info.level.as_str(), "{code}: the document's level");
         assert!(
             plain(summary).starts_with(&plain(info.summary)),
             "{code}: the document says {summary:?}, the registry {:?}",

@@ -14,7 +14,7 @@ use tml_compiler::compile::{self, Compiled, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
-use tml_compiler::{Diagnostic, Severity};
+use tml_compiler::{Diagnostic, Level};
 
 fn compile_file(path: &Path) -> (String, Compiled) {
     let text =
@@ -128,7 +128,7 @@ fn every_defect_draws_exactly_its_finding() {
         if compiled
             .diagnostics
             .iter()
-            .any(|d| d.severity != Severity::Warning)
+            .any(|d| d.level != Level::Warning)
             || compiled.module.is_none()
         {
             failures.push(format!(

@@ -14,7 +14,7 @@ use tml_compiler::interp::{By, Entry};
 use tml_compiler::ir::{Handle, Module, Termination};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{ParameterId, Profile};
-use tml_compiler::{Diagnostic, Severity, Span, codes};
+use tml_compiler::{Diagnostic, Level, Span, codes};
 
 /// A small deterministic generator (xorshift), so that a case is its seed.
 struct Rng(u64);
@@ -281,7 +281,7 @@ fn dead_event(module: &Module, span: Span) -> Option<String> {
 
 fn check_contract(text: &str, diagnostics: &[Diagnostic]) -> Result<(), TestCaseError> {
     for d in diagnostics.iter().filter(|d| d.code.0 / 100 == 8) {
-        prop_assert_eq!(d.severity, Severity::Warning);
+        prop_assert_eq!(d.level, Level::Warning);
         for span in std::iter::once(d.primary.span).chain(d.labels.iter().map(|l| l.span)) {
             prop_assert!(
                 span.end as usize <= text.len() && !span.is_empty(),

@@ -4,7 +4,7 @@
 mod support;
 
 use support::{check_file, codes_and_lines, display_name, human, json, shared};
-use tml_compiler::Severity;
+use tml_compiler::Level;
 use tml_compiler::codes;
 
 fn expect(relative: &str, expected: &[&str]) {
@@ -74,8 +74,8 @@ fn d0_file_draws_deprecation_warnings_only() {
     assert!(!checked.diagnostics.is_empty());
     for d in &checked.diagnostics {
         assert_eq!(
-            (d.severity, d.code),
-            (Severity::Warning, codes::DEPRECATED_D0),
+            (d.level, d.code),
+            (Level::Warning, codes::DEPRECATED_D0),
             "{}",
             d.message
         );

@@ -1,22 +1,15 @@
 //! The one diagnostic type of the whole compiler.
 //!
 //! Every pass reports problems as [`Diagnostic`] values and goes on; nothing prints. A diagnostic
-//! has one primary span (the exact element, attribute name or attribute value at fault),
-//! secondary labels, notes, help lines and suggestions (edits, with how sure they are). The
-//! renderers in [`crate::render`] turn them into text for people and JSON lines for tools;
+//! has a code, whose level (error or warning) the registry gives ([`crate::codes`]) and no call
+//! site chooses, one primary span (the exact element, attribute name or attribute value at
+//! fault), secondary labels, notes, help lines and suggestions (edits, with how sure they are).
+//! The renderers in [`crate::render`] turn them into text for people and JSON lines for tools;
 //! [`crate::fix`] applies the sure ones.
 
 use crate::codes::Code;
-use crate::span::Span;
+use crate::{Level, Span};
 use serde::Serialize;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Severity {
-    Error,
-    Warning,
-    Note,
-}
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Label {
@@ -71,7 +64,8 @@ pub struct Suggestion {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
-    pub severity: Severity,
+    /// The code's level ([`Code::level`]), unless the command line changed it.
+    pub level: Level,
     pub code: Code,
     pub message: String,
     pub primary: Label,
@@ -82,9 +76,10 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
-    pub fn new(severity: Severity, code: Code, message: impl Into<String>, span: Span) -> Self {
+    /// A diagnostic of `code` at `span`, at the code's level.
+    pub fn new(code: Code, message: impl Into<String>, span: Span) -> Self {
         Diagnostic {
-            severity,
+            level: code.level(),
             code,
             message: message.into(),
             primary: Label {
@@ -96,14 +91,6 @@ impl Diagnostic {
             help: Vec::new(),
             suggestions: Vec::new(),
         }
-    }
-
-    pub fn error(code: Code, message: impl Into<String>, span: Span) -> Self {
-        Self::new(Severity::Error, code, message, span)
-    }
-
-    pub fn warning(code: Code, message: impl Into<String>, span: Span) -> Self {
-        Self::new(Severity::Warning, code, message, span)
     }
 
     /// The text under the primary span.
@@ -156,7 +143,7 @@ impl Diagnostic {
     }
 
     pub fn is_error(&self) -> bool {
-        self.severity == Severity::Error
+        self.level == Level::Error
     }
 }
 

@@ -32,8 +32,8 @@ pub mod syntax;
 pub mod value;
 pub mod xsd;
 
-pub use diagnostic::{Diagnostic, Severity};
-pub use tml_diagnostics::{LineIndex, Span, span, suggest};
+pub use diagnostic::Diagnostic;
+pub use tml_diagnostics::{Level, LineIndex, Span, span, suggest};
 /// The vehicle model the checks weigh missions against; its world is what `--world` and
 /// `tml.toml` name.
 pub use tml_vehicle as vehicle;

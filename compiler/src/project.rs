@@ -39,7 +39,7 @@ pub fn parse(text: &str) -> Result<Project, Box<Diagnostic>> {
             Span::new(r.start, r.end)
         });
         Box::new(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::PROJECT_INVALID,
                 "the project file is not valid",
                 span,
@@ -120,7 +120,7 @@ pub fn load_needed(path: &Path, needed: Needed) -> Loaded {
         Ok(text) => text,
         Err(why) => {
             // The project file itself (TML1100), not a file it names (TML1101).
-            let d = Diagnostic::error(
+            let d = Diagnostic::new(
                 codes::PROJECT_INVALID,
                 format!("cannot read the project file `{}`: {why}", path.display()),
                 Span::UNKNOWN,
@@ -238,7 +238,7 @@ fn read(path: &Path) -> Result<String, String> {
 }
 
 fn unreadable(path: &Path, why: &str, span: Span) -> Diagnostic {
-    Diagnostic::error(
+    Diagnostic::new(
         codes::PROJECT_FILE,
         format!("cannot read `{}`: {why}", path.display()),
         span,
@@ -247,7 +247,7 @@ fn unreadable(path: &Path, why: &str, span: Span) -> Diagnostic {
 }
 
 fn broken(path: &Path, what: &str, span: Span) -> Diagnostic {
-    Diagnostic::error(
+    Diagnostic::new(
         codes::PROJECT_FILE,
         format!("the {what} `{}` has errors", path.display()),
         span,

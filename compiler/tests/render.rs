@@ -109,7 +109,7 @@ fn made(name: &'static str, text: String, diagnostic: impl Fn(&str) -> Diagnosti
 }
 
 fn error(message: &str, span: Span) -> Diagnostic {
-    Diagnostic::error(codes::UNKNOWN_ELEMENT, message, span)
+    Diagnostic::new(codes::UNKNOWN_ELEMENT, message, span)
 }
 
 fn cases() -> Vec<Case> {

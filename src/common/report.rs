@@ -9,7 +9,7 @@ use codespan_reporting::term::termcolor::{self, ColorSpec, StandardStream, Write
 use std::ffi::OsString;
 use std::io::{IsTerminal, Write};
 use tml_compiler::codes::Code;
-use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::render::{self, HumanOptions, SourceFile};
 
 /// `--color WHEN`, the same option in every command.
@@ -122,34 +122,18 @@ pub fn clap_error_json(rendered: &str) -> String {
     let first = lines.next().unwrap_or("");
     let message = first.strip_prefix("error: ").unwrap_or(first);
     let notes: Vec<String> = lines.map(str::to_string).collect();
-    render::json_message(Severity::Error, message, &notes)
+    render::json_message(Level::Error, message, &notes)
 }
 
 /// The kind of a one-line message, which colours its prefix as codespan-reporting colours a
 /// diagnostic's header.
-#[derive(Clone, Copy)]
-#[allow(dead_code)] // tmlrt writes errors only
-pub enum Level {
-    Error,
-    Warning,
-    Note,
-}
-
-impl Level {
-    fn severity(self) -> Severity {
-        match self {
-            Level::Error => Severity::Error,
-            Level::Warning => Severity::Warning,
-            Level::Note => Severity::Note,
-        }
-    }
-}
+pub use tml_compiler::Level;
 
 /// A problem to tell whoever reads standard error, people or tools: `level: text`, or in JSON
 /// mode a JSON line of the diagnostics' schema.
 pub fn problem(json: bool, color: bool, level: Level, text: &str) {
     if json {
-        let line = render::json_message(level.severity(), text, &[]);
+        let line = render::json_message(level, text, &[]);
         let _ = std::io::stderr().lock().write_all(line.as_bytes());
     } else {
         message(color, level, text);

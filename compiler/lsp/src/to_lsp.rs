@@ -5,8 +5,9 @@ use crate::ide;
 use crate::text::{Encoding, Text};
 use lsp_types as lsp;
 use std::collections::HashMap;
+use tml_compiler::Level;
 use tml_compiler::codes;
-use tml_compiler::diagnostic::{Diagnostic, Edit, Severity};
+use tml_compiler::diagnostic::{Diagnostic, Edit};
 
 pub fn diagnostic(
     d: &Diagnostic,
@@ -32,10 +33,10 @@ pub fn diagnostic(
         .collect();
     lsp::Diagnostic {
         range: text.range(d.primary.span, encoding),
-        severity: Some(match d.severity {
-            Severity::Error => lsp::DiagnosticSeverity::ERROR,
-            Severity::Warning => lsp::DiagnosticSeverity::WARNING,
-            Severity::Note => lsp::DiagnosticSeverity::INFORMATION,
+        severity: Some(match d.level {
+            Level::Error => lsp::DiagnosticSeverity::ERROR,
+            Level::Warning => lsp::DiagnosticSeverity::WARNING,
+            Level::Note => lsp::DiagnosticSeverity::INFORMATION,
         }),
         code: Some(lsp::NumberOrString::String(d.code.to_string())),
         code_description: explanations

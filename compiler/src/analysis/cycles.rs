@@ -143,7 +143,7 @@ fn diagnostic(
         })
         .collect();
     leaves.sort_unstable();
-    let mut d = Diagnostic::warning(
+    let mut d = Diagnostic::new(
         codes::IDLE_LOOP,
         format!(
             "event `{}` can loop without ever moving the vehicle",

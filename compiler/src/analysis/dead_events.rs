@@ -59,7 +59,7 @@ fn contradiction(
 ) -> Diagnostic {
     let span = |c| m.conditions.span(c);
     match clash {
-        Contradiction::Pair { first, second } => Diagnostic::warning(
+        Contradiction::Pair { first, second } => Diagnostic::new(
             codes::DEAD_EVENT,
             headline(event, "its conditions contradict each other"),
             span(*second),
@@ -70,7 +70,7 @@ fn contradiction(
         ))
         .with_label(span(*first), "this condition")
         .with_help("remove or correct one of the two conditions"),
-        Contradiction::Alone { condition, why } => Diagnostic::warning(
+        Contradiction::Alone { condition, why } => Diagnostic::new(
             codes::DEAD_EVENT,
             headline(
                 event,
@@ -109,7 +109,7 @@ fn dead_scope(cx: &Context, event: &EventTransition) -> Option<Diagnostic> {
         )
     };
     Some(
-        Diagnostic::warning(
+        Diagnostic::new(
             codes::DEAD_EVENT,
             headline(event, format_args!("task `{task}` never runs")),
             m.conditions.span(scope_condition),
@@ -155,7 +155,7 @@ fn unfed(cx: &Context, e: Handle<EventTransition>, event: &EventTransition) -> O
             Condition::Known { .. } | Condition::Const(true)
         )
     })?;
-    let d = Diagnostic::warning(
+    let d = Diagnostic::new(
         codes::DEAD_EVENT,
         headline(event, "no task it watches meets all its conditions at once"),
         m.conditions.span(*last),
@@ -177,7 +177,7 @@ fn never_holds(cx: &Context, event: &EventTransition, c: Handle<Condition>) -> D
         _ => None,
     };
     let Some((def, skill)) = skilled else {
-        return Diagnostic::warning(
+        return Diagnostic::new(
             codes::DEAD_EVENT,
             headline(
                 event,
@@ -194,7 +194,7 @@ fn never_holds(cx: &Context, event: &EventTransition, c: Handle<Condition>) -> D
         ),
         None => "in the mission, or in the tasks during which the event should fire".to_string(),
     };
-    Diagnostic::warning(
+    Diagnostic::new(
         codes::DEAD_EVENT,
         headline(event, format_args!("`{}` has no value while `{skill}` is off", def.name)),
         span,

@@ -99,7 +99,7 @@ fn diagnostic(module: &Module, profile: &Profile, s: Handle<State>, why: &Why) -
     let task = module.state_path(s);
     let span = |c| module.conditions.span(c);
     let mut d = match why {
-        Why::Clash(Contradiction::Pair { first, second }) => Diagnostic::warning(
+        Why::Clash(Contradiction::Pair { first, second }) => Diagnostic::new(
             codes::DEAD_TASK,
             format!("task `{task}` can never run: its conditions contradict each other"),
             span(*second),
@@ -110,7 +110,7 @@ fn diagnostic(module: &Module, profile: &Profile, s: Handle<State>, why: &Why) -
         ))
         .with_label(span(*first), "this condition")
         .with_help("remove or correct one of the two conditions"),
-        Why::Clash(Contradiction::Alone { condition, why }) => Diagnostic::warning(
+        Why::Clash(Contradiction::Alone { condition, why }) => Diagnostic::new(
             codes::DEAD_TASK,
             format!(
                 "task `{task}` can never run: {} never holds",
@@ -128,7 +128,7 @@ fn diagnostic(module: &Module, profile: &Profile, s: Handle<State>, why: &Why) -
                     .map_or("?", String::as_str),
                 _ => "?",
             };
-            let mut d = Diagnostic::warning(
+            let mut d = Diagnostic::new(
                 codes::DEAD_TASK,
                 format!("task `{task}` can never run: label `{label}` is never known when it starts"),
                 span(*condition),

@@ -224,7 +224,7 @@ pub fn report(
         }
         let completes = matches!(event.termination, Termination::Final(s) if s == module.final_state(Outcome::Completed));
         if completes && f.bits & AIR != 0 {
-            let mut d = Diagnostic::warning(
+            let mut d = Diagnostic::new(
                 codes::ENDS_AIRBORNE,
                 "the mission may complete with the vehicle in the air",
                 event.termination_span,
@@ -250,7 +250,7 @@ pub fn report(
         } else {
             module.states.span(module.root)
         };
-        let mut d = Diagnostic::warning(
+        let mut d = Diagnostic::new(
             codes::ENDS_AIRBORNE,
             "the mission may complete with the vehicle in the air",
             span,
@@ -320,7 +320,7 @@ fn grounded(
         Some((event, _)) => format!("event `{event}`'s `{name}`"),
         None => format!("`{name}`"),
     };
-    let mut d = Diagnostic::warning(
+    let mut d = Diagnostic::new(
         codes::GROUNDED_MOVE,
         format!("{what} may run {when}"),
         module.actions.span(a),

@@ -108,7 +108,7 @@ fn skipped(
         .max_by_key(|&(e, n)| (n, std::cmp::Reverse(e)))
         .expect("events watch tasks when the limit is passed");
     let event = &module.events[widest];
-    Diagnostic::warning(
+    Diagnostic::new(
         codes::ANALYSIS_SKIPPED,
         format!(
             "the graph checks were skipped: {} events watch {total} tasks in all, more than the {} they follow",

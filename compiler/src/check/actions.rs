@@ -28,7 +28,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let found = match self.profile.find_action(written) {
             Some(found) => found,
             None => {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::UNKNOWN_ACTION,
                     format!("the vehicle profile has no action `{written}`"),
                     name_span,
@@ -59,7 +59,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let mut arguments: smallvec::SmallVec<[Argument; 2]> = smallvec::SmallVec::new();
         match found {
             Found::Case(..) => self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::NAME_CASE,
                     format!("action `{written}` is spelt `{}`", def.name),
                     name_span,
@@ -157,7 +157,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         };
         edits.sort_by_key(|e| e.span.start);
         self.report(
-            Diagnostic::warning(
+            Diagnostic::new(
                 codes::DEPRECATED_D0,
                 format!("action `{written}` is the D0 form of {form}"),
                 name_span,
@@ -181,7 +181,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let name = self.attr(el, "name")?;
         let (written, name_span) = (name.value.trim(), name.value_span);
         let Some(found) = def.find_argument(written) else {
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::UNKNOWN_ARGUMENT,
                 format!("action `{}` takes no argument `{written}`", def.name),
                 name_span,
@@ -217,7 +217,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let mut value_is_label = false;
         match found {
             Found::Case(..) => self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::NAME_CASE,
                     format!("argument `{written}` is spelt `{}`", arg.name),
                     name_span,
@@ -243,7 +243,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     }
                 }
                 self.report(
-                    Diagnostic::warning(
+                    Diagnostic::new(
                         codes::DEPRECATED_D0,
                         format!("argument `{written}` is the D0 form of {form}"),
                         name_span,
@@ -258,7 +258,7 @@ impl<'d, 'a> Checker<'d, 'a> {
             Found::Current(_) => {}
         }
         if let Some(&(_, previous)) = present.iter().find(|g| g.0 == index) {
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::DUPLICATE_ARGUMENT,
                 format!("argument `{}` is given twice", arg.name),
                 name_span,
@@ -285,7 +285,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         match (value_attr, label_attr) {
             (Some(v), Some(l)) => {
                 self.report(
-                    Diagnostic::error(codes::VALUE_AND_LABEL, "an argument has both `value` and `label`", l.name_span)
+                    Diagnostic::new(codes::VALUE_AND_LABEL, "an argument has both `value` and `label`", l.name_span)
                         .with_label(v.name_span, "`value` given here")
                         .with_help("`value` gives the argument itself; `label` names a memorized point: keep one"),
                 );
@@ -297,7 +297,7 @@ impl<'d, 'a> Checker<'d, 'a> {
             }
             (None, None) => {
                 self.report(
-                    Diagnostic::error(
+                    Diagnostic::new(
                         codes::VALUE_AND_LABEL,
                         format!("argument `{}` has neither `value` nor `label`", arg.name),
                         self.doc.element(el).name_span,
@@ -322,7 +322,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     // number is a value misplaced, and `label` only maybe what is wanted.
                     let name = value::reads_as_name(&v.value);
                     self.report(
-                        Diagnostic::error(
+                        Diagnostic::new(
                             codes::EXPECTED_LABEL,
                             format!(
                                 "`{}` of `{}` stores a point: it takes a `label`",
@@ -397,7 +397,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         match arg.ty {
             ArgType::Number | ArgType::Integer => match value::parse_number(text) {
                 Ok(v) if arg.ty == ArgType::Integer && v.fract() != 0.0 => {
-                    self.report(Diagnostic::error(
+                    self.report(Diagnostic::new(
                         codes::EXPECTED_NUMBER,
                         format!("`{}` takes a whole number, not `{}`", arg.name, text.trim()),
                         span,
@@ -412,7 +412,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 }
                 Err(e) => {
                     self.report(
-                        Diagnostic::error(
+                        Diagnostic::new(
                             codes::EXPECTED_NUMBER,
                             format!(
                                 "`{}` takes a number{}, not `{}`",
@@ -444,7 +444,7 @@ impl<'d, 'a> Checker<'d, 'a> {
             ArgType::Bool => match value::parse_yes_no(text) {
                 Some(b) => Some(ArgValue::Bool(b)),
                 None => {
-                    self.report(Diagnostic::error(
+                    self.report(Diagnostic::new(
                         codes::EXPECTED_YES_NO,
                         format!("`{}` takes `yes` or `no`, not `{}`", arg.name, text.trim()),
                         span,
@@ -474,7 +474,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 (None, None) => unreachable!("a bound was crossed"),
             };
             self.report(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::OUT_OF_RANGE,
                     format!("{} must be {bounds}, not {v}", what()),
                     span,
@@ -489,7 +489,7 @@ impl<'d, 'a> Checker<'d, 'a> {
     }
 
     pub(super) fn enum_error(&mut self, what: &str, values: &[String], text: &str, span: Span) {
-        let mut d = Diagnostic::error(
+        let mut d = Diagnostic::new(
             codes::INVALID_ENUM,
             format!("`{}` is not a value of `{what}`", text.trim()),
             span,
@@ -517,7 +517,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let d = match e {
             PointError::Brackets => {
                 let trimmed = text.trim();
-                let d = Diagnostic::error(
+                let d = Diagnostic::new(
                     codes::MALFORMED_POINT,
                     format!("{what}, written in parentheses"),
                     span,
@@ -526,14 +526,14 @@ impl<'d, 'a> Checker<'d, 'a> {
                 with_point_fix(d, format!("({})", &trimmed[1..trimmed.len() - 1]), span)
             }
             PointError::NotParenthesized => {
-                let d = Diagnostic::error(
+                let d = Diagnostic::new(
                     codes::MALFORMED_POINT,
                     format!("{what}, not `{}`", text.trim()),
                     span,
                 );
                 with_point_fix(d, format!("({})", text.trim()), span)
             }
-            PointError::Arity(n) => Diagnostic::error(
+            PointError::Arity(n) => Diagnostic::new(
                 codes::MALFORMED_POINT,
                 format!("{what}: three numbers, not {n}"),
                 span,
@@ -549,7 +549,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 } else {
                     span
                 };
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::MALFORMED_POINT,
                     format!(
                         "{what}: its {} component is not a number",
@@ -573,7 +573,7 @@ impl<'d, 'a> Checker<'d, 'a> {
         let has = |i: usize| given.iter().any(|g| g.0 == i);
         for (i, arg) in def.arguments.iter().enumerate() {
             if arg.required && arg.default.is_none() && !has(i) {
-                let d = Diagnostic::error(
+                let d = Diagnostic::new(
                     codes::MISSING_ARGUMENT,
                     format!("action `{}` needs the argument `{}`", def.name, arg.name),
                     span,
@@ -656,7 +656,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 None => first = Some(g),
                 Some(f) if alternative_of(f.0) != Some(alt) => {
                     self.report(
-                        Diagnostic::error(
+                        Diagnostic::new(
                             codes::CONFLICTING_ARGUMENTS,
                             format!(
                                 "`{}` and `{}` of `{}` exclude each other",
@@ -686,7 +686,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     .map(describe)
                     .collect::<Vec<_>>()
                     .join(", or ");
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::MISSING_ARGUMENT,
                     format!("action `{}` needs {options}", def.name),
                     span,
@@ -710,7 +710,7 @@ impl<'d, 'a> Checker<'d, 'a> {
             Some(alt) => {
                 for &i in &def.one_of[alt] {
                     if !given.iter().any(|g| g.0 == i) && def.arguments[i].default.is_none() {
-                        let d = Diagnostic::error(
+                        let d = Diagnostic::new(
                             codes::MISSING_ARGUMENT,
                             format!(
                                 "action `{}` needs `{}` together with {}",

@@ -49,7 +49,7 @@ impl<'a> Checker<'_, 'a> {
                 "a condition without `parameter`, `label` or `currentTask`"
             };
             self.report(
-                Diagnostic::error(codes::MALFORMED_CONDITION, message, span)
+                Diagnostic::new(codes::MALFORMED_CONDITION, message, span)
                     .with_note("a condition is parameter=\"...\" comparison=\"...\" value=\"...\", or label=\"...\" comparison=\"known\" value=\"yes|no\", or currentTask=\"a/b\""),
             );
             return None;
@@ -66,7 +66,7 @@ impl<'a> Checker<'_, 'a> {
     fn current_task(&mut self, attr: &Attribute<'a>, site: Site) -> Option<Condition> {
         if let Site::Task(_) = site {
             self.report(
-                Diagnostic::error(codes::CURRENT_TASK_IN_TASK, "`currentTask` is a condition of events, not of tasks", attr.name_span)
+                Diagnostic::new(codes::CURRENT_TASK_IN_TASK, "`currentTask` is a condition of events, not of tasks", attr.name_span)
                     .with_note("a task's conditions are tested when the task starts, when it is always the current task")
                     .with_help("to run a task only in some situations, test a parameter or a label"),
             );
@@ -90,7 +90,7 @@ impl<'a> Checker<'_, 'a> {
         let wrong = !matches!(comparison(&c.value), Some(Written::Known));
         if wrong {
             self.report(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::LABEL_NEEDS_KNOWN,
                     format!("a label is tested with `known`, not `{}`", c.value.trim()),
                     c.value_span,
@@ -113,7 +113,7 @@ impl<'a> Checker<'_, 'a> {
             if wrong {
                 return None;
             }
-            self.report(Diagnostic::error(
+            self.report(Diagnostic::new(
                 codes::EXPECTED_YES_NO,
                 format!("`known` takes `yes` or `no`, not `{}`", v.value.trim()),
                 v.value_span,
@@ -157,7 +157,7 @@ impl<'a> Checker<'_, 'a> {
             };
         }
         let Some(found) = found else {
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::UNKNOWN_PARAMETER,
                 format!("the vehicle profile has no parameter `{written}`"),
                 pspan,
@@ -187,7 +187,7 @@ impl<'a> Checker<'_, 'a> {
         let mut remapped: Option<(String, String)> = None;
         match found {
             Found::Case(..) => self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::NAME_CASE,
                     format!("parameter `{written}` is spelt `{}`", def.name),
                     pspan,
@@ -214,7 +214,7 @@ impl<'a> Checker<'_, 'a> {
                     }
                 }
                 self.report(
-                    Diagnostic::warning(
+                    Diagnostic::new(
                         codes::DEPRECATED_D0,
                         format!("parameter `{written}` is the D0 form of {form}"),
                         pspan,
@@ -240,7 +240,7 @@ impl<'a> Checker<'_, 'a> {
             (Some(Written::Compare(cmp)), None) => cmp,
             (Some(Written::Legacy(cmp)), None) => {
                 self.report(
-                    Diagnostic::warning(
+                    Diagnostic::new(
                         codes::DEPRECATED_D0,
                         format!(
                             "comparison `{}` is the D0 form of `{}`",
@@ -261,7 +261,7 @@ impl<'a> Checker<'_, 'a> {
             // Reported by `known_on_parameter` above.
             (Some(Written::Known), None) => return None,
             (None, None) => {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::UNKNOWN_COMPARISON,
                     format!("TML has no comparison `{}`", c.value.trim()),
                     c.value_span,
@@ -318,7 +318,7 @@ impl<'a> Checker<'_, 'a> {
             )
         };
         self.report(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::KNOWN_ON_PARAMETER,
                 "`known` tests a memory label, not a parameter",
                 c.value_span,
@@ -361,7 +361,7 @@ impl<'a> Checker<'_, 'a> {
                 ParamType::Bool => "yes or no",
                 ParamType::Task => "a task path",
             };
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::COMPARISON_TYPE,
                 format!(
                     "`{name}` is {kind}: it cannot be compared with `{}`",
@@ -383,7 +383,7 @@ impl<'a> Checker<'_, 'a> {
         }
         if ty == ParamType::Set && matches!(cmp, Equal | NotEqual) && !remapped {
             self.report(
-                Diagnostic::warning(codes::SET_EQUAL, format!("`{name}` is a set: `{}` compares the whole set with one value", cmp.spelling()), c.value_span)
+                Diagnostic::new(codes::SET_EQUAL, format!("`{name}` is a set: `{}` compares the whole set with one value", cmp.spelling()), c.value_span)
                     .with_note("this holds only while exactly one marker is in view; `includes` holds whenever the value is among them".to_string())
                     .with_replacement("to test membership, write `includes`", c.value_span, "includes", Applicability::MaybeIncorrect),
             );
@@ -401,7 +401,7 @@ impl<'a> Checker<'_, 'a> {
                 }
                 Err(e) => {
                     self.report(
-                        Diagnostic::error(
+                        Diagnostic::new(
                             codes::EXPECTED_NUMBER,
                             format!(
                                 "`{}` is compared with a number, not `{}`",
@@ -425,7 +425,7 @@ impl<'a> Checker<'_, 'a> {
             ParamType::Bool => match value::parse_yes_no(text) {
                 Some(b) => Some(CondValue::Bool(b)),
                 None => {
-                    self.report(Diagnostic::error(
+                    self.report(Diagnostic::new(
                         codes::EXPECTED_YES_NO,
                         format!("`{}` is `yes` or `no`, not `{}`", def.name, text.trim()),
                         span,

@@ -15,7 +15,7 @@ pub fn refuse(doc: &Document, root: ElementId) -> Option<Diagnostic> {
     if element.name == "mission" {
         return None;
     }
-    let mut d = Diagnostic::error(
+    let mut d = Diagnostic::new(
         codes::ROOT_NOT_MISSION,
         format!("the root element is `<{}>`, not `<mission>`", element.name),
         element.name_span,
@@ -46,7 +46,7 @@ fn other_dialect(doc: &Document) -> Option<Diagnostic> {
         };
         if let Some(span) = d2 {
             return Some(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::DIALECT_D2,
                     "this is a D2 mission (macro tasks, 2017), which tmlc does not compile yet",
                     span,
@@ -63,7 +63,7 @@ fn other_dialect(doc: &Document) -> Option<Diagnostic> {
         };
         if let Some(span) = d3 {
             return Some(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::DIALECT_D3,
                     "this is a D3 mission (behaviours and beliefs, 2017-18), a different language from TML",
                     span,

@@ -64,7 +64,7 @@ impl<'a> Checker<'_, 'a> {
         };
         if conditions.is_empty() && !children.iter().any(|c| self.name(*c) == "condition") {
             self.report(
-                Diagnostic::warning(codes::EVENT_WITHOUT_CONDITION, format!("event `{name}` has no condition"), name_span)
+                Diagnostic::new(codes::EVENT_WITHOUT_CONDITION, format!("event `{name}` has no condition"), name_span)
                     .with_note("an empty conjunction always holds: the handler fires once, as soon as the mission starts")
                     .with_help("add the <condition> that should trigger it"),
             );
@@ -77,7 +77,7 @@ impl<'a> Checker<'_, 'a> {
             None => {
                 let edit = self.termination_edit(el);
                 self.report(
-                    Diagnostic::error(
+                    Diagnostic::new(
                         codes::NO_TERMINATION,
                         format!("event `{name}` has no <termination>"),
                         name_span,
@@ -126,7 +126,7 @@ impl<'a> Checker<'_, 'a> {
             {
                 Some((m, s)) => {
                     self.report(
-                        Diagnostic::warning(
+                        Diagnostic::new(
                             codes::NAME_CASE,
                             format!("termination mode `{written}` is spelt `{s}`"),
                             span,
@@ -141,7 +141,7 @@ impl<'a> Checker<'_, 'a> {
                     *m
                 }
                 None => {
-                    let mut d = Diagnostic::error(
+                    let mut d = Diagnostic::new(
                         codes::UNKNOWN_MODE,
                         format!("TML has no termination mode `{written}`"),
                         span,
@@ -184,7 +184,7 @@ impl<'a> Checker<'_, 'a> {
             edits.extend(self.end_name_span(el).map(|s| Edit::new(s, "termination")));
             let replacement = format!("<termination mode=\"{spelling}\"/>");
             self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::DEPRECATED_D0,
                     format!("`<ending step=\"{written}\">` is the D0 form of `{replacement}`"),
                     element.name_span,
@@ -205,7 +205,7 @@ impl<'a> Checker<'_, 'a> {
             }
             (_, Some(t)) => {
                 self.report(
-                    Diagnostic::warning(
+                    Diagnostic::new(
                         codes::TARGET_IGNORED,
                         format!("`{written}` takes no `task`: it is ignored"),
                         t.name_span,

@@ -74,7 +74,7 @@ pub(super) fn analyse(checker: &mut Checker) {
             UseKind::ReadForbidden(arg) => checker.report(read_forbidden(u, arg)),
             UseKind::Read => {
                 if let Some((why, help)) = unset(checker, u, w, label) {
-                    let mut d = Diagnostic::warning(
+                    let mut d = Diagnostic::new(
                         codes::LABEL_MAYBE_UNSET,
                         format!("label `{label}` may be unset when it is read"),
                         u.span,
@@ -92,7 +92,7 @@ pub(super) fn analyse(checker: &mut Checker) {
     for (label, w) in labels.iter().zip(&writes) {
         if let (Some(span), false) = (w.first, w.read) {
             checker.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::LABEL_NEVER_READ,
                     format!("label `{}` is memorized but never read", label.name),
                     span,
@@ -141,7 +141,7 @@ fn read_forbidden(u: &LabelUse, arg: &profile::Argument) -> Diagnostic {
     } else {
         "memory holds points; this argument is not one"
     };
-    Diagnostic::error(
+    Diagnostic::new(
         codes::LABEL_NOT_ALLOWED,
         format!("`{}` cannot be read from memory", arg.name),
         u.attr_span,
@@ -155,7 +155,7 @@ fn never_written<'l>(
     label: &str,
     written: impl Iterator<Item = &'l str>,
 ) -> Diagnostic {
-    let mut d = Diagnostic::error(
+    let mut d = Diagnostic::new(
         codes::LABEL_NEVER_WRITTEN,
         format!("label `{label}` is never memorized"),
         u.span,

@@ -189,7 +189,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 continue;
             }
             if !spec.attributes.contains(&attr.name) {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::UNKNOWN_ATTRIBUTE,
                     format!("`<{}>` has no attribute `{}`", element.name, attr.name),
                     attr.name_span,
@@ -215,7 +215,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 self.report(d);
             } else if attr.value.trim().is_empty() && attr.name != "value" {
                 self.report(
-                    Diagnostic::error(
+                    Diagnostic::new(
                         codes::EMPTY_VALUE,
                         format!("`{}` of `<{}>` is empty", attr.name, element.name),
                         attr.span(),
@@ -251,7 +251,7 @@ impl<'d, 'a> Checker<'d, 'a> {
             Applicability::MaybeIncorrect
         };
         self.report(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::MISSING_ATTRIBUTE,
                 format!("`<{}>` needs a `{attribute}` attribute", element.name),
                 element.name_span,
@@ -288,7 +288,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                 out.push(child);
             } else if schema::spec(element.name).is_some() {
                 let parents = schema::parents_of(element.name);
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::MISPLACED_ELEMENT,
                     format!("`<{}>` cannot stand inside `<{parent}>`", element.name),
                     element.name_span,
@@ -309,7 +309,7 @@ impl<'d, 'a> Checker<'d, 'a> {
                     format!("inside this `<{parent}>`"),
                 ));
             } else {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::UNKNOWN_ELEMENT,
                     format!("TML has no element `<{}>`", element.name),
                     element.name_span,

@@ -20,7 +20,7 @@ impl Checker<'_, '_> {
         let segments = path_segments(path);
         if segments.is_empty() {
             self.report(
-                Diagnostic::error(codes::UNKNOWN_TASK, "an empty task reference", span)
+                Diagnostic::new(codes::UNKNOWN_TASK, "an empty task reference", span)
                     .with_help("write the task's path, as in \"Parent task/Task\""),
             );
             return None;
@@ -39,7 +39,7 @@ impl Checker<'_, '_> {
             [one] => {
                 let fixed = self.written_path(*one, segments.len());
                 self.report(
-                    Diagnostic::warning(
+                    Diagnostic::new(
                         codes::TASK_CASE,
                         format!(
                             "task reference `{}` differs from the task's name in case",
@@ -124,7 +124,7 @@ impl Checker<'_, '_> {
     }
 
     fn ambiguous(&mut self, path: &str, span: Span, candidates: Vec<TaskId>) {
-        let mut d = Diagnostic::error(
+        let mut d = Diagnostic::new(
             codes::AMBIGUOUS_TASK,
             format!(
                 "task reference `{}` matches {} tasks",
@@ -175,7 +175,7 @@ impl Checker<'_, '_> {
     }
 
     fn unknown(&mut self, path: &str, span: Span) {
-        let mut d = Diagnostic::error(
+        let mut d = Diagnostic::new(
             codes::UNKNOWN_TASK,
             format!("no task matches the reference `{}`", path.trim()),
             span,

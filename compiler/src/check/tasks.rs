@@ -72,7 +72,7 @@ impl<'a> Checker<'_, 'a> {
         }
         if roots.is_empty() {
             self.report(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::NO_TASKS,
                     "the mission has no task",
                     self.doc.element(root).name_span,
@@ -165,7 +165,7 @@ impl<'a> Checker<'_, 'a> {
                     if let Some((first, _)) = &action {
                         let first = *first;
                         self.report(
-                            Diagnostic::error(
+                            Diagnostic::new(
                                 codes::SEVERAL_ACTIONS,
                                 "a task has more than one action",
                                 self.doc.element(child).name_span,
@@ -194,7 +194,7 @@ impl<'a> Checker<'_, 'a> {
             (Some((action_el, _)), Some(subtask)) => {
                 let action_span = self.doc.element(*action_el).name_span;
                 self.report(
-                    Diagnostic::error(
+                    Diagnostic::new(
                         codes::ACTION_AND_SUBTASKS,
                         "a task has both an action and subtasks",
                         task_name_span,
@@ -205,7 +205,7 @@ impl<'a> Checker<'_, 'a> {
                 );
             }
             (None, None) if !dropped => self.report(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::EMPTY_TASK,
                     "a task has neither an action nor subtasks",
                     self.tasks[id.0 as usize].name_span,
@@ -246,7 +246,7 @@ impl<'a> Checker<'_, 'a> {
                     adopted.push(child);
                 }
                 _ => {
-                    let mut d = Diagnostic::error(
+                    let mut d = Diagnostic::new(
                         codes::STRAY_ARGUMENT,
                         "an <argument> outside any action",
                         self.doc.element(child).name_span,
@@ -344,7 +344,7 @@ impl<'a> Checker<'_, 'a> {
             "<argument>s stand"
         };
         self.report(
-            Diagnostic::warning(
+            Diagnostic::new(
                 codes::ARGUMENT_AFTER_ACTION,
                 format!("{what} after a self-closed <action/>"),
                 self.doc.element(first).start_tag,
@@ -369,7 +369,7 @@ impl<'a> Checker<'_, 'a> {
         let found = self.profile.find_skill(written);
         let id = match found {
             None => {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::UNKNOWN_SKILL,
                     format!("the vehicle profile has no skill `{written}`"),
                     span,
@@ -410,7 +410,7 @@ impl<'a> Checker<'_, 'a> {
             edits.sort_by_key(|e| e.span.start);
             let replacement = format!("<skill name=\"{canonical}\"/>");
             self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::DEPRECATED_D0,
                     format!(
                         "`<{} name=\"{written}\">` is the D0 form of `{replacement}`",
@@ -430,7 +430,7 @@ impl<'a> Checker<'_, 'a> {
             );
         } else if let Some(Found::Case(..)) = found {
             self.report(
-                Diagnostic::warning(
+                Diagnostic::new(
                     codes::NAME_CASE,
                     format!("skill `{written}` is spelt `{canonical}`"),
                     span,
@@ -455,7 +455,7 @@ impl<'a> Checker<'_, 'a> {
                 span: attr.value_span,
             }),
             None => {
-                let mut d = Diagnostic::error(
+                let mut d = Diagnostic::new(
                     codes::INVALID_REPEAT,
                     format!(
                         "`repeat times` must be a positive integer, not `{}`",
@@ -487,7 +487,7 @@ impl<'a> Checker<'_, 'a> {
     pub(super) fn out_of_order(&mut self, el: ElementId, before: ElementId) {
         let (name, other) = (self.name(el), self.name(before));
         self.report(
-            Diagnostic::warning(
+            Diagnostic::new(
                 codes::ELEMENT_ORDER,
                 format!("`<{name}>` stands after `<{other}>`"),
                 self.doc.element(el).name_span,
@@ -535,7 +535,7 @@ impl<'a> Checker<'_, 'a> {
     pub(super) fn duplicate(&mut self, el: ElementId, first: ElementId) {
         let name = self.name(el);
         self.report(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::DUPLICATE_ELEMENT,
                 format!("`<{name}>` may appear only once here"),
                 self.doc.element(el).name_span,

@@ -166,7 +166,7 @@ pub fn violation(cx: &Context<'_>, site: &Site<'_>, v: &Violation) -> Option<Dia
         ),
         Constraint::Ground => return None,
     };
-    let d = Diagnostic::error(code, format!("{headline}: {}", v.message), site.span)
+    let d = Diagnostic::new(code, format!("{headline}: {}", v.message), site.span)
         .with_primary_message(primary(v));
     Some(finish(cx.module, site, d, help))
 }
@@ -194,7 +194,7 @@ pub fn no_return(
             site.name
         ),
     };
-    let d = Diagnostic::warning(codes::NO_RETURN, message, site.span)
+    let d = Diagnostic::new(codes::NO_RETURN, message, site.span)
         .with_primary_message("from here the battery cannot bring the vehicle home");
     let help = "land earlier, or return towards the take-off point before this action";
     finish(module, site, d, Some(help.to_string()))

@@ -14,7 +14,7 @@ pub fn diagnostics(errors: &[WorldError]) -> Vec<Diagnostic> {
 
 fn diagnostic(e: &WorldError) -> Diagnostic {
     let span = |r: &std::ops::Range<usize>| Span::new(r.start, r.end);
-    let mut d = Diagnostic::error(code(e.code), e.message.clone(), span(&e.span));
+    let mut d = Diagnostic::new(code(e.code), e.message.clone(), span(&e.span));
     for (range, text) in &e.labels {
         d = d.with_label(span(range), text.clone());
     }

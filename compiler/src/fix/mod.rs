@@ -467,7 +467,7 @@ mod tests {
                     to.replace('%', "<").replace('_', " ")
                 };
                 diagnostics.push(
-                    Diagnostic::warning(crate::codes::NAME_CASE, "w", span).with_replacement(
+                    Diagnostic::new(crate::codes::NAME_CASE, "w", span).with_replacement(
                         "fix",
                         span,
                         to,
@@ -476,10 +476,10 @@ mod tests {
                 );
             }
             if word.contains('!') {
-                diagnostics.push(Diagnostic::error(crate::codes::UNKNOWN_ACTION, "e", span));
+                diagnostics.push(Diagnostic::new(crate::codes::UNKNOWN_ACTION, "e", span));
             }
             if word.contains('<') {
-                diagnostics.push(Diagnostic::error(crate::codes::XML_SYNTAX, "x", span));
+                diagnostics.push(Diagnostic::new(crate::codes::XML_SYNTAX, "x", span));
             }
             let part = if word.starts_with('=') {
                 word.split('>').next()
@@ -588,21 +588,21 @@ mod tests {
         };
         let code = crate::codes::NAME_CASE;
         let diagnostics = [
-            suggest(Diagnostic::warning(code, "a", Span::new(0, 1)), 0, 2, "x"),
-            suggest(Diagnostic::warning(code, "b", Span::new(1, 2)), 1, 3, "y"),
-            suggest(Diagnostic::warning(code, "c", Span::new(4, 5)), 4, 4, "z"),
-            suggest(Diagnostic::warning(code, "d", Span::new(4, 5)), 4, 4, "w"),
+            suggest(Diagnostic::new(code, "a", Span::new(0, 1)), 0, 2, "x"),
+            suggest(Diagnostic::new(code, "b", Span::new(1, 2)), 1, 3, "y"),
+            suggest(Diagnostic::new(code, "c", Span::new(4, 5)), 4, 4, "z"),
+            suggest(Diagnostic::new(code, "d", Span::new(4, 5)), 4, 4, "w"),
         ];
         let selected = machine_applicable(&diagnostics);
         assert_eq!(selected.fixes.len(), 2);
         assert_eq!(apply("abcdef", &selected.edits()), "xcdzef");
         // At a replacement's ends an insertion fits; inside it, it does not.
         let diagnostics = [
-            suggest(Diagnostic::warning(code, "a", Span::new(1, 3)), 1, 3, "X"),
-            suggest(Diagnostic::warning(code, "b", Span::new(1, 1)), 1, 1, "<"),
-            suggest(Diagnostic::warning(code, "c", Span::new(3, 3)), 3, 3, ">"),
-            suggest(Diagnostic::warning(code, "d", Span::new(2, 2)), 2, 2, "!"),
-            suggest(Diagnostic::warning(code, "e", Span::new(0, 2)), 0, 2, "?"),
+            suggest(Diagnostic::new(code, "a", Span::new(1, 3)), 1, 3, "X"),
+            suggest(Diagnostic::new(code, "b", Span::new(1, 1)), 1, 1, "<"),
+            suggest(Diagnostic::new(code, "c", Span::new(3, 3)), 3, 3, ">"),
+            suggest(Diagnostic::new(code, "d", Span::new(2, 2)), 2, 2, "!"),
+            suggest(Diagnostic::new(code, "e", Span::new(0, 2)), 0, 2, "?"),
         ];
         let selected = machine_applicable(&diagnostics);
         assert_eq!(selected.fixes.len(), 3);

@@ -96,7 +96,7 @@ fn read(text: &str) -> Result<tree::Tree<'_>, Vec<Diagnostic>> {
             at -= 1;
         }
         vec![
-            Diagnostic::error(codes::XML_SYNTAX, e.message, Span::new(at, at)).with_note(
+            Diagnostic::new(codes::XML_SYNTAX, e.message, Span::new(at, at)).with_note(
                 "the formatter could not read what the parser accepted; please report this",
             ),
         ]

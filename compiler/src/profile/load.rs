@@ -60,7 +60,7 @@ fn toml_error(code: codes::Code, text: &str, e: &toml::de::Error) -> Diagnostic 
     } else {
         "the profile has a key or value of the wrong kind"
     };
-    Diagnostic::error(code, headline, span)
+    Diagnostic::new(code, headline, span)
         .with_primary_message(message)
         .with_help("compare with the built-in profile: `tmlc --print-profile` writes it out")
 }
@@ -78,7 +78,7 @@ struct Builder {
 impl Builder {
     fn invalid(&mut self, span: Span, message: String) {
         self.diagnostics
-            .push(Diagnostic::error(codes::PROFILE_INVALID, message, span));
+            .push(Diagnostic::new(codes::PROFILE_INVALID, message, span));
     }
 
     fn add_name(&mut self, index: &mut NameIndex, what: &str, name: &Spanned<String>, id: u32) {

@@ -165,7 +165,7 @@ fn number(
         "a finite number "
     };
     out.push(
-        Diagnostic::error(
+        Diagnostic::new(
             codes::PROFILE_INVALID,
             format!("vehicle `{key}` ({v}) must be {finite}{}", rule.wants()),
             span_of(given),
@@ -190,7 +190,7 @@ fn fence_axis(out: &mut Vec<Diagnostic>, axis: &str, given: &Spanned<Pair>) -> O
         return Some([min, max]);
     }
     let span = span_of(given);
-    let mut d = Diagnostic::error(
+    let mut d = Diagnostic::new(
         codes::PROFILE_INVALID,
         format!("geofence `{axis}` ([{min}, {max}]) must run from a minimum to a greater maximum"),
         span,
@@ -228,7 +228,7 @@ fn ceiling(out: &mut Vec<Diagnostic>, def: &VehicleDef, v: &Vehicle) {
     let Some((primary, _)) = spans.next() else {
         return;
     };
-    let mut d = Diagnostic::error(
+    let mut d = Diagnostic::new(
         codes::PROFILE_INVALID,
         format!(
             "taking off to {} m, the vehicle (radius {} m) reaches `max_altitude` ({} m)",

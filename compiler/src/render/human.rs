@@ -10,7 +10,8 @@ use super::excerpt::Excerpt;
 use super::preview::preview;
 use super::shorten::shorten;
 use super::{HumanOptions, SourceFile};
-use crate::diagnostic::{Diagnostic, Severity};
+use crate::Level;
+use crate::diagnostic::Diagnostic;
 use crate::{LineIndex, Span};
 use codespan_reporting::diagnostic::{
     Diagnostic as CsDiagnostic, Label as CsLabel, Severity as CsSeverity,
@@ -26,10 +27,10 @@ fn convert<'a>(
     options: &HumanOptions,
     config: &Config,
 ) -> (Excerpt<'a>, CsDiagnostic<()>) {
-    let severity = match d.severity {
-        Severity::Error => CsSeverity::Error,
-        Severity::Warning => CsSeverity::Warning,
-        Severity::Note => CsSeverity::Note,
+    let severity = match d.level {
+        Level::Error => CsSeverity::Error,
+        Level::Warning => CsSeverity::Warning,
+        Level::Note => CsSeverity::Note,
     };
     let spans: Vec<Span> = std::iter::once(d.primary.span)
         .chain(d.labels.iter().map(|l| l.span))

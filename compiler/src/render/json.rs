@@ -1,7 +1,8 @@
 //! JSON lines: one object per diagnostic, positions 1-based with columns in characters.
 
 use super::SourceFile;
-use crate::diagnostic::{Diagnostic, Label, Severity};
+use crate::Level;
+use crate::diagnostic::{Diagnostic, Label};
 use crate::{LineIndex, Span};
 use serde_json::{Value, json};
 
@@ -26,7 +27,7 @@ fn label(index: &LineIndex, label: &Label, key: &str) -> Value {
 
 pub fn to_json(file: &SourceFile, index: &LineIndex, d: &Diagnostic) -> Value {
     json!({
-        "severity": d.severity,
+        "severity": d.level.as_str(),
         "code": d.code,
         "message": d.message,
         "file": file.name,
@@ -63,9 +64,9 @@ pub fn json_line(file: &SourceFile, diagnostics: &[Diagnostic]) -> String {
 
 /// A problem that is no file's diagnostic (a file that cannot be read, an output that cannot be
 /// written, a usage error) as a JSON line of the same schema: no code, file nor position.
-pub fn json_message(severity: Severity, message: &str, notes: &[String]) -> String {
+pub fn json_message(level: Level, message: &str, notes: &[String]) -> String {
     let value = json!({
-        "severity": severity,
+        "severity": level.as_str(),
         "code": null,
         "message": message,
         "file": null,

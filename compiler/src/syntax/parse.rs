@@ -21,7 +21,7 @@ pub fn decode<'a>(bytes: &'a [u8], limits: &Limits) -> Result<&'a str, Box<Diagn
 }
 
 fn too_large(len: usize, limits: &Limits) -> Diagnostic {
-    Diagnostic::error(
+    Diagnostic::new(
         codes::TOO_LARGE,
         format!(
             "the file is {len} bytes, more than the limit of {} bytes",
@@ -36,7 +36,7 @@ fn invalid_utf8(bytes: &[u8], e: std::str::Utf8Error) -> Diagnostic {
     {
         let at = e.valid_up_to();
         let len = e.error_len().unwrap_or(bytes.len() - at).max(1);
-        Diagnostic::error(
+        Diagnostic::new(
             codes::INVALID_UTF8,
             "the file is not valid UTF-8",
             Span::new(at, at),
@@ -221,7 +221,7 @@ impl<'a> Parser<'a, '_> {
                     | SyntaxError::UnclosedDoubleQuotedAttributeValue => Some("an attribute value"),
                 };
                 match what {
-                    Some(what) => Diagnostic::error(
+                    Some(what) => Diagnostic::new(
                         codes::UNEXPECTED_EOF,
                         format!("the file ends inside {what}"),
                         Span::new(end, end),
@@ -229,7 +229,7 @@ impl<'a> Parser<'a, '_> {
                     .with_label(self.char_at(at), format!("{what} starts here")),
                     None => {
                         let bang = self.char_at(at);
-                        Diagnostic::error(
+                        Diagnostic::new(
                             codes::XML_SYNTAX,
                             "`<!` starts neither a comment, a CDATA section nor a DOCTYPE",
                             bang.to(self.char_at(bang.end as usize)),
@@ -237,7 +237,7 @@ impl<'a> Parser<'a, '_> {
                     }
                 }
             }
-            other => Diagnostic::error(
+            other => Diagnostic::new(
                 codes::XML_SYNTAX,
                 format!("malformed XML: {other}"),
                 self.char_at(at),
@@ -254,7 +254,7 @@ impl<'a> Parser<'a, '_> {
         let name_span = Span::new(name_start, name_start + name_len);
         if self.stack.len() >= self.limits.max_depth {
             self.fatal(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::TOO_DEEP,
                     format!(
                         "elements nest deeper than the limit of {} levels",
@@ -269,7 +269,7 @@ impl<'a> Parser<'a, '_> {
             return false;
         }
         if self.stack.is_empty() && self.doc.root.is_some() {
-            let diagnostic = Diagnostic::error(
+            let diagnostic = Diagnostic::new(
                 codes::CONTENT_AFTER_ROOT,
                 "a second top-level element",
                 name_span,
@@ -348,7 +348,7 @@ impl<'a> Parser<'a, '_> {
             let name = match self.source.get(key_start..key_start + key.len()) {
                 Some(name) => name,
                 None => {
-                    self.fatal(Diagnostic::error(
+                    self.fatal(Diagnostic::new(
                         codes::XML_SYNTAX,
                         "malformed attribute",
                         span,
@@ -363,7 +363,7 @@ impl<'a> Parser<'a, '_> {
                 .source
                 .get(value_start..value_start.wrapping_add(raw_len))
             else {
-                self.fatal(Diagnostic::error(
+                self.fatal(Diagnostic::new(
                     codes::XML_SYNTAX,
                     "malformed attribute value",
                     name_span,
@@ -373,7 +373,7 @@ impl<'a> Parser<'a, '_> {
             let value_span = Span::new(value_start, value_start + raw_len);
             written += 1;
             if written > self.limits.max_attributes {
-                self.fatal(Diagnostic::error(
+                self.fatal(Diagnostic::new(
                     codes::TOO_MANY,
                     format!(
                         "this element has more than {} attributes",
@@ -386,7 +386,7 @@ impl<'a> Parser<'a, '_> {
             if let Some(previous) = self.doc.attributes[first..].iter().find(|a| a.name == name) {
                 let previous = previous.name_span;
                 self.diagnostics.push(
-                    Diagnostic::error(
+                    Diagnostic::new(
                         codes::DUPLICATE_ATTRIBUTE,
                         format!("attribute `{name}` is given twice"),
                         name_span,
@@ -431,7 +431,7 @@ impl<'a> Parser<'a, '_> {
         if here.end > span.end {
             here = Span::new(here.start as usize, here.start as usize);
         }
-        let mut d = Diagnostic::error(codes::XML_SYNTAX, message, here);
+        let mut d = Diagnostic::new(codes::XML_SYNTAX, message, here);
         if matches!(e, AttrError::UnquotedValue(_)) {
             // The unquoted value runs to the next space or the end of the tag.
             let rest = &self.source[at..span.end as usize];
@@ -461,19 +461,19 @@ impl<'a> Parser<'a, '_> {
     fn escape_error(&mut self, e: &EscapeError, value_span: Span) {
         let base = value_span.start as usize;
         let diagnostic = match e {
-            EscapeError::UnrecognizedEntity(range, name) => Diagnostic::error(
+            EscapeError::UnrecognizedEntity(range, name) => Diagnostic::new(
                 codes::UNKNOWN_ENTITY,
                 format!("unknown entity `&{name};`"),
                 Span::new(base + range.start - 1, base + range.end + 1),
             )
             .with_help("TML expands only &lt; &gt; &amp; &apos; &quot; and character references such as &#233;; write the text itself"),
-            EscapeError::UnterminatedEntity(range) => Diagnostic::error(
+            EscapeError::UnterminatedEntity(range) => Diagnostic::new(
                 codes::UNKNOWN_ENTITY,
                 "`&` starts a reference that has no `;`",
                 Span::new(base + range.start, base + range.end),
             )
             .with_help("write `&amp;` for a literal `&`"),
-            other => Diagnostic::error(
+            other => Diagnostic::new(
                 codes::UNKNOWN_ENTITY,
                 format!("invalid character reference: {other}"),
                 value_span,
@@ -494,7 +494,7 @@ impl<'a> Parser<'a, '_> {
             .iter()
             .rposition(|open| self.doc.element(open.id).name == name)
         else {
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::MISMATCHED_END_TAG,
                 format!("closing tag `</{name}>` matches no open element"),
                 name_span,
@@ -514,7 +514,7 @@ impl<'a> Parser<'a, '_> {
         };
         if depth + 1 != self.stack.len() {
             let innermost = self.doc.element(self.stack[self.stack.len() - 1].id);
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::MISMATCHED_END_TAG,
                 format!(
                     "closing tag `</{name}>` while `<{}>` is still open",
@@ -742,7 +742,7 @@ impl<'a> Parser<'a, '_> {
     fn unexpected_text(&mut self, span: Span) {
         if self.root_closed && self.stack.is_empty() {
             self.diagnostics.push(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::CONTENT_AFTER_ROOT,
                     "text after the root element",
                     span,
@@ -751,7 +751,7 @@ impl<'a> Parser<'a, '_> {
             );
         } else {
             self.diagnostics.push(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::UNEXPECTED_TEXT,
                     "text stands where only elements belong",
                     span,
@@ -765,7 +765,7 @@ impl<'a> Parser<'a, '_> {
 
     fn unknown_entity(&mut self, name: &str, span: Span) {
         self.fatal(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::UNKNOWN_ENTITY,
                 format!("unknown entity `&{name};`"),
                 span,
@@ -783,7 +783,7 @@ impl<'a> Parser<'a, '_> {
         }
         let before = &self.source[bom..start];
         let keyword = Span::new(start, (start + 5).min(span.end as usize));
-        let mut d = Diagnostic::error(
+        let mut d = Diagnostic::new(
             codes::XML_SYNTAX,
             "the XML declaration must start the file",
             keyword,
@@ -822,7 +822,7 @@ impl<'a> Parser<'a, '_> {
             (span.start as usize + 9).min(span.end as usize),
         );
         self.fatal(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::DOCTYPE_REFUSED,
                 "a DOCTYPE is refused: TML files declare no entities and no DTD",
                 keyword,
@@ -841,7 +841,7 @@ impl<'a> Parser<'a, '_> {
         let end = self.source.len();
         if let Some(open) = self.stack.last() {
             let element = self.doc.element(open.id);
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::new(
                 codes::UNEXPECTED_EOF,
                 format!("the file ends while `<{}>` is open", element.name),
                 Span::new(end, end),
@@ -865,7 +865,7 @@ impl<'a> Parser<'a, '_> {
             self.fatal(d);
         } else if self.doc.root.is_none() && self.doc.well_formed {
             self.fatal(
-                Diagnostic::error(
+                Diagnostic::new(
                     codes::EMPTY_DOCUMENT,
                     "the file holds no element",
                     Span::new(0, 0),

@@ -14,7 +14,6 @@ use std::io::Write;
 use std::path::Path;
 use tml_compiler::codes::Code;
 use tml_compiler::compile::Feasibility;
-use tml_compiler::diagnostic::Severity;
 use tml_compiler::fix;
 use tml_compiler::render::SourceFile;
 
@@ -123,10 +122,7 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
         &left,
     );
     let errors = left.iter().filter(|d| d.is_error()).count();
-    let warnings = left
-        .iter()
-        .filter(|d| d.severity == Severity::Warning)
-        .count();
+    let warnings = left.iter().filter(|d| d.level == Level::Warning).count();
     if errors > 0 || warnings > 0 {
         let (level, text) = remaining(&name, errors, warnings);
         reporter.message(level, &text);

@@ -27,7 +27,7 @@ use std::rc::Rc;
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::codes;
 use tml_compiler::compile::{self, Compiled, Feasibility, Options};
-use tml_compiler::diagnostic::{Diagnostic, Severity};
+use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::feasibility;
 use tml_compiler::ir;
 use tml_compiler::limits::Limits;
@@ -609,12 +609,12 @@ impl<'c> Session<'c> {
     /// The diagnostics as they are reported: with `-D warnings`, every warning an error, as
     /// rustc reports them.
     fn as_reported<'d>(&self, diagnostics: &'d [Diagnostic]) -> std::borrow::Cow<'d, [Diagnostic]> {
-        if !self.deny_warnings || !diagnostics.iter().any(|d| d.severity == Severity::Warning) {
+        if !self.deny_warnings || !diagnostics.iter().any(|d| d.level == Level::Warning) {
             return std::borrow::Cow::Borrowed(diagnostics);
         }
-        let promote = |d: &Diagnostic| match d.severity {
-            Severity::Warning => Diagnostic {
-                severity: Severity::Error,
+        let promote = |d: &Diagnostic| match d.level {
+            Level::Warning => Diagnostic {
+                level: Level::Error,
                 ..d.clone()
             }
             .with_note("`-D warnings` makes every warning an error"),
@@ -631,15 +631,10 @@ impl<'c> Session<'c> {
             text: &mission.text,
         };
         self.reporter.diagnostics(&file, diagnostics);
-        let count = |severity| {
-            diagnostics
-                .iter()
-                .filter(|d| d.severity == severity)
-                .count()
-        };
+        let count = |severity| diagnostics.iter().filter(|d| d.level == severity).count();
         let findings = Findings {
-            errors: count(Severity::Error),
-            warnings: count(Severity::Warning),
+            errors: count(Level::Error),
+            warnings: count(Level::Warning),
         };
         if findings.errors > 0 || findings.warnings > 0 {
             // Said beside other findings only, so that a clean mission stays silent.
