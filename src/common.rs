@@ -14,19 +14,20 @@ pub mod report;
 pub use output::{Output, OutputError, in_place_target, rewrite, write_stdout};
 pub use report::{Color, ColorArg};
 
-use clap::{CommandFactory, FromArgMatches};
+use clap::{ArgMatches, CommandFactory, FromArgMatches};
 use std::ffi::OsString;
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
-/// The parsed command line, or the exit code after clap has printed help, a version or a usage
-/// error (2). Help and errors are coloured as `--color` says, before the rest is parsed.
-pub fn parse_args<C: CommandFactory + FromArgMatches>() -> Result<C, ExitCode> {
+/// The parsed command line with clap's matches (which know the order options were given in), or
+/// the exit code after clap has printed help, a version or a usage error (2). Help and errors are
+/// coloured as `--color` says, before the rest is parsed.
+pub fn parse_args<C: CommandFactory + FromArgMatches>() -> Result<(C, ArgMatches), ExitCode> {
     let args: Vec<OsString> = std::env::args_os().collect();
     let mut command = C::command().color(Color::given(&args).clap());
     let parsed = command
         .try_get_matches_from_mut(&args)
-        .and_then(|mut matches| C::from_arg_matches_mut(&mut matches))
+        .and_then(|matches| C::from_arg_matches(&matches).map(|c| (c, matches)))
         .map_err(|e| e.format(&mut command));
     parsed.map_err(|e| {
         if e.use_stderr() && report::json_given(&args) {

@@ -70,6 +70,193 @@ fn warnings_pass_unless_denied() {
     assert_eq!(o.status.code(), Some(1));
 }
 
+/// A D0 form (TML0206) and a name in the wrong case (TML0205): two warnings.
+const TWO_WARNINGS: &str = r#"<mission name="m">
+  <task name="t"><action name="HOVER"><argument name="duration" value="2"/></action></task>
+  <task name="u"><action name="land"/></task>
+</mission>"#;
+
+/// The codes of the diagnostics reported, each with its level, in order.
+fn reported(args: &[&str]) -> (Option<i32>, Vec<String>) {
+    let mut all = vec!["-", "--check"];
+    all.extend(args);
+    let o = tmlc(&all, Some(TWO_WARNINGS.as_bytes()));
+    let err = stderr(&o);
+    let found = err
+        .lines()
+        .filter(|l| l.starts_with("warning[") || l.starts_with("error["))
+        .map(|l| l.split(']').next().unwrap().to_string() + "]")
+        .collect();
+    (o.status.code(), found)
+}
+
+#[test]
+fn per_code_levels_hide_deny_and_restore_warnings_the_last_one_winning() {
+    let both = ["warning[TML0206]", "warning[TML0205]"];
+    assert_eq!(reported(&[]), (Some(0), both.map(String::from).to_vec()));
+    let cases: [(&[&str], i32, &[&str]); 11] = [
+        (&["-A", "TML0206"], 0, &["warning[TML0205]"]),
+        (&["-ATML0206", "-A", "205"], 0, &[]),
+        (&["-A", "warnings"], 0, &[]),
+        (
+            &["-D", "TML0206"],
+            1,
+            &["error[TML0206]", "warning[TML0205]"],
+        ),
+        (
+            &["-D", "warnings"],
+            1,
+            &["error[TML0206]", "error[TML0205]"],
+        ),
+        (&["-W", "warnings"], 0, &both),
+        (
+            &["-D", "warnings", "-W", "TML0205"],
+            1,
+            &["error[TML0206]", "warning[TML0205]"],
+        ),
+        (&["-D", "TML0205", "-W", "warnings"], 0, &both),
+        (&["-D", "warnings", "-A", "TML0206"], 1, &["error[TML0205]"]),
+        (
+            &["-A", "TML0206", "-D", "warnings"],
+            1,
+            &["error[TML0206]", "error[TML0205]"],
+        ),
+        (&["-A", "tml0206", "-W", "0206", "-D", "TML0200"], 0, &both),
+    ];
+    for (args, status, expected) in cases {
+        let expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
+        assert_eq!(reported(args), (Some(status), expected), "{args:?}");
+    }
+    // A denied warning says which flag made it an error; the summary counts what is reported.
+    let o = tmlc(
+        &["-", "--check", "-D", "TML0206"],
+        Some(TWO_WARNINGS.as_bytes()),
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("`-D TML0206` makes this warning an error"),
+        "{err}"
+    );
+    assert!(
+        err.contains("could not check the mission: 1 error, 1 warning"),
+        "{err}"
+    );
+    let o = tmlc(
+        &["-", "--check", "-A", "TML0206"],
+        Some(TWO_WARNINGS.as_bytes()),
+    );
+    assert!(
+        stderr(&o).contains("warning: 1 warning emitted"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn per_code_levels_refuse_unknown_codes_and_lowered_errors() {
+    let refused = |args: &[&str]| {
+        let mut all = vec!["-", "--check"];
+        all.extend(args);
+        let o = tmlc(&all, Some(TWO_WARNINGS.as_bytes()));
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(!err.contains("[TML0205]"), "nothing is checked: {err}");
+        err
+    };
+    let err = refused(&["-D", "TML0207"]);
+    assert!(
+        err.contains("no diagnostic code or group `TML0207`; did you mean `-D TML0206`?"),
+        "{err}"
+    );
+    let err = refused(&["-A", "TML0602", "-W", "warning"]);
+    assert!(err.contains("did you mean `-W warnings`?"), "{err}");
+    let err = refused(&["-D", "nonsense"]);
+    assert!(err.contains("codes look like TML0602"), "{err}");
+    for flag in ["-A", "-W"] {
+        let err = refused(&[flag, "TML0200"]);
+        assert!(
+            err.contains(&format!("`{flag} TML0200`: TML0200 (an action the vehicle profile does not have) is an error")),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn per_code_levels_apply_to_json_every_mission_and_fix() {
+    let o = tmlc(
+        &[
+            "-",
+            "--check",
+            "--error-format=json",
+            "-D",
+            "TML0206",
+            "-A",
+            "TML0205",
+        ],
+        Some(TWO_WARNINGS.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> = stderr(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 1, "{}", stderr(&o));
+    assert_eq!(lines[0]["code"], "TML0206");
+    assert_eq!(lines[0]["severity"], "error");
+    assert_eq!(
+        lines[0]["notes"][0],
+        "`-D TML0206` makes this warning an error"
+    );
+    // Every mission of the run.
+    let dir = temp_dir("levels");
+    let (a, b) = (dir.join("a.xml"), dir.join("b.xml"));
+    std::fs::write(&a, TWO_WARNINGS).unwrap();
+    std::fs::write(&b, WARNS).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let o = tmlc(
+        &["--check", a, b, "-D", "TML0206", "--error-format=json"],
+        None,
+    );
+    let levels: Vec<(String, String)> = stderr(&o)
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .map(|v| (v["code"].to_string(), v["severity"].to_string()))
+        .collect();
+    let pair = |c: &str, l: &str| (format!("{c:?}"), format!("{l:?}"));
+    assert_eq!(
+        levels,
+        [
+            pair("TML0206", "error"),
+            pair("TML0205", "warning"),
+            pair("TML0206", "error")
+        ]
+    );
+    // `--fix` leaves the fixes of an allowed code alone, and reports at the levels given.
+    let o = tmlc(
+        &["--fix", "-", "-A", "TML0206"],
+        Some(TWO_WARNINGS.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let fixed = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        fixed.contains(r#"name="HOVER""#) && fixed.contains(r#"name="LAND""#),
+        "{fixed}"
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("(1 fix: 1 TML0205)") && !err.contains("TML0206"),
+        "{err}"
+    );
+    let o = tmlc(&["--fix", "-", "-D", "warnings"], Some(WARNS.as_bytes()));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "the warning is fixed: {}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn every_error_is_reported_in_one_run() {
     let o = tmlc(&["-", "--check"], Some(BROKEN.as_bytes()));
@@ -130,7 +317,8 @@ fn usage_and_io_problems_exit_two() {
         &["--check"],
         &["no/such/file.xml", "--check"],
         &["--bogus"],
-        &["m.xml", "-D", "nonsense"],
+        &["missions/search_5_1.xml", "-D", "nonsense"],
+        &["missions/search_5_1.xml", "-A", "TML0200"],
     ] {
         let o = tmlc(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));

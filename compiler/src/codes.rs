@@ -174,14 +174,19 @@ codes! {
     PROJECT_FILE = 1101, "TML1101", Error, "a file the project file names cannot be used";
 }
 
+/// The code `text` names: `TML0600`, `tml0600`, `0600` or `600`.
 pub fn lookup(text: &str) -> Option<&'static CodeInfo> {
+    number(text).and_then(|n| Code(n).info())
+}
+
+/// The number `text` writes a code with, registered or not.
+pub fn number(text: &str) -> Option<u16> {
     let digits = text
         .trim()
         .strip_prefix("TML")
         .or_else(|| text.trim().strip_prefix("tml"))
         .unwrap_or(text.trim());
-    let number: u16 = digits.parse().ok()?;
-    ALL.iter().find(|info| info.code.0 == number)
+    digits.parse().ok()
 }
 
 #[cfg(test)]

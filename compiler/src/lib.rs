@@ -21,6 +21,7 @@ pub mod format;
 pub mod interp;
 pub mod ir;
 pub mod layout;
+pub mod levels;
 pub mod limits;
 pub mod line_diff;
 pub mod mission;

@@ -18,6 +18,7 @@ pub mod indent;
 use crate::codes::Code;
 use crate::compile::{self, Feasibility, Options};
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::levels::Levels;
 use crate::limits::Limits;
 use crate::line_diff;
 use crate::profile::Profile;
@@ -313,10 +314,29 @@ pub fn fix(
     limits: &Limits,
     feasibility: Feasibility<'_>,
 ) -> Fixed {
-    fix_with(source, |text| read(text, profile, limits, feasibility))
+    fix_with_levels(source, profile, limits, feasibility, &Levels::default())
 }
 
-fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
+/// [`fix`], leaving alone the suggestions of the codes `levels` allows (hides), as rustc's fixes
+/// of an allowed lint are never made. The diagnostics returned are as checking gives them.
+pub fn fix_with_levels(
+    source: &str,
+    profile: &Profile,
+    limits: &Limits,
+    feasibility: Feasibility<'_>,
+    levels: &Levels,
+) -> Fixed {
+    let allowed = |code| levels.allows(code);
+    fix_with(source, allowed, |text| {
+        read(text, profile, limits, feasibility)
+    })
+}
+
+fn fix_with(
+    source: &str,
+    allowed: impl Fn(Code) -> bool,
+    mut read: impl FnMut(&str) -> Reading,
+) -> Fixed {
     let mut text = source.to_string();
     let mut reading = read(&text);
     let mut applied: BTreeMap<Code, usize> = BTreeMap::new();
@@ -334,7 +354,13 @@ fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
             });
             (f.code, edits.collect::<Vec<_>>())
         };
-        let mut fixes = machine_applicable(&reading.diagnostics).fixes;
+        let mut fixes = match reading.diagnostics.iter().any(|d| allowed(d.code)) {
+            false => machine_applicable(&reading.diagnostics).fixes,
+            true => {
+                let shown = reading.diagnostics.iter().filter(|d| !allowed(d.code));
+                machine_applicable(&shown.cloned().collect::<Vec<_>>()).fixes
+            }
+        };
         fixes.retain(|f| !left_out.contains(&fingerprint(&text, f)));
         if fixes.is_empty() {
             break;
@@ -495,7 +521,7 @@ mod tests {
     }
 
     fn made_up_fix(source: &str) -> Fixed {
-        fix_with(source, made_up)
+        fix_with(source, |_| false, made_up)
     }
 
     #[test]

@@ -15,14 +15,15 @@ use std::path::Path;
 use tml_compiler::codes::Code;
 use tml_compiler::compile::Feasibility;
 use tml_compiler::fix;
+use tml_compiler::levels::Levels;
 use tml_compiler::render::SourceFile;
 
-pub fn run(cli: &Cli) -> Result<u8, Stop> {
+pub fn run(cli: &Cli, levels: Levels) -> Result<u8, Stop> {
     if cli.files.is_empty() {
         return Err("no mission file given; try `tmlc --fix mission.xml`".into());
     }
     stdin_once(&cli.files)?;
-    let Some(mut session) = Session::new(cli)? else {
+    let Some(mut session) = Session::new(cli, levels)? else {
         return Ok(ERRORS);
     };
     // A folder stands for the missions under it, as for `tmlc fmt`.
@@ -75,7 +76,7 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
     let feasibility = world
         .as_deref()
         .map_or(Feasibility::WithoutWorld, Feasibility::In);
-    let fixed = fix::fix(text, &profile, &limits, feasibility);
+    let fixed = fix::fix_with_levels(text, &profile, &limits, feasibility, &session.levels);
     let changed = fixed.text != text;
     if cli.dry_run {
         if changed {
@@ -127,7 +128,7 @@ fn fix_file(session: &mut Session, file: &str) -> Result<u8, Stop> {
         let (level, text) = remaining(&name, errors, warnings);
         reporter.message(level, &text);
     }
-    // With `-D warnings` the warnings are errors by now.
+    // Denied warnings (`-D`) are errors by now.
     Ok(if errors > 0 { ERRORS } else { CLEAN })
 }
 

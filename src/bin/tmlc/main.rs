@@ -18,7 +18,7 @@ use common::generate;
 use common::report::{Level, Reporter};
 use common::{ColorArg, Output, OutputError, read_text, write_stdout};
 
-use clap::{CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
+use clap::{ArgMatches, CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -30,6 +30,7 @@ use tml_compiler::compile::{self, Compiled, Feasibility, Options};
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::feasibility;
 use tml_compiler::ir;
+use tml_compiler::levels::{Levels, Setting};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
@@ -113,8 +114,16 @@ struct Cli {
     error_format: ErrorFormat,
     #[command(flatten)]
     color: ColorArg,
-    /// `-D warnings` makes warnings count as errors.
-    #[arg(short = 'D', value_name = "LINT")]
+    /// Hide the warnings of CODE (such as TML0602; `warnings`: every warning). Errors cannot be
+    /// hidden. Of `-A`, `-W` and `-D`, the last to name a code wins.
+    #[arg(short = 'A', value_name = "CODE")]
+    allow: Vec<String>,
+    /// Report the warnings of CODE (`warnings`: every warning) as warnings, undoing an `-A` or
+    /// `-D` before it. Errors cannot be made warnings.
+    #[arg(short = 'W', value_name = "CODE")]
+    warn: Vec<String>,
+    /// Make the warnings of CODE errors (`-D warnings`: every warning), which fail the run.
+    #[arg(short = 'D', value_name = "CODE")]
     deny: Vec<String>,
     /// Print the long explanation of a diagnostic code, such as TML0001.
     #[arg(long, value_name = "CODE", conflicts_with_all = ["files", "print_profile"])]
@@ -198,11 +207,11 @@ const ERRORS: u8 = 1;
 const TROUBLE: u8 = 2;
 
 fn main() -> ExitCode {
-    let cli: Cli = match common::parse_args() {
-        Ok(cli) => cli,
+    let (cli, matches) = match common::parse_args::<Cli>() {
+        Ok(parsed) => parsed,
         Err(code) => return code,
     };
-    match run(&cli) {
+    match run(&cli, &level_flags(&matches)) {
         Ok(code) => ExitCode::from(code),
         Err(Stop::Closed) => ExitCode::SUCCESS,
         Err(Stop::Usage(message)) => {
@@ -217,7 +226,23 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: &Cli) -> Result<u8, Stop> {
+/// `-A`, `-W` and `-D` with their codes, in the order given (clap keeps each option's apart).
+fn level_flags(matches: &ArgMatches) -> Vec<(Setting, String)> {
+    let mut given = Vec::new();
+    for (id, setting) in [
+        ("allow", Setting::Allow),
+        ("warn", Setting::Warn),
+        ("deny", Setting::Deny),
+    ] {
+        if let (Some(at), Some(values)) = (matches.indices_of(id), matches.get_many::<String>(id)) {
+            given.extend(at.zip(values).map(|(i, v)| (i, setting, v.clone())));
+        }
+    }
+    given.sort_by_key(|&(i, _, _)| i);
+    given.into_iter().map(|(_, s, v)| (s, v)).collect()
+}
+
+fn run(cli: &Cli, levels: &[(Setting, String)]) -> Result<u8, Stop> {
     // clap lets `requires` pass when the required flag conflicts with another one given.
     if cli.dry_run && !cli.fix {
         return Err(
@@ -235,7 +260,7 @@ fn run(cli: &Cli) -> Result<u8, Stop> {
             schema(cli, profile.as_deref(), output.as_deref())
         }
         Some(Command::Fmt(args)) => fmt::run(args),
-        None => missions(cli),
+        None => missions(cli, levels),
     }
 }
 
@@ -284,8 +309,9 @@ fn schema(cli: &Cli, profile: Option<&str>, output: Option<&str>) -> Result<u8, 
     Ok(CLEAN)
 }
 
-/// `tmlc FILE...`: `--explain`, `--print-profile`, or the missions checked or compiled.
-fn missions(cli: &Cli) -> Result<u8, Stop> {
+/// `tmlc FILE...`: `--explain`, `--print-profile`, or the missions checked or compiled with the
+/// levels given.
+fn missions(cli: &Cli, given: &[(Setting, String)]) -> Result<u8, Stop> {
     // `tmlc --color=never fmt m.xml`: clap reads a subcommand after an option as a file.
     if let Some(first) = cli.files.first()
         && ["fmt", "schema", "lsp"].contains(&first.as_str())
@@ -306,15 +332,12 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
         write_stdout(profile::BUILTIN_SOURCE.as_bytes())?;
         return Ok(CLEAN);
     }
-    for lint in &cli.deny {
-        if lint != "warnings" {
-            return Err(
-                format!("unknown lint group `{lint}`; `-D warnings` is the one there is").into(),
-            );
-        }
+    let mut levels = Levels::default();
+    for (setting, what) in given {
+        levels.set(*setting, what)?;
     }
     if cli.fix {
-        return fix::run(cli);
+        return fix::run(cli, levels);
     }
     let files: Vec<&str> = cli.files.iter().map(String::as_str).collect();
     match files.as_slice() {
@@ -341,7 +364,7 @@ fn missions(cli: &Cli) -> Result<u8, Stop> {
     if cli.strip && matches!(cli.emit, Some(Emit::Ir | Emit::Dot)) {
         return Err("`--strip` applies to the binary and `--emit=asm` only".into());
     }
-    let Some(mut session) = Session::new(cli)? else {
+    let Some(mut session) = Session::new(cli, levels)? else {
         return Ok(ERRORS);
     };
     // Every output is checked before any mission is compiled, and none is a file read.
@@ -391,7 +414,7 @@ fn compile_one(session: &mut Session, file: &str, output: Option<Output>) -> Res
     };
     let verb = if cli.check { "check" } else { "compile" };
     let findings = session.report(&mission, verb);
-    // With `-D warnings` the warnings are errors by now.
+    // Denied warnings (`-D`) are errors by now.
     if findings.errors > 0 {
         return Ok(ERRORS);
     }
@@ -428,7 +451,8 @@ fn compile_one(session: &mut Session, file: &str, output: Option<Output>) -> Res
 struct Session<'c> {
     cli: &'c Cli,
     reporter: Reporter,
-    deny_warnings: bool,
+    /// `-A`, `-W` and `-D`, applied to every mission's diagnostics.
+    levels: Levels,
     limits: Limits,
     profile: Option<Rc<Profile>>,
     world: Option<Rc<World>>,
@@ -461,7 +485,7 @@ struct Findings {
 impl<'c> Session<'c> {
     /// The session, or None when the profile or world the command line names has errors
     /// (reported).
-    fn new(cli: &'c Cli) -> Result<Option<Session<'c>>, Stop> {
+    fn new(cli: &'c Cli, levels: Levels) -> Result<Option<Session<'c>>, Stop> {
         let mut reporter = Reporter::new(cli.error_format == ErrorFormat::Json, cli.color.when);
         let profile = match cli.profile.as_deref() {
             None => None,
@@ -486,7 +510,7 @@ impl<'c> Session<'c> {
         Ok(Some(Session {
             cli,
             reporter,
-            deny_warnings: !cli.deny.is_empty(),
+            levels,
             limits: Limits::default(),
             profile,
             world,
@@ -606,21 +630,9 @@ impl<'c> Session<'c> {
         Some(path)
     }
 
-    /// The diagnostics as they are reported: with `-D warnings`, every warning an error, as
-    /// rustc reports them.
+    /// The diagnostics as they are reported, at the levels `-A`, `-W` and `-D` give.
     fn as_reported<'d>(&self, diagnostics: &'d [Diagnostic]) -> std::borrow::Cow<'d, [Diagnostic]> {
-        if !self.deny_warnings || !diagnostics.iter().any(|d| d.level == Level::Warning) {
-            return std::borrow::Cow::Borrowed(diagnostics);
-        }
-        let promote = |d: &Diagnostic| match d.level {
-            Level::Warning => Diagnostic {
-                level: Level::Error,
-                ..d.clone()
-            }
-            .with_note("`-D warnings` makes every warning an error"),
-            _ => d.clone(),
-        };
-        std::borrow::Cow::Owned(diagnostics.iter().map(promote).collect())
+        self.levels.apply(diagnostics)
     }
 
     /// Writes the mission's diagnostics and, for people, its summary.

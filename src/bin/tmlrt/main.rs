@@ -147,7 +147,7 @@ struct Cli {
 
 fn main() -> ExitCode {
     let cli: Cli = match common::parse_args() {
-        Ok(cli) => cli,
+        Ok((cli, _)) => cli,
         Err(code) => return code,
     };
     let color = cli.color.when.on_stderr();
