@@ -471,7 +471,7 @@ fn a_bad_script_is_a_usage_error_with_its_place() {
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o.stderr);
     assert!(err.contains("bad.toml:3:9:"), "{err}");
-    assert!(err.contains("closest is `GO_TO_POINT`"), "{err}");
+    assert!(err.contains("did you mean `GO_TO_POINT`?"), "{err}");
     std::fs::write(
         &script,
         "[[at]]\nt = 1\nset = { RECOGNIZED_ARUCO_MARKERS = \"one\" }\n",

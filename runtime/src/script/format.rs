@@ -8,6 +8,7 @@ use super::{Change, Ending, NEVER, Override, Reply, Script, ScriptError, Site, V
 use crate::program::{self, NONE, Name, ParamType, Program, Source, StateKind};
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use tml_diagnostics::{LineIndex, suggest};
 use toml::Spanned;
 
 #[derive(Deserialize)]
@@ -235,13 +236,11 @@ fn sites(program: &Program) -> Vec<Site> {
 
 impl Binder<'_> {
     fn error(&self, span: Span, message: impl Into<String>) -> ScriptError {
-        let at = span.start.min(self.text.len());
-        let before = self.text.get(..at).unwrap_or("");
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        let (line, column) = LineIndex::new(self.text).line_col(span.start);
+        let saturate = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
         ScriptError {
-            line: line as u32,
-            column: column as u32,
+            line: saturate(line),
+            column: saturate(column),
             message: message.into(),
         }
     }
@@ -445,25 +444,19 @@ impl Binder<'_> {
         }
     }
 
-    /// A name's index among `names`, or an error naming the closest one.
+    /// A name's index among `names`, or an error naming the closest one if it is a plausible
+    /// slip (the one rule of `tml_diagnostics::suggest`).
     fn find(&self, name: &Spanned<String>, names: &[&str], what: &str) -> Result<u32, ScriptError> {
         let wanted = name.get_ref().as_str();
         if let Some(i) = names.iter().position(|n| *n == wanted) {
             return Ok(i as u32);
         }
-        let closest = names
-            .iter()
-            .enumerate()
-            .min_by_key(|(i, n)| {
-                (
-                    strsim::levenshtein(&n.to_lowercase(), &wanted.to_lowercase()),
-                    *i,
-                )
-            })
-            .map(|(_, n)| *n);
-        let message = match closest {
-            Some(c) => format!("the mission has no {what} `{wanted}`; the closest is `{c}`"),
-            None => format!("the mission has no {what} `{wanted}`: it uses none"),
+        let message = match suggest::closest(wanted, names.iter().copied()) {
+            Some(c) => format!("the mission has no {what} `{wanted}`; did you mean `{c}`?"),
+            None if names.is_empty() => {
+                format!("the mission has no {what} `{wanted}`: it uses none")
+            }
+            None => format!("the mission has no {what} `{wanted}`, nor one spelt close to it"),
         };
         Err(self.error(name.span(), message))
     }

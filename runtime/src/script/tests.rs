@@ -134,7 +134,13 @@ fn unknown_names_are_placed_and_the_closest_named() {
     let e = fails("[action.GO_TO_PIONT]\nduration = 2\n");
     assert!(e.starts_with("1:9:"), "{e}");
     assert!(
-        e.contains("`GO_TO_PIONT`") && e.contains("closest is `GO_TO_POINT`"),
+        e.contains("`GO_TO_PIONT`") && e.contains("did you mean `GO_TO_POINT`?"),
+        "{e}"
+    );
+    // A name close to none the mission has is named alone.
+    let e = fails("[action.FLY]\nduration = 2\n");
+    assert!(
+        e.starts_with("1:9:") && e.ends_with("no action `FLY`, nor one spelt close to it"),
         "{e}"
     );
     let e = fails("[[at]]\nt = 1\nset = { BATERY_CHARGE_PERCENTAGE = 3 }\n");
