@@ -72,10 +72,14 @@ fn the_compiler_and_the_language_server_link_no_simulator() {
 
 #[test]
 fn the_arrows_go_one_way() {
-    let want: [(&str, &[&str]); 6] = [
-        ("tml-runtime", &[]),
-        ("tml-vehicle", &[]),
-        ("tml-compiler", &["tml-runtime", "tml-vehicle"]),
+    let want: [(&str, &[&str]); 7] = [
+        ("tml-diagnostics", &[]),
+        ("tml-runtime", &["tml-diagnostics"]),
+        ("tml-vehicle", &["tml-diagnostics"]),
+        (
+            "tml-compiler",
+            &["tml-diagnostics", "tml-runtime", "tml-vehicle"],
+        ),
         ("tml-sim", &["tml-runtime", "tml-vehicle"]),
         ("tml-lsp", &["tml-compiler"]),
         (
@@ -95,7 +99,7 @@ fn the_arrows_go_one_way() {
             .iter()
             .filter(|(_, kind)| kind != "dev")
             .map(|(name, _)| name.as_str())
-            .filter(|name| deps.contains_key(*name) && !name.starts_with("tml-diagnostics"))
+            .filter(|name| deps.contains_key(*name))
             .collect();
         assert_eq!(ours, expected.iter().copied().collect(), "{package}");
     }

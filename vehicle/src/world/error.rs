@@ -66,14 +66,7 @@ impl WorldError {
 
     /// The 1-based line and column (in characters) where the primary span starts.
     pub fn line_col(&self, text: &str) -> (u32, u32) {
-        let mut at = self.span.start.min(text.len());
-        while !text.is_char_boundary(at) {
-            at -= 1;
-        }
-        let before = &text[..at];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before[line_start..].chars().count() + 1;
+        let (line, column) = tml_diagnostics::LineIndex::new(text).line_col(self.span.start);
         (saturate(line), saturate(column))
     }
 }

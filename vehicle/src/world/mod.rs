@@ -13,7 +13,6 @@ mod range;
 mod read;
 mod sections;
 mod things;
-mod words;
 
 pub use error::{WorldError, codes};
 pub use model::*;

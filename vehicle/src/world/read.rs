@@ -2,8 +2,8 @@
 //! wrong type and missing key is reported as it is met, so one pass finds them all.
 
 use super::error::{WorldError, codes};
-use super::words;
 use std::ops::Range;
+use tml_diagnostics::suggest;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
@@ -81,7 +81,8 @@ impl<'a, 'i> Section<'a, 'i> {
                     format!("{title} has no key `{}`", key.get_ref()),
                     key.span(),
                 );
-                e.help = words::did_you_mean(key.get_ref(), known)
+                e.help = suggest::closest(key.get_ref(), known.iter().copied())
+                    .map(|c| format!("did you mean `{c}`?"))
                     .or_else(|| Some(format!("{title} takes {}", list(known))));
                 report.push(e);
             }
@@ -228,10 +229,12 @@ impl<'a, 'i> Section<'a, 'i> {
             format!("`{key}` cannot be `{}`", written.value),
             span,
         );
-        e.help = Some(match words::closest(&written.value, vocabulary) {
-            Some(c) => format!("did you mean `{c}`? (one of {})", list(vocabulary)),
-            None => format!("`{key}` is one of {}", list(vocabulary)),
-        });
+        e.help = Some(
+            match suggest::closest(&written.value, vocabulary.iter().copied()) {
+                Some(c) => format!("did you mean `{c}`? (one of {})", list(vocabulary)),
+                None => format!("`{key}` is one of {}", list(vocabulary)),
+            },
+        );
         report.push(e);
         None
     }
