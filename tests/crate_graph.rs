@@ -81,7 +81,7 @@ fn the_arrows_go_one_way() {
             &["tml-diagnostics", "tml-runtime", "tml-vehicle"],
         ),
         ("tml-sim", &["tml-runtime", "tml-vehicle"]),
-        ("tml-lsp", &["tml-compiler"]),
+        ("tml-lsp", &["tml-compiler", "tml-diagnostics"]),
         (
             "tml",
             &[

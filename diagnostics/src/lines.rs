@@ -28,6 +28,8 @@ pub enum Unit {
 pub struct LineIndex<'a> {
     text: Cow<'a, str>,
     starts: Vec<usize>,
+    /// The bytes of the file's BOM, which is no column of the first line (none when counted).
+    bom: usize,
     /// `blocks[i]`: the counts in `text[..i * BLOCK]`.
     blocks: OnceLock<Vec<Counts>>,
 }
@@ -75,11 +77,22 @@ impl<'a> LineIndex<'a> {
         let starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
+        let bom = match text.starts_with('\u{feff}') {
+            true => '\u{feff}'.len_utf8(),
+            false => 0,
+        };
         LineIndex {
             text,
             starts,
+            bom,
             blocks: OnceLock::new(),
         }
+    }
+
+    /// The same index with a leading BOM counted as a character of the first line, as the text's
+    /// own: a language client counts every character of the text it sent.
+    pub fn counting_bom(self) -> Self {
+        LineIndex { bom: 0, ..self }
     }
 
     pub fn text(&self) -> &str {
@@ -98,7 +111,7 @@ impl<'a> LineIndex<'a> {
     }
 
     /// 0-based line and 0-based column in `unit` of `offset` (clamped to the text and moved back
-    /// to a character boundary); the BOM is no column.
+    /// to a character boundary); the BOM is no column unless counted.
     pub fn position(&self, offset: usize, unit: Unit) -> (usize, usize) {
         let offset = self.floor(offset);
         let line = self.line_index(offset);
@@ -169,11 +182,12 @@ impl<'a> LineIndex<'a> {
         self.starts.len()
     }
 
-    /// The bytes of a 0-based line, without its `\n` (nor, for the first, the file's BOM).
+    /// The bytes of a 0-based line, without its `\n` (nor, for the first, the file's BOM unless
+    /// counted).
     pub fn line_range(&self, line: usize) -> Range<usize> {
-        let start = match line == 0 && self.text.starts_with('\u{feff}') {
-            true => '\u{feff}'.len_utf8(),
-            false => self.starts[line],
+        let start = match line {
+            0 => self.bom,
+            _ => self.starts[line],
         };
         let end = self
             .starts
@@ -262,6 +276,11 @@ mod tests {
         assert_eq!(index.line_col(text.len()), (2, 2));
         assert_eq!(index.line_range(0).start, 3);
         assert_eq!(index.offset(0, 0, Unit::Utf16), 3);
+        let counted = LineIndex::new(&text).counting_bom();
+        assert_eq!(counted.line_col(3), (1, 2));
+        assert_eq!(counted.position(5, Unit::Utf16), (0, 2));
+        assert_eq!(counted.offset(0, 0, Unit::Utf16), 0);
+        assert_eq!(counted.line_range(0).start, 0);
         let inside = "a\u{feff}b";
         assert_eq!(
             LineIndex::new(inside).line_col(4),

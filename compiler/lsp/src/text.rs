@@ -2,13 +2,14 @@
 //! negotiated.
 //!
 //! The compiler speaks byte offsets; LSP speaks lines and columns counted in UTF-16 code units
-//! (or UTF-8 bytes when the client offers it). `line-index`, rust-analyzer's crate for this, does
-//! the counting. Positions from the client are clamped as the protocol asks: a column past the
-//! end of its line means the end of the line, a line past the end the end of the text.
+//! (or UTF-8 bytes when the client offers it). The base's [`LineIndex`], the one the compiler renders
+//! with, does the counting, in constant time on lines of any length. Positions from the client are
+//! clamped as the protocol asks: a column past the end of its line means the end of the line, a
+//! line past the end the end of the text.
 
-use line_index::{LineCol, LineIndex, TextSize, WideEncoding, WideLineCol};
 use lsp_types::{Position, Range, TextDocumentContentChangeEvent};
 use tml_compiler::Span;
+use tml_diagnostics::{LineIndex, Unit};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Encoding {
@@ -16,63 +17,44 @@ pub enum Encoding {
     Utf16,
 }
 
+impl Encoding {
+    fn unit(self) -> Unit {
+        match self {
+            Encoding::Utf8 => Unit::Byte,
+            Encoding::Utf16 => Unit::Utf16,
+        }
+    }
+}
+
 pub struct Text {
-    text: String,
-    index: LineIndex,
+    index: LineIndex<'static>,
 }
 
 impl Text {
     pub fn new(text: String) -> Text {
-        let index = LineIndex::new(&text);
-        Text { text, index }
+        Text {
+            index: LineIndex::owned(text).counting_bom(),
+        }
     }
 
     pub fn as_str(&self) -> &str {
-        &self.text
+        self.index.text()
     }
 
     /// The byte offset of a client position.
     pub fn offset(&self, position: Position, encoding: Encoding) -> usize {
-        let Some(line) = self.index.line(position.line) else {
-            return self.text.len();
-        };
-        let line_start = usize::from(line.start());
-        let content = self.text[line_start..usize::from(line.end())].trim_end_matches(['\n', '\r']);
-        let col = match encoding {
-            Encoding::Utf8 => position.character,
-            Encoding::Utf16 => {
-                let wide = WideLineCol {
-                    line: position.line,
-                    col: position.character,
-                };
-                match self.index.to_utf8(WideEncoding::Utf16, wide) {
-                    Some(lc) => lc.col,
-                    None => u32::MAX,
-                }
-            }
-        };
-        let mut col = (col as usize).min(content.len());
-        while !content.is_char_boundary(col) {
-            col -= 1;
-        }
-        line_start + col
+        let (line, column) = (position.line as usize, position.character as usize);
+        self.index.offset(line, column, encoding.unit())
     }
 
     /// The client position of a byte offset (clamped to the text and down to a character).
     pub fn position(&self, offset: usize, encoding: Encoding) -> Position {
-        let mut offset = offset.min(self.text.len());
-        while !self.text.is_char_boundary(offset) {
-            offset -= 1;
+        let (line, column) = self.index.position(offset, encoding.unit());
+        let saturate = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+        Position {
+            line: saturate(line),
+            character: saturate(column),
         }
-        let LineCol { line, col } = self.index.line_col(TextSize::from(offset as u32));
-        let character = match encoding {
-            Encoding::Utf8 => col,
-            Encoding::Utf16 => self
-                .index
-                .to_wide(WideEncoding::Utf16, LineCol { line, col })
-                .map_or(col, |w| w.col),
-        };
-        Position { line, character }
     }
 
     pub fn range(&self, span: Span, encoding: Encoding) -> Range {
@@ -95,7 +77,8 @@ impl Text {
                 None => *self = Text::new(change.text),
                 Some(range) => {
                     let span = self.span(range, encoding);
-                    let mut text = std::mem::take(&mut self.text);
+                    let old = std::mem::replace(&mut self.index, LineIndex::owned(String::new()));
+                    let mut text = old.into_text();
                     text.replace_range(span.range(), &change.text);
                     *self = Text::new(text);
                 }
@@ -134,6 +117,33 @@ mod tests {
         let text = Text::new("🚁x".to_string());
         assert_eq!(text.offset(pos(0, 1), Encoding::Utf16), 0);
         assert_eq!(text.position(2, Encoding::Utf16), pos(0, 0));
+    }
+
+    #[test]
+    fn a_bom_the_client_sent_is_a_character_of_the_first_line() {
+        let text = Text::new("\u{feff}<a/>".to_string());
+        assert_eq!(text.position(3, Encoding::Utf16), pos(0, 1));
+        assert_eq!(text.offset(pos(0, 0), Encoding::Utf16), 0);
+        assert_eq!(
+            text.offset(pos(0, 1), Encoding::Utf8),
+            0,
+            "inside the BOM's bytes"
+        );
+    }
+
+    #[test]
+    fn columns_far_along_a_long_line_count_every_character_before_them() {
+        let line = "é🚁".repeat(100_000);
+        let text = Text::new(format!("x\n{line}y"));
+        let y = text.as_str().len() - 1;
+        assert_eq!(text.position(y, Encoding::Utf16), pos(1, 300_000));
+        assert_eq!(text.position(y, Encoding::Utf8), pos(1, 600_000));
+        assert_eq!(text.offset(pos(1, 300_000), Encoding::Utf16), y);
+        assert_eq!(
+            text.offset(pos(1, 299_999), Encoding::Utf16),
+            y - 4,
+            "inside the last pair"
+        );
     }
 
     #[test]
