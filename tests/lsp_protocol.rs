@@ -1465,6 +1465,41 @@ fn a_client_that_vanishes_ends_the_server() {
     assert!(!status.success());
 }
 
+/// `diagnostics.levels` sets levels per code as `tmlc -A`, `-W`, `-D` do: a code's own level wins
+/// over the group's, an error cannot be lowered (named in a warning message), and fix all makes
+/// no fix of an allowed code.
+#[test]
+fn levels_per_code_from_the_settings() {
+    let dir = dir("levels");
+    let levels = json!({"TML0206": "allow", "warnings": "deny", "TML0200": "allow"});
+    let (mut client, _) =
+        Client::initialized(&dir, json!({}), json!({"diagnostics": {"levels": levels}}));
+    let warning = client.wait_for(|m| m["method"] == "window/showMessage");
+    let message = warning["params"]["message"].as_str().unwrap();
+    assert!(
+        message.contains("`-A TML0200`: TML0200") && message.contains("is an error"),
+        "{message}"
+    );
+    let uri = mission_url(&dir, "m.xml");
+    let mission = "<mission name=\"m\">\n  <task name=\"t\"><action name=\"HOVER\"><argument name=\"duration\" value=\"2\"/></action></task>\n  <task name=\"u\"><action name=\"land\"/></task>\n</mission>\n";
+    client.open(&uri, mission);
+    let found = client.diagnostics(&uri, Some(1));
+    assert_eq!(codes(&found), ["TML0205"], "{found:#?}");
+    assert_eq!(found[0]["severity"], 1, "denied: an error");
+    let actions = fix_all(&mut client, &uri);
+    let edits = serde_json::to_string(&actions).unwrap();
+    assert!(edits.contains("LAND") && !edits.contains("WAIT"), "{edits}");
+    // Back to the codes' own levels.
+    client.notify(
+        "workspace/didChangeConfiguration",
+        json!({"settings": {"tml": {}}}),
+    );
+    let found = client.diagnostics(&uri, Some(1));
+    assert_eq!(codes(&found), ["TML0206", "TML0205"], "{found:#?}");
+    assert!(found.iter().all(|d| d["severity"] == 2), "{found:#?}");
+    client.shutdown();
+}
+
 #[test]
 fn settings_change_in_flight_and_unknown_keys_are_named() {
     let dir = dir("settings");

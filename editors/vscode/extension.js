@@ -54,6 +54,10 @@ function serverSettings() {
     const value = config.get(key);
     if (typeof value === 'string' && value.trim() !== '') settings[key] = value.trim();
   }
+  const levels = config.get('diagnostics.levels');
+  if (levels && typeof levels === 'object' && Object.keys(levels).length > 0) {
+    settings.diagnostics = { levels };
+  }
   return settings;
 }
 

@@ -16,6 +16,7 @@ use tml_compiler::Span;
 use tml_compiler::compile::Feasibility;
 use tml_compiler::diagnostic::{Applicability, Diagnostic, Edit, Suggestion};
 use tml_compiler::fix;
+use tml_compiler::levels::Levels;
 use tml_compiler::limits::Limits;
 
 pub const FIX_ALL: lsp::CodeActionKind = lsp::CodeActionKind::new("source.fixAll.tml");
@@ -75,6 +76,8 @@ pub struct Request<'a> {
     pub diagnostics: &'a [(Diagnostic, lsp::Diagnostic)],
     /// What the document was checked with.
     pub setup: &'a Setup,
+    /// The levels of the settings: no fix of an allowed code.
+    pub levels: &'a Levels,
     pub client: Client,
     pub range: Span,
     pub only: Option<&'a [lsp::CodeActionKind]>,
@@ -174,7 +177,8 @@ fn fix_document(r: &Request) -> Option<(usize, lsp::WorkspaceEdit)> {
         .as_ref()
         .map_or(Feasibility::WithoutWorld, Feasibility::In);
     let text = r.text.as_str();
-    let fixed = fix::fix(text, &r.setup.profile, &Limits::default(), feasibility);
+    let limits = Limits::default();
+    let fixed = fix::fix_with_levels(text, &r.setup.profile, &limits, feasibility, r.levels);
     if fixed.text == text {
         return None;
     }

@@ -25,6 +25,7 @@ use std::time::{Duration, Instant};
 use tml_compiler::compile::{self, Feasibility, Options};
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::format;
+use tml_compiler::levels::Levels;
 use tml_compiler::limits::Limits;
 
 /// The pause in typing after which a mission is checked again, unless the settings say otherwise.
@@ -58,6 +59,8 @@ pub struct Server {
     encoding: Encoding,
     documents: BTreeMap<String, Document>,
     setups: Setups,
+    /// `diagnostics.levels` of the settings, applied to every mission's diagnostics.
+    levels: Levels,
     explanations: Explanations,
     debounce: Duration,
     shutting_down: bool,
@@ -92,10 +95,12 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         .as_ref()
         .map(Settings::from_json)
         .transpose();
-    let (settings, warnings) = match settings {
+    let (settings, mut warnings) = match settings {
         Ok(s) => s.unwrap_or_default(),
         Err(e) => (Settings::default(), vec![e]),
     };
+    let (levels, refused) = settings.levels();
+    warnings.extend(refused);
     let result = lsp::InitializeResult {
         capabilities: capabilities(encoding, prepare_rename(&params)),
         server_info: Some(lsp::ServerInfo {
@@ -108,6 +113,7 @@ pub fn run(connection: Connection) -> Result<Outcome, String> {
         documents: BTreeMap::new(),
         explanations: Explanations::new(settings.explanation_url.clone()),
         debounce: settings.debounce_ms.map_or(DEBOUNCE, Duration::from_millis),
+        levels,
         setups: Setups::new(settings, workspace_root(&params)),
         shutting_down: false,
         shown: BTreeSet::new(),
@@ -488,8 +494,11 @@ impl Server {
             "workspace/didChangeWatchedFiles" => self.recheck_all(),
             "workspace/didChangeConfiguration" => {
                 let p: lsp::DidChangeConfigurationParams = params(n.params)?;
-                let (settings, warnings) = Settings::from_json(&p.settings)
+                let (settings, mut warnings) = Settings::from_json(&p.settings)
                     .map_err(|e| Failure(ErrorCode::InvalidParams, e))?;
+                let (levels, refused) = settings.levels();
+                warnings.extend(refused);
+                self.levels = levels;
                 for warning in warnings {
                     self.show(lsp::MessageType::WARNING, warning);
                 }
@@ -564,8 +573,10 @@ impl Server {
             options,
             feasibility,
         );
-        let published: Vec<(Diagnostic, lsp::Diagnostic)> = compiled
-            .diagnostics
+        let published: Vec<(Diagnostic, lsp::Diagnostic)> = self
+            .levels
+            .apply(&compiled.diagnostics)
+            .into_owned()
             .into_iter()
             .map(|d| {
                 let l = to_lsp::diagnostic(
@@ -924,6 +935,7 @@ impl Server {
             encoding: self.encoding,
             diagnostics: &doc.diagnostics,
             setup: &setup,
+            levels: &self.levels,
             client: self.fix_client,
             range: doc.text.span(range, self.encoding),
             only,

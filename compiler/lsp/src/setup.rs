@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 use std::time::SystemTime;
+use tml_compiler::levels::{Levels, Setting, WARNINGS};
 use tml_compiler::profile::Profile;
 use tml_compiler::project::{self, FileProblems, Problem};
 use tml_compiler::vehicle::world::World;
@@ -26,6 +27,25 @@ pub struct Settings {
     pub debounce_ms: Option<u64>,
     /// Where explanations are linked to, with `{code}` for the code.
     pub explanation_url: Option<String>,
+    /// Levels per code, as `tmlc -A`, `-W` and `-D` set them.
+    pub diagnostics: Option<DiagnosticSettings>,
+}
+
+/// `diagnostics`: `{"levels": {"TML0602": "allow", "warnings": "deny"}}`.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DiagnosticSettings {
+    #[serde(default)]
+    pub levels: BTreeMap<String, LevelSetting>,
+}
+
+/// A code's level in the settings: `tmlc -A`, `-W`, `-D`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum LevelSetting {
+    Allow,
+    Warn,
+    Deny,
 }
 
 /// Keys of the `tml` section that editors keep for themselves (`editors/vscode`).
@@ -43,7 +63,13 @@ impl Settings {
         }
         let settings =
             serde_json::from_value(value.clone()).map_err(|e| format!("the tml settings: {e}"))?;
-        let known = ["profile", "world", "debounceMs", "explanationUrl"];
+        let known = [
+            "profile",
+            "world",
+            "debounceMs",
+            "explanationUrl",
+            "diagnostics",
+        ];
         let unknown = value
             .as_object()
             .into_iter()
@@ -57,6 +83,29 @@ impl Settings {
             })
             .collect();
         Ok((settings, unknown))
+    }
+
+    /// The levels `diagnostics.levels` gives: the group `warnings` first, then each code, so
+    /// that a code's own level wins over the group's (an object has no order). What cannot be
+    /// set is named in the warnings and left out.
+    pub fn levels(&self) -> (Levels, Vec<String>) {
+        let mut levels = Levels::default();
+        let mut warnings = Vec::new();
+        let given = self.diagnostics.iter().flat_map(|d| &d.levels);
+        let (group, codes): (Vec<_>, Vec<_>) = given.partition(|(k, _)| k.as_str() == WARNINGS);
+        for (what, level) in group.into_iter().chain(codes) {
+            let setting = match level {
+                LevelSetting::Allow => Setting::Allow,
+                LevelSetting::Warn => Setting::Warn,
+                LevelSetting::Deny => Setting::Deny,
+            };
+            if let Err(e) = levels.set(setting, what) {
+                warnings.push(format!(
+                    "the tml settings: `diagnostics.levels`: {e}; ignored"
+                ));
+            }
+        }
+        (levels, warnings)
     }
 }
 
