@@ -15,6 +15,7 @@
 
 pub mod indent;
 
+use crate::LineIndex;
 use crate::codes::Code;
 use crate::compile::{self, Feasibility, Options};
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
@@ -438,9 +439,7 @@ impl<R: FnMut(&str) -> Reading> Trial<'_, R> {
             return (all, Some((text, reading)));
         };
         if let [only] = candidates.as_slice() {
-            let at = only.at.start as usize;
-            let before = &self.text.as_bytes()[..at.min(self.text.len())];
-            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let (line, _) = LineIndex::new(self.text).line_col(only.at.start as usize);
             let refused = Refused {
                 code: only.code,
                 line,

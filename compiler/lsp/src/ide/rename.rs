@@ -123,7 +123,9 @@ fn edit(tree: &Tree, attr: usize, span: Span, new: &str) -> Edit {
 }
 
 fn line_of(text: &str, offset: u32) -> usize {
-    text[..offset as usize].matches('\n').count() + 1
+    tml_compiler::LineIndex::new(text)
+        .line_col(offset as usize)
+        .0
 }
 
 fn rename_task(
