@@ -52,6 +52,7 @@ fn every_crate_and_top_level_module_is_on_the_map() {
         ("tml-vehicle", "vehicle/src/lib.rs"),
         ("tml-sim", "sim/src/lib.rs"),
         ("tml-lsp", "compiler/lsp/src/lib.rs"),
+        ("tml-diagnostics", "diagnostics/src/lib.rs"),
     ];
     let mut missing = Vec::new();
     for (krate, lib) in crates {

@@ -21,6 +21,7 @@ pub mod format;
 pub mod interp;
 pub mod ir;
 pub mod layout;
+pub mod levels;
 pub mod limits;
 pub mod line_diff;
 pub mod mission;
@@ -28,14 +29,12 @@ pub mod opt;
 pub mod profile;
 pub mod project;
 pub mod render;
-pub mod span;
-pub mod suggest;
 pub mod syntax;
 pub mod value;
 pub mod xsd;
 
-pub use diagnostic::{Diagnostic, Severity};
-pub use span::Span;
+pub use diagnostic::Diagnostic;
+pub use tml_diagnostics::{Level, LineIndex, Span, span, suggest};
 /// The vehicle model the checks weigh missions against; its world is what `--world` and
 /// `tml.toml` name.
 pub use tml_vehicle as vehicle;

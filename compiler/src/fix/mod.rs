@@ -15,9 +15,11 @@
 
 pub mod indent;
 
+use crate::LineIndex;
 use crate::codes::Code;
 use crate::compile::{self, Feasibility, Options};
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
+use crate::levels::Levels;
 use crate::limits::Limits;
 use crate::line_diff;
 use crate::profile::Profile;
@@ -313,10 +315,29 @@ pub fn fix(
     limits: &Limits,
     feasibility: Feasibility<'_>,
 ) -> Fixed {
-    fix_with(source, |text| read(text, profile, limits, feasibility))
+    fix_with_levels(source, profile, limits, feasibility, &Levels::default())
 }
 
-fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
+/// [`fix`], leaving alone the suggestions of the codes `levels` allows (hides), as rustc's fixes
+/// of an allowed lint are never made. The diagnostics returned are as checking gives them.
+pub fn fix_with_levels(
+    source: &str,
+    profile: &Profile,
+    limits: &Limits,
+    feasibility: Feasibility<'_>,
+    levels: &Levels,
+) -> Fixed {
+    let allowed = |code| levels.allows(code);
+    fix_with(source, allowed, |text| {
+        read(text, profile, limits, feasibility)
+    })
+}
+
+fn fix_with(
+    source: &str,
+    allowed: impl Fn(Code) -> bool,
+    mut read: impl FnMut(&str) -> Reading,
+) -> Fixed {
     let mut text = source.to_string();
     let mut reading = read(&text);
     let mut applied: BTreeMap<Code, usize> = BTreeMap::new();
@@ -334,7 +355,13 @@ fn fix_with(source: &str, mut read: impl FnMut(&str) -> Reading) -> Fixed {
             });
             (f.code, edits.collect::<Vec<_>>())
         };
-        let mut fixes = machine_applicable(&reading.diagnostics).fixes;
+        let mut fixes = match reading.diagnostics.iter().any(|d| allowed(d.code)) {
+            false => machine_applicable(&reading.diagnostics).fixes,
+            true => {
+                let shown = reading.diagnostics.iter().filter(|d| !allowed(d.code));
+                machine_applicable(&shown.cloned().collect::<Vec<_>>()).fixes
+            }
+        };
         fixes.retain(|f| !left_out.contains(&fingerprint(&text, f)));
         if fixes.is_empty() {
             break;
@@ -412,9 +439,7 @@ impl<R: FnMut(&str) -> Reading> Trial<'_, R> {
             return (all, Some((text, reading)));
         };
         if let [only] = candidates.as_slice() {
-            let at = only.at.start as usize;
-            let before = &self.text.as_bytes()[..at.min(self.text.len())];
-            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let (line, _) = LineIndex::new(self.text).line_col(only.at.start as usize);
             let refused = Refused {
                 code: only.code,
                 line,
@@ -467,7 +492,7 @@ mod tests {
                     to.replace('%', "<").replace('_', " ")
                 };
                 diagnostics.push(
-                    Diagnostic::warning(crate::codes::NAME_CASE, "w", span).with_replacement(
+                    Diagnostic::new(crate::codes::NAME_CASE, "w", span).with_replacement(
                         "fix",
                         span,
                         to,
@@ -476,10 +501,10 @@ mod tests {
                 );
             }
             if word.contains('!') {
-                diagnostics.push(Diagnostic::error(crate::codes::UNKNOWN_ACTION, "e", span));
+                diagnostics.push(Diagnostic::new(crate::codes::UNKNOWN_ACTION, "e", span));
             }
             if word.contains('<') {
-                diagnostics.push(Diagnostic::error(crate::codes::XML_SYNTAX, "x", span));
+                diagnostics.push(Diagnostic::new(crate::codes::XML_SYNTAX, "x", span));
             }
             let part = if word.starts_with('=') {
                 word.split('>').next()
@@ -495,7 +520,7 @@ mod tests {
     }
 
     fn made_up_fix(source: &str) -> Fixed {
-        fix_with(source, made_up)
+        fix_with(source, |_| false, made_up)
     }
 
     #[test]
@@ -588,21 +613,21 @@ mod tests {
         };
         let code = crate::codes::NAME_CASE;
         let diagnostics = [
-            suggest(Diagnostic::warning(code, "a", Span::new(0, 1)), 0, 2, "x"),
-            suggest(Diagnostic::warning(code, "b", Span::new(1, 2)), 1, 3, "y"),
-            suggest(Diagnostic::warning(code, "c", Span::new(4, 5)), 4, 4, "z"),
-            suggest(Diagnostic::warning(code, "d", Span::new(4, 5)), 4, 4, "w"),
+            suggest(Diagnostic::new(code, "a", Span::new(0, 1)), 0, 2, "x"),
+            suggest(Diagnostic::new(code, "b", Span::new(1, 2)), 1, 3, "y"),
+            suggest(Diagnostic::new(code, "c", Span::new(4, 5)), 4, 4, "z"),
+            suggest(Diagnostic::new(code, "d", Span::new(4, 5)), 4, 4, "w"),
         ];
         let selected = machine_applicable(&diagnostics);
         assert_eq!(selected.fixes.len(), 2);
         assert_eq!(apply("abcdef", &selected.edits()), "xcdzef");
         // At a replacement's ends an insertion fits; inside it, it does not.
         let diagnostics = [
-            suggest(Diagnostic::warning(code, "a", Span::new(1, 3)), 1, 3, "X"),
-            suggest(Diagnostic::warning(code, "b", Span::new(1, 1)), 1, 1, "<"),
-            suggest(Diagnostic::warning(code, "c", Span::new(3, 3)), 3, 3, ">"),
-            suggest(Diagnostic::warning(code, "d", Span::new(2, 2)), 2, 2, "!"),
-            suggest(Diagnostic::warning(code, "e", Span::new(0, 2)), 0, 2, "?"),
+            suggest(Diagnostic::new(code, "a", Span::new(1, 3)), 1, 3, "X"),
+            suggest(Diagnostic::new(code, "b", Span::new(1, 1)), 1, 1, "<"),
+            suggest(Diagnostic::new(code, "c", Span::new(3, 3)), 3, 3, ">"),
+            suggest(Diagnostic::new(code, "d", Span::new(2, 2)), 2, 2, "!"),
+            suggest(Diagnostic::new(code, "e", Span::new(0, 2)), 0, 2, "?"),
         ];
         let selected = machine_applicable(&diagnostics);
         assert_eq!(selected.fixes.len(), 3);

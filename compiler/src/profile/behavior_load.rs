@@ -92,7 +92,7 @@ fn unknown(
     all: String,
 ) -> Diagnostic {
     let span = super::load::span_of(written);
-    let d = Diagnostic::error(
+    let d = Diagnostic::new(
         codes::PROFILE_INVALID,
         format!("unknown {what} `{}`", written.get_ref()),
         span,
@@ -128,7 +128,7 @@ pub fn behavior(
         && *given.get_ref() != category
     {
         out.push(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::PROFILE_INVALID,
                 format!(
                     "action `{}` has the behaviour `{}`, whose category is {}, not {}",
@@ -177,7 +177,7 @@ pub fn role(
         ));
         return Role::Other;
     };
-    let invalid = |message: String| Diagnostic::error(codes::PROFILE_INVALID, message, span);
+    let invalid = |message: String| Diagnostic::new(codes::PROFILE_INVALID, message, span);
     let Some(behavior) = behavior else {
         return role;
     };
@@ -253,7 +253,7 @@ pub fn complete(
     for (i, a) in arguments.iter().enumerate() {
         if a.role != Role::Other && arguments[..i].iter().any(|b| b.role == a.role) {
             let span = role_spans[i].unwrap_or_else(|| super::load::span_of(action));
-            out.push(Diagnostic::error(
+            out.push(Diagnostic::new(
                 codes::PROFILE_INVALID,
                 format!(
                     "two arguments of action `{}` play the role `{}`",
@@ -273,7 +273,7 @@ pub fn complete(
             .collect::<Vec<_>>()
             .join(", or ");
         out.push(
-            Diagnostic::error(
+            Diagnostic::new(
                 codes::PROFILE_INVALID,
                 format!(
                     "action `{}`'s behaviour `{}` needs an argument playing {wanted}",
