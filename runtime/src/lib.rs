@@ -7,8 +7,10 @@
 
 pub mod binary;
 pub mod disasm;
+pub mod flight;
 pub mod program;
 pub mod script;
+pub mod trace;
 mod verify;
 pub mod vm;
 

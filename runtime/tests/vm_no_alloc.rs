@@ -1,5 +1,5 @@
-//! After `Machine::new`, stepping allocates nothing: a counting global allocator, armed on this
-//! thread only while steps run, counts zero allocations over runs that go through every kind of
+//! After `Machine::new`, flying allocates nothing: a counting global allocator, armed on this
+//! thread only while `flight::fly` runs, counts zero allocations over runs that go through every kind of
 //! move (repeats and S3's shortcut, guards, skills, handlers that preempt and memorize, pending
 //! edges, each termination, failures, the end).
 
@@ -7,8 +7,10 @@
 mod counting;
 mod vm_support;
 
+use std::convert::Infallible;
+use tml_runtime::flight::{self, Limit, Observer, Stepped};
 use tml_runtime::program::{Comparison, Outcome};
-use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle, VmEvent};
+use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, Vehicle, VmEvent};
 use vm_support::*;
 
 #[global_allocator]
@@ -44,6 +46,41 @@ impl Vehicle for Quiet {
     }
     fn position(&mut self) -> [f64; 3] {
         [self.step as f64, 0.0, 1.0]
+    }
+}
+
+impl Stepped for Quiet {
+    fn step(&self) -> u64 {
+        self.step as u64
+    }
+    fn next_step(&mut self) {
+        self.step += 1;
+    }
+    /// One step a second.
+    fn time(&self) -> f64 {
+        self.step as f64
+    }
+    fn here(&self) -> [f64; 3] {
+        [self.step as f64, 0.0, 1.0]
+    }
+}
+
+/// Counts the steps and the events.
+struct Count {
+    steps: u64,
+    events: u64,
+}
+
+impl Observer<Quiet> for Count {
+    type Error = Infallible;
+
+    fn begin(&mut self, _: &mut Quiet) -> Result<(), Infallible> {
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn event(&mut self, _: u64, _: VmEvent<'_>) {
+        self.events += 1;
     }
 }
 
@@ -105,8 +142,10 @@ fn steps_allocate_nothing() {
         Then::Jump("g1"),
         Then::End(Outcome::Aborted),
     ];
-    let mut steps = 0u64;
-    let mut events = 0u64;
+    let mut count = Count {
+        steps: 0,
+        events: 0,
+    };
     const CALM: [Status; 5] = [
         Status::Running,
         Status::Done,
@@ -136,17 +175,11 @@ fn steps_allocate_nothing() {
             markers: [0.0, 1.0],
             requests: 0,
         };
-        let mut sink = |_: u64, _: VmEvent<'_>| events += 1;
         counting::arm();
-        for step in 0..3_000 {
-            vehicle.step = step;
-            steps += 1;
-            if machine.step(&mut vehicle, &mut sink) != StepResult::Running {
-                break;
-            }
-        }
+        let Ok(_) = flight::fly(&mut machine, &mut vehicle, Limit::Steps(2_999), &mut count);
         counting::disarm();
     }
+    let Count { steps, events } = count;
     assert_eq!(counting::count(), 0, "allocations in {steps} steps");
     eprintln!("{steps} steps, {events} events, no allocation");
     assert!(

@@ -1,8 +1,11 @@
 //! The simulator as the VM's vehicle: requests start actions, statuses report them, parameters
-//! read what the sensors last fed (a parameter whose skill is off keeps its last value).
+//! read what the sensors last fed (a parameter whose skill is off keeps its last value). A tick is
+//! a flight's step.
 
 use crate::binding::Feed;
 use crate::sim::Sim;
+use crate::state::SimFaultKind;
+use tml_runtime::flight::{Stepped, Stop, VehicleFault};
 use tml_runtime::vm::{CallRef, ParamRef, Status, Vehicle};
 
 impl Vehicle for Sim {
@@ -42,5 +45,39 @@ impl Vehicle for Sim {
 
     fn position(&mut self) -> [f64; 3] {
         self.estimate().into()
+    }
+}
+
+impl Stepped for Sim {
+    fn step(&self) -> u64 {
+        self.ticks()
+    }
+
+    fn next_step(&mut self) {
+        self.tick();
+    }
+
+    fn time(&self) -> f64 {
+        Sim::time(self)
+    }
+
+    fn here(&self) -> [f64; 3] {
+        self.pos.into()
+    }
+
+    fn battery(&self) -> Option<f64> {
+        Some(self.battery)
+    }
+
+    fn fault(&self) -> Option<Stop<'_>> {
+        let f = self.fault.as_ref()?;
+        let fault = match f.kind {
+            SimFaultKind::Collision { .. } => VehicleFault::Collision,
+            SimFaultKind::BatteryEmpty => VehicleFault::BatteryEmpty,
+        };
+        Some(Stop {
+            fault,
+            message: &f.message,
+        })
     }
 }

@@ -4,6 +4,7 @@
 
 use super::motion::{self, Kind};
 use super::{Ending, NEVER, Reply, Script, Site, Value};
+use crate::flight::Stepped;
 use crate::program::NONE;
 use crate::vm::{CallRef, ParamRef, Status, Vehicle};
 
@@ -232,5 +233,27 @@ impl Vehicle for ScriptedVehicle<'_> {
 
     fn position(&mut self) -> [f64; 3] {
         self.pos
+    }
+}
+
+impl Stepped for ScriptedVehicle<'_> {
+    fn step(&self) -> u64 {
+        self.step
+    }
+
+    fn next_step(&mut self) {
+        self.advance(self.step + 1);
+    }
+
+    fn time(&self) -> f64 {
+        ScriptedVehicle::time(self)
+    }
+
+    fn here(&self) -> [f64; 3] {
+        self.pos
+    }
+
+    fn battery(&self) -> Option<f64> {
+        ScriptedVehicle::battery(self)
     }
 }

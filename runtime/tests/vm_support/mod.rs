@@ -4,7 +4,9 @@
 
 #![allow(dead_code)]
 
+use std::convert::Infallible;
 use std::fmt::Write;
+use tml_runtime::flight::{self, Finish, Limit, Observer, Stepped};
 use tml_runtime::program::{
     Action, ArgValue, Argument, ArgumentDef, Call, Comparison, Condition, Effect, Event, NONE,
     Outcome, ParamType, Parameter, Program, Range, Source, State, StateKind, Termination, Value,
@@ -459,42 +461,77 @@ fn arg(a: ArgRef<'_>) -> String {
     }
 }
 
+/// The script's steps are the flight's: the observation of step `n` is `steps[n]`.
+impl Stepped for Scripted {
+    fn step(&self) -> u64 {
+        self.at.saturating_sub(1) as u64
+    }
+    fn next_step(&mut self) {
+        self.advance();
+    }
+    /// One step a second.
+    fn time(&self) -> f64 {
+        self.step() as f64
+    }
+    fn here(&self) -> [f64; 3] {
+        self.position
+    }
+}
+
 /// Runs the program against the script for at most `max` steps; returns the sink's lines (only
 /// requests, fires and the end, as in the interpreter's trace, unless `all`) and the vehicle.
 pub fn run_with(verified: &Verified, steps: Vec<Step>, max: u64, all: bool) -> (String, Scripted) {
-    let program = verified.program();
     let mut machine = Machine::new(verified);
     let mut vehicle = Scripted::new(steps);
-    let mut out = String::new();
-    for _ in 0..=max {
-        vehicle.advance();
-        let mut sink = |step: u64, event: VmEvent<'_>| {
-            let line = match event {
-                VmEvent::Request { call, by, skills } => {
-                    let c = program.calls[call as usize];
-                    let who = match by {
-                        By::Task(s) => format!("task {}", s - 1),
-                        By::Event(e) => format!("event {e}"),
-                    };
-                    let skills: Vec<u32> = skills.iter().collect();
-                    format!("request {} by {who} skills={skills:?}", c.action)
-                }
-                VmEvent::Fire { event } => format!("fire {event}"),
-                VmEvent::End { end } => match end {
-                    End::Outcome(o) => format!("end {o:?}"),
-                    End::Fault(f) => format!("fault {f:?}"),
-                },
-                other if all => format!("{other:?}"),
-                _ => return,
-            };
-            let _ = writeln!(out, "{step} {line}");
+    vehicle.advance();
+    let mut lines = Lines {
+        program: verified.program(),
+        all,
+        out: String::new(),
+    };
+    let Ok(_) = flight::fly(&mut machine, &mut vehicle, Limit::Steps(max), &mut lines);
+    (lines.out, vehicle)
+}
+
+/// The events as lines, `STEP WHAT`.
+struct Lines<'p> {
+    program: &'p Program,
+    all: bool,
+    out: String,
+}
+
+impl Observer<Scripted> for Lines<'_> {
+    type Error = Infallible;
+
+    fn event(&mut self, step: u64, event: VmEvent<'_>) {
+        let program = self.program;
+        let line = match event {
+            VmEvent::Request { call, by, skills } => {
+                let c = program.calls[call as usize];
+                let who = match by {
+                    By::Task(s) => format!("task {}", s - 1),
+                    By::Event(e) => format!("event {e}"),
+                };
+                let skills: Vec<u32> = skills.iter().collect();
+                format!("request {} by {who} skills={skills:?}", c.action)
+            }
+            VmEvent::Fire { event } => format!("fire {event}"),
+            VmEvent::End { end } => match end {
+                End::Outcome(o) => format!("end {o:?}"),
+                End::Fault(f) => format!("fault {f:?}"),
+            },
+            other if self.all => format!("{other:?}"),
+            _ => return,
         };
-        if machine.step(&mut vehicle, &mut sink) != tml_runtime::vm::StepResult::Running {
-            return (out, vehicle);
-        }
+        let _ = writeln!(self.out, "{step} {line}");
     }
-    let _ = writeln!(out, "{max} step limit");
-    (out, vehicle)
+
+    fn end(&mut self, vehicle: &mut Scripted, finish: Finish) -> Result<(), Infallible> {
+        if finish == Finish::StepLimit {
+            let _ = writeln!(self.out, "{} step limit", vehicle.step());
+        }
+        Ok(())
+    }
 }
 
 pub fn run(verified: &Verified, steps: Vec<Step>) -> String {
