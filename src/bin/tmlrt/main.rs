@@ -7,28 +7,27 @@
 //! Exit codes: 0 completed, 3 aborted by the mission, 4 failed, faulted, crashed or stopped at
 //! the step or time limit, 1 the file refused, 2 usage or I/O (a bad script or world included).
 
+mod activity;
 #[path = "../../common.rs"]
 mod common;
-mod observed;
 mod sim;
-mod trace;
 mod world;
 
 use common::generate;
 use common::report::{Level, Reporter};
 use common::{ColorArg, Output, OutputError, write_stdout};
 
+use activity::Activity;
 use clap::{ArgGroup, CommandFactory, Parser, ValueHint};
-use observed::Observed;
-use std::cell::RefCell;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
+use tml_runtime::flight::{self, Finish, Limit, Observer};
 use tml_runtime::program::Outcome;
 use tml_runtime::script::{Script, ScriptedVehicle};
-use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_runtime::trace::{Here, Names, Tracer, round};
+use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
 use tml_sim::plot::Format;
-use trace::{Finish, Here, Tracer, round};
 
 /// The largest mission binary or script read.
 const MAX_FILE_BYTES: u64 = 64 << 20;
@@ -245,56 +244,103 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     let script = Script::parse(&text, program).map_err(|e| format!("{script_path}:{e}"))?;
 
     let mut trace = trace;
-    let tracer = RefCell::new(Tracer::new(program, trace.is_some()));
-    let mut inner = script.vehicle();
+    let mut vehicle = script.vehicle();
     let mut machine = Machine::new(&verified);
-    let mut last = 0;
-    for step in 0..=cli.max_steps {
-        inner.advance(step);
-        last = step;
-        tracer.borrow_mut().here = Here {
-            step,
-            t: inner.time(),
-            pos: inner.here(),
-            battery: inner.battery(),
-        };
-        if step == 0 {
-            tracer.borrow_mut().mission_start();
-        }
-        let mut vehicle = Observed {
-            inner: &mut inner,
-            tracer: &tracer,
-            reason: &|v: &ScriptedVehicle<'_>, _| v.failure_reason().to_string(),
-        };
-        let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
-        let result = machine.step(&mut vehicle, &mut sink);
-        if let Some(out) = &mut trace {
-            tracer.borrow_mut().flush(out).map_err(|e| out.error(e))?;
-        }
-        if result != StepResult::Running {
-            break;
-        }
-    }
-    let mut tracer = tracer.into_inner();
-    if tracer.finish.is_none() {
-        tracer.end(Finish::StepLimit);
-    }
+    let mut watch = Scripted {
+        tracer: trace.is_some().then(|| Tracer::new(program)),
+        activity: Activity::new(Names::new(program), false),
+        trace: trace.as_mut(),
+    };
+    let limit = Limit::Steps(cli.max_steps);
+    let finish = flight::fly(&mut machine, &mut vehicle, limit, &mut watch)?;
+    let Scripted {
+        tracer, activity, ..
+    } = watch;
     let trace_on_stdout = trace.as_ref().is_some_and(Output::is_stdout);
-    if let Some(mut out) = trace {
+    if let (Some(mut out), Some(mut tracer)) = (trace, tracer) {
         tracer.flush(&mut out).map_err(|e| out.error(e))?;
         out.finish()?;
     }
-    let summary = summary(&tracer, &script, &inner, last);
+    let summary = summary(finish, &activity, &script, &vehicle);
     if trace_on_stdout {
         let _ = std::io::stderr().write_all(summary.as_bytes());
     } else {
         write_stdout(summary.as_bytes())?;
     }
-    Ok(ExitCode::from(match tracer.finish {
-        Some(Finish::Outcome(Outcome::Completed)) => 0,
-        Some(Finish::Outcome(Outcome::Aborted)) => 3,
-        _ => 4,
-    }))
+    Ok(ExitCode::from(exit_code(finish)))
+}
+
+/// The exit code of a run: 0 completed, 3 aborted, 4 anything else.
+fn exit_code(finish: Finish) -> u8 {
+    match finish {
+        Finish::Outcome(Outcome::Completed) => 0,
+        Finish::Outcome(Outcome::Aborted) => 3,
+        Finish::Outcome(Outcome::Failed)
+        | Finish::Budget
+        | Finish::StepLimit
+        | Finish::TimeLimit
+        | Finish::Vehicle(_) => 4,
+    }
+}
+
+/// `--script`'s sinks: the trace (when asked for, written step by step) and the summary's counts.
+struct Scripted<'p, 'o> {
+    tracer: Option<Tracer<'p>>,
+    activity: Activity<'p>,
+    trace: Option<&'o mut Output>,
+}
+
+impl<'s> Observer<ScriptedVehicle<'s>> for Scripted<'_, '_> {
+    type Error = Failure;
+
+    fn begin(&mut self, vehicle: &mut ScriptedVehicle<'s>) -> Result<(), Failure> {
+        let here = Here::of(vehicle);
+        if let Some(t) = &mut self.tracer {
+            t.begin(here);
+        }
+        self.activity.begin(here);
+        Ok(())
+    }
+
+    fn event(&mut self, _: u64, event: VmEvent<'_>) {
+        if let Some(t) = &mut self.tracer {
+            t.event(event);
+        }
+        self.activity.event(event);
+    }
+
+    fn request(&mut self, call: CallRef<'_>) {
+        if let Some(t) = &mut self.tracer {
+            t.requested(call.call());
+        }
+    }
+
+    fn cancel(&mut self) {
+        if let Some(t) = &mut self.tracer {
+            t.cancelled();
+        }
+        self.activity.cancelled();
+    }
+
+    fn status(&mut self, vehicle: &ScriptedVehicle<'s>, status: Status) {
+        if let (Some(t), Status::Failed(_)) = (&mut self.tracer, status) {
+            t.set_reason(vehicle.failure_reason());
+        }
+    }
+
+    fn stepped(&mut self, _: &mut ScriptedVehicle<'s>) -> Result<(), Failure> {
+        if let (Some(t), Some(out)) = (&mut self.tracer, self.trace.as_deref_mut()) {
+            t.flush(out).map_err(|e| out.error(e))?;
+        }
+        Ok(())
+    }
+
+    fn end(&mut self, _: &mut ScriptedVehicle<'s>, finish: Finish) -> Result<(), Failure> {
+        if let Some(t) = &mut self.tracer {
+            t.end(finish, None);
+        }
+        Ok(())
+    }
 }
 
 /// `--plot FILE`: its format from its extension, and the output prepared.
@@ -354,24 +400,21 @@ fn num(x: f64) -> String {
 }
 
 fn summary(
-    tracer: &Tracer<'_>,
+    finish: Finish,
+    activity: &Activity<'_>,
     script: &Script,
     vehicle: &ScriptedVehicle<'_>,
-    step: u64,
 ) -> String {
-    let program = tracer.program();
+    let step = vehicle.step();
     let mut s = String::new();
-    let mission = program
-        .debug
-        .as_ref()
-        .map_or("(stripped)", |d| d.mission.as_str());
+    let mission = activity.names().mission().unwrap_or("(stripped)");
     s += &format!("mission: {mission}\n");
-    let outcome = match tracer.finish {
-        Some(Finish::Outcome(Outcome::Completed)) => "completed".to_string(),
-        Some(Finish::Outcome(Outcome::Aborted)) => "aborted".to_string(),
-        Some(Finish::Outcome(Outcome::Failed)) => "failed".to_string(),
-        Some(Finish::Budget) => format!("faulted: the instruction budget ran out at step {step}"),
-        Some(Finish::StepLimit | Finish::TimeLimit | Finish::Vehicle(_)) | None => {
+    let outcome = match finish {
+        Finish::Outcome(Outcome::Completed) => "completed".to_string(),
+        Finish::Outcome(Outcome::Aborted) => "aborted".to_string(),
+        Finish::Outcome(Outcome::Failed) => "failed".to_string(),
+        Finish::Budget => format!("faulted: the instruction budget ran out at step {step}"),
+        Finish::StepLimit | Finish::TimeLimit | Finish::Vehicle(_) => {
             format!("stopped: the step limit ({step} steps) was reached before the mission ended")
         }
     };
@@ -381,7 +424,7 @@ fn summary(
         num(script.time(step)),
         num(script.step_seconds())
     );
-    s += &tracer.activity();
+    s += &activity.summary();
     let p = vehicle.here();
     s += &format!(
         "final position: ({}, {}, {})\n",

@@ -1,22 +1,22 @@
-//! `tmlrt --sim`: the VM and the drone simulator in lockstep, one VM step per simulator tick
-//! (100 Hz). The run prints its progress task by task, writes the trace of the script mode
-//! with `sample` and `note` lines added, and can plot the flight from above.
+//! `tmlrt --sim`: the VM and the drone simulator in lockstep (`tml_runtime::flight`), one VM step
+//! per simulator tick (100 Hz). The run prints its progress task by task, writes the trace of the
+//! script mode with `sample` and `note` lines added, and can plot the flight from above.
 //!
 //! Everything shown is a function of the binary, the world and the seed: the wall clock is read
 //! only to pace `--realtime`, which changes no output.
 
-use super::{Failure, num};
+use super::{Failure, exit_code, num};
+use crate::activity::Activity;
 use crate::common::{Output, write_stdout};
-use crate::observed::Observed;
-use crate::trace::{Finish, Here, SampleState, Tracer, VehicleFault};
-use std::cell::RefCell;
 use std::io::Write;
 use std::time::{Duration, Instant};
 use tml_runtime::Verified;
+use tml_runtime::flight::{self, Finish, Limit, Observer, VehicleFault};
 use tml_runtime::program::Outcome;
-use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_runtime::trace::{Here, Names, SampleState, Tracer};
+use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
+use tml_sim::Sim;
 use tml_sim::plot::{self, Mark, MarkKind, Scene};
-use tml_sim::{Sim, SimFaultKind};
 use tml_vehicle::world::World;
 
 /// How to fly.
@@ -62,14 +62,6 @@ pub fn ticks(seconds: f64, what: &str) -> Result<u64, String> {
     Ok(n)
 }
 
-/// What a flight left: the tracer (trace, counts, end), the simulator and the plot's scene.
-struct Flight<'p> {
-    tracer: Tracer<'p>,
-    sim: Sim,
-    path: Vec<[f64; 2]>,
-    marks: Vec<Mark>,
-}
-
 /// Flies the mission; the exit code is the script mode's (0 completed, 3 aborted, 4 anything
 /// else).
 pub fn run(
@@ -86,21 +78,45 @@ pub fn run(
         files: plot.is_some() || trace.as_ref().is_some_and(|t| !t.is_stdout()),
         closed: std::cell::Cell::new(false),
     };
-    let flight = fly(verified, world, opts, &progress, trace.as_mut())?;
-    let Flight {
-        mut tracer,
-        sim,
-        path,
+    let program = verified.program();
+    let mut sim = Sim::new(world, program, opts.seed);
+    sim.set_flight_checks(opts.flight_checks);
+    let mut machine = Machine::new(verified);
+    let mut watch = Watch {
+        tracer: trace.is_some().then(|| Tracer::new(program)),
+        activity: Activity::new(Names::new(program), true),
+        trace: trace.as_mut(),
+        progress: &progress,
+        reasons: Reasons::of(verified),
+        sample_ticks: opts.sample_ticks,
+        clock: opts.realtime.then(Instant::now),
+        at: [0.0; 2],
+        fired: 0,
+        path: Vec::new(),
+        marks: Vec::new(),
+    };
+    let limit = Limit::Until(opts.max_ticks);
+    let finish = flight::fly(&mut machine, &mut sim, limit, &mut watch)?;
+    let Watch {
+        tracer,
+        activity,
+        mut path,
         marks,
-    } = flight;
-    if let Some(mut out) = trace {
+        ..
+    } = watch;
+    let end = [sim.state().pos[0], sim.state().pos[1]];
+    if path.last() != Some(&end) {
+        path.push(end);
+    }
+    progress.write(b"")?;
+    if let (Some(mut out), Some(mut tracer)) = (trace, tracer) {
         tracer.flush(&mut out).map_err(|e| out.error(e))?;
         out.finish()?;
     }
     if let Some((out, format)) = plot {
         let scene = Scene {
             world,
-            title: title(&tracer, world),
+            title: title(finish, world),
             path,
             marks: merge(marks),
         };
@@ -108,126 +124,150 @@ pub fn run(
             plot::draw(&scene, format).map_err(|e| format!("cannot plot the flight: {e}"))?;
         out.commit(&bytes)?;
     }
-    let summary = summary(&tracer, &sim);
+    let summary = summary(finish, &activity, &sim);
     if streaming {
         let _ = std::io::stderr().write_all(summary.as_bytes());
     } else {
         write_stdout(summary.as_bytes())?;
     }
-    Ok(match tracer.finish {
-        Some(Finish::Outcome(Outcome::Completed)) => 0,
-        Some(Finish::Outcome(Outcome::Aborted)) => 3,
-        _ => 4,
-    })
+    Ok(exit_code(finish))
 }
 
-/// The lockstep loop: per tick, the simulator's notes and a sample when due, then one VM step,
-/// then the tick. It stops at the mission's end, at a simulator fault or at the time limit.
-fn fly<'p>(
-    verified: &'p Verified,
-    world: &World,
-    opts: &Options,
-    progress: &Progress,
-    mut trace: Option<&mut Output>,
-) -> Result<Flight<'p>, Failure> {
-    let program = verified.program();
-    let mut tracer = Tracer::new(program, trace.is_some());
-    tracer.progress = Some(String::new());
-    let tracer = RefCell::new(tracer);
-    let mut sim = Sim::new(world, program, opts.seed);
-    sim.set_flight_checks(opts.flight_checks);
-    let mut machine = Machine::new(verified);
-    let mut reasons = Reasons::of(verified);
-    let (mut path, mut marks) = (Vec::new(), Vec::new());
-    let clock = opts.realtime.then(Instant::now);
-    loop {
+/// `--sim`'s sinks: the trace with its samples and notes, the summary's counts, the progress
+/// lines, the plot's path and marks; and the pace of `--realtime`.
+struct Watch<'p, 'o> {
+    tracer: Option<Tracer<'p>>,
+    activity: Activity<'p>,
+    /// The trace, written tick by tick (held until the end for a regular file).
+    trace: Option<&'o mut Output>,
+    progress: &'o Progress,
+    reasons: Reasons,
+    /// Ticks between `sample` lines (and points of the plotted path).
+    sample_ticks: u64,
+    /// The wall clock at the start, with `--realtime`.
+    clock: Option<Instant>,
+    /// Where the vehicle is this tick, seen from above.
+    at: [f64; 2],
+    /// The events fired before this tick's step.
+    fired: usize,
+    path: Vec<[f64; 2]>,
+    marks: Vec<Mark>,
+}
+
+impl Watch<'_, '_> {
+    /// Writes the progress gathered (most ticks start no task: nothing to write then, nor to
+    /// flush) and the trace's lines.
+    fn write(&mut self) -> Result<(), Failure> {
+        if let Some(p) = self.activity.progress.as_mut().filter(|p| !p.is_empty()) {
+            self.progress.write(p.as_bytes())?;
+            p.clear();
+        }
+        if let (Some(t), Some(out)) = (&mut self.tracer, self.trace.as_deref_mut()) {
+            t.flush(out).map_err(|e| out.error(e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Per tick: the simulator's notes and a sample when due, then the VM's step.
+impl Observer<Sim> for Watch<'_, '_> {
+    type Error = Failure;
+
+    fn begin(&mut self, sim: &mut Sim) -> Result<(), Failure> {
+        if let Some(start) = self.clock {
+            pace(start, sim.time());
+        }
         let tick = sim.ticks();
         let state = sim.state();
-        let at = [state.pos[0], state.pos[1]];
-        let mut t = tracer.borrow_mut();
-        t.here = Here {
+        self.at = [state.pos[0], state.pos[1]];
+        let here = Here {
             step: tick,
             t: state.t,
             pos: state.pos,
             battery: Some(state.battery),
         };
-        if tick == 0 {
-            t.mission_start();
+        if let Some(t) = &mut self.tracer {
+            t.begin(here);
         }
+        self.activity.begin(here);
         for note in sim.take_notes() {
             if let Some((_, why)) = note.text.split_once(" fails: ") {
-                reasons.why = why.to_string();
+                self.reasons.why = why.to_string();
             }
-            t.note(note.t, &note.text);
-            marks.extend(note_mark(&note.text, at));
+            if let Some(t) = &mut self.tracer {
+                t.note(note.t, &note.text);
+            }
+            self.activity.note(&note.text);
+            self.marks.extend(note_mark(&note.text, self.at));
         }
-        if tick.is_multiple_of(opts.sample_ticks) {
-            let carrying = state.carrying.map(|i| sim.items()[i].name.as_str());
-            t.sample(&SampleState {
-                vel: state.vel,
-                yaw: state.yaw_deg,
-                mode: state.mode.as_str(),
-                carrying,
-                estimate: (state.estimate != state.pos).then_some(state.estimate),
-            });
-            path.push(at);
+        if tick.is_multiple_of(self.sample_ticks) {
+            if let Some(t) = &mut self.tracer {
+                let carrying = state.carrying.map(|i| sim.items()[i].name.as_str());
+                t.sample(&SampleState {
+                    vel: state.vel,
+                    yaw: state.yaw_deg,
+                    mode: state.mode.as_str(),
+                    carrying,
+                    estimate: (state.estimate != state.pos).then_some(state.estimate),
+                });
+            }
+            self.path.push(self.at);
         }
-        if let Some(fault) = sim.fault() {
-            let kind = match fault.kind {
-                SimFaultKind::Collision { .. } => VehicleFault::Collision,
-                SimFaultKind::BatteryEmpty => VehicleFault::BatteryEmpty,
-            };
-            t.vehicle_fault(&fault.message);
-            t.end_because(Finish::Vehicle(kind), Some(&fault.message));
-            marks.push(mark(at, &fault.message, MarkKind::Fault));
-        } else if tick >= opts.max_ticks {
-            t.end(Finish::TimeLimit);
+        self.fired = self.activity.fired.len();
+        Ok(())
+    }
+
+    fn event(&mut self, _: u64, event: VmEvent<'_>) {
+        if let Some(t) = &mut self.tracer {
+            t.event(event);
         }
-        let fired = t.fired.len();
-        drop(t);
-        let ended = tracer.borrow().finish.is_some();
-        let result = if ended {
-            StepResult::Running
-        } else {
-            let mut vehicle = Observed {
-                inner: &mut sim,
-                tracer: &tracer,
-                reason: &|_: &Sim, reason| reasons.word(reason),
-            };
-            let mut sink = |_: u64, event: VmEvent<'_>| tracer.borrow_mut().event(event);
-            machine.step(&mut vehicle, &mut sink)
+        self.activity.event(event);
+    }
+
+    fn request(&mut self, call: CallRef<'_>) {
+        if let Some(t) = &mut self.tracer {
+            t.requested(call.call());
+        }
+    }
+
+    fn cancel(&mut self) {
+        if let Some(t) = &mut self.tracer {
+            t.cancelled();
+        }
+        self.activity.cancelled();
+    }
+
+    fn status(&mut self, _: &Sim, status: Status) {
+        if let (Some(t), Status::Failed(reason)) = (&mut self.tracer, status) {
+            t.set_reason(&self.reasons.word(reason));
+        }
+    }
+
+    fn stepped(&mut self, _: &mut Sim) -> Result<(), Failure> {
+        let names = self.activity.names();
+        for &(event, _) in &self.activity.fired[self.fired..] {
+            self.marks
+                .push(mark(self.at, &names.event(event), MarkKind::Event));
+        }
+        self.write()
+    }
+
+    fn end(&mut self, sim: &mut Sim, finish: Finish) -> Result<(), Failure> {
+        let fault = match finish {
+            Finish::Vehicle(_) => sim.fault(),
+            Finish::Outcome(_) | Finish::Budget | Finish::StepLimit | Finish::TimeLimit => None,
         };
-        let mut t = tracer.borrow_mut();
-        for &(event, _) in &t.fired[fired..] {
-            marks.push(mark(at, &t.event_name(event), MarkKind::Event));
+        if let Some(fault) = fault {
+            self.activity.vehicle_fault(&fault.message);
+            self.marks
+                .push(mark(self.at, &fault.message, MarkKind::Fault));
         }
-        // Most ticks start no task: nothing to write then, nor to flush.
-        if let Some(p) = t.progress.as_mut().filter(|p| !p.is_empty()) {
-            progress.write(p.as_bytes())?;
-            p.clear();
+        let reason = fault.map(|f| f.message.as_str());
+        if let Some(t) = &mut self.tracer {
+            t.end(finish, reason);
         }
-        if let Some(out) = trace.as_deref_mut() {
-            t.flush(out).map_err(|e| out.error(e))?;
-        }
-        if ended || result != StepResult::Running {
-            break;
-        }
-        drop(t);
-        sim.tick();
-        if let Some(start) = clock {
-            pace(start, sim.time());
-        }
+        self.write()
     }
-    if path.last() != Some(&[sim.state().pos[0], sim.state().pos[1]]) {
-        path.push([sim.state().pos[0], sim.state().pos[1]]);
-    }
-    progress.write(b"")?;
-    Ok(Flight {
-        tracer: tracer.into_inner(),
-        sim,
-        path,
-        marks,
-    })
 }
 
 /// Where the progress lines go: standard output, or standard error beside a trace on standard
@@ -342,21 +382,13 @@ impl Reasons {
     }
 }
 
-fn mission_name<'a>(tracer: &Tracer<'a>) -> &'a str {
-    tracer
-        .program()
-        .debug
-        .as_ref()
-        .map_or("(stripped)", |d| d.mission.as_str())
-}
-
-fn outcome(tracer: &Tracer<'_>, sim: &Sim) -> String {
-    match tracer.finish {
-        Some(Finish::Outcome(Outcome::Completed)) => "completed".to_string(),
-        Some(Finish::Outcome(Outcome::Aborted)) => "aborted".to_string(),
-        Some(Finish::Outcome(Outcome::Failed)) => "failed".to_string(),
-        Some(Finish::Budget) => "faulted: the VM's instruction budget ran out".to_string(),
-        Some(Finish::Vehicle(_)) => match sim.fault() {
+fn outcome(finish: Finish, sim: &Sim) -> String {
+    match finish {
+        Finish::Outcome(Outcome::Completed) => "completed".to_string(),
+        Finish::Outcome(Outcome::Aborted) => "aborted".to_string(),
+        Finish::Outcome(Outcome::Failed) => "failed".to_string(),
+        Finish::Budget => "faulted: the VM's instruction budget ran out".to_string(),
+        Finish::Vehicle(_) => match sim.fault() {
             Some(f) => {
                 let [x, y, z] = f.pos;
                 format!(
@@ -369,7 +401,7 @@ fn outcome(tracer: &Tracer<'_>, sim: &Sim) -> String {
             }
             None => "failed".to_string(),
         },
-        Some(Finish::TimeLimit | Finish::StepLimit) | None => {
+        Finish::TimeLimit | Finish::StepLimit => {
             let seconds = num(sim.time());
             let unit = if seconds == "1" { "second" } else { "seconds" };
             format!("stopped: the mission did not end within {seconds} simulated {unit}")
@@ -378,14 +410,14 @@ fn outcome(tracer: &Tracer<'_>, sim: &Sim) -> String {
 }
 
 /// The plot's title: the world and how the flight ended, when that fits the plot's width.
-fn title(tracer: &Tracer<'_>, world: &World) -> String {
-    let end = match tracer.finish {
-        Some(Finish::Outcome(Outcome::Completed)) => "completed",
-        Some(Finish::Outcome(Outcome::Aborted)) => "aborted",
-        Some(Finish::Vehicle(VehicleFault::Collision)) => "crashed",
-        Some(Finish::Vehicle(VehicleFault::BatteryEmpty)) => "battery empty",
-        Some(Finish::TimeLimit) => "did not end",
-        _ => "failed",
+fn title(finish: Finish, world: &World) -> String {
+    let end = match finish {
+        Finish::Outcome(Outcome::Completed) => "completed",
+        Finish::Outcome(Outcome::Aborted) => "aborted",
+        Finish::Vehicle(VehicleFault::Collision) => "crashed",
+        Finish::Vehicle(VehicleFault::BatteryEmpty) => "battery empty",
+        Finish::TimeLimit => "did not end",
+        Finish::Outcome(Outcome::Failed) | Finish::Budget | Finish::StepLimit => "failed",
     };
     let full = format!("{}: {end}", world.name);
     if full.chars().count() <= TITLE_CHARS {
@@ -428,18 +460,19 @@ fn merge(marks: Vec<Mark>) -> Vec<Mark> {
         .collect()
 }
 
-fn summary(tracer: &Tracer<'_>, sim: &Sim) -> String {
+fn summary(finish: Finish, activity: &Activity<'_>, sim: &Sim) -> String {
     let mut s = String::new();
-    s += &format!("mission: {}\n", mission_name(tracer));
+    let mission = activity.names().mission().unwrap_or("(stripped)");
+    s += &format!("mission: {mission}\n");
     s += &format!("world: {}\n", sim.world().name);
-    s += &format!("outcome: {}\n", outcome(tracer, sim));
+    s += &format!("outcome: {}\n", outcome(finish, sim));
     s += &format!(
         "simulated time: {} s ({} ticks of {} s)\n",
         num(sim.time()),
         sim.ticks(),
         num(1.0 / Sim::HZ as f64)
     );
-    s += &tracer.activity();
+    s += &activity.summary();
     let state = sim.state();
     let [x, y, z] = state.pos;
     s += &format!(
