@@ -16,8 +16,9 @@ use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
+use tml_runtime::flight::{self, Finish, Limit};
 use tml_runtime::program::Outcome;
-use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_runtime::vm::Machine;
 use tml_sim::Sim;
 use tml_vehicle::world::{self, World};
 
@@ -41,15 +42,10 @@ fn world_file(path: &str) -> World {
 fn fly(world: &World, verified: &Verified) -> (Outcome, u64) {
     let mut sim = Sim::new(world, verified.program(), 0);
     let mut machine = Machine::new(verified);
-    let mut sink = |_: u64, _: VmEvent<'_>| {};
-    loop {
-        match machine.step(&mut sim, &mut sink) {
-            StepResult::Running => {}
-            StepResult::Ended(o) => return (o, sim.ticks()),
-            StepResult::Faulted(f) => panic!("VM fault {f:?}"),
-        }
-        sim.tick();
-        assert!(sim.fault().is_none(), "{:?}", sim.fault());
+    let Ok(finish) = flight::fly(&mut machine, &mut sim, Limit::Until(u64::MAX), &mut ());
+    match finish {
+        Finish::Outcome(o) => (o, sim.ticks()),
+        other => panic!("{other:?}: {:?}", sim.fault()),
     }
 }
 

@@ -19,8 +19,9 @@ use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_runtime::binary::{self, HEADER_LEN};
+use tml_runtime::flight::{self, Finish, Limit, Stepped};
 use tml_runtime::program::{ParamType, Program, Termination};
-use tml_runtime::vm::{ArgRef, CallRef, Machine, ParamRef, Status, StepResult, Vehicle};
+use tml_runtime::vm::{ArgRef, CallRef, Machine, ParamRef, Status, Vehicle};
 
 /// The most steps a corrupted program is run for (after step 0).
 const STEP_LIMIT: u64 = 10_000;
@@ -121,6 +122,7 @@ struct Simple {
     running: bool,
     violations: u32,
     checksum: f64,
+    step: u64,
 }
 
 impl Simple {
@@ -136,6 +138,7 @@ impl Simple {
             running: false,
             violations: 0,
             checksum: 0.0,
+            step: 0,
         }
     }
 }
@@ -193,6 +196,23 @@ impl Vehicle for Simple {
     }
 
     fn position(&mut self) -> [f64; 3] {
+        [1.0, 2.0, 3.0]
+    }
+}
+
+/// The same at every step, which only the VM's clock tells apart.
+impl Stepped for Simple {
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn next_step(&mut self) {
+        self.step += 1;
+    }
+    /// One step a second.
+    fn time(&self) -> f64 {
+        self.step as f64
+    }
+    fn here(&self) -> [f64; 3] {
         [1.0, 2.0, 3.0]
     }
 }
@@ -309,22 +329,15 @@ fn exercise(bytes: &[u8], sample: &Sample, label: &dyn Fn() -> String, counts: &
         let ran = catch_unwind(AssertUnwindSafe(|| {
             let mut vehicle = Simple::new(verified.program(), failing);
             let mut machine = Machine::new(&verified);
-            let mut steps = 0;
-            let mut run = Run::AtLimit;
-            while steps <= STEP_LIMIT {
-                steps += 1;
-                match machine.step(&mut vehicle, &mut ()) {
-                    StepResult::Running => {}
-                    StepResult::Ended(_) => {
-                        run = Run::Ended;
-                        break;
-                    }
-                    StepResult::Faulted(_) => {
-                        run = Run::Faulted;
-                        break;
-                    }
-                }
-            }
+            let limit = Limit::Steps(STEP_LIMIT);
+            let Ok(finish) = flight::fly(&mut machine, &mut vehicle, limit, &mut ());
+            let run = match finish {
+                Finish::Outcome(_) => Run::Ended,
+                Finish::Budget => Run::Faulted,
+                Finish::StepLimit => Run::AtLimit,
+                Finish::TimeLimit | Finish::Vehicle(_) => unreachable!("{finish:?}"),
+            };
+            let steps = vehicle.step + 1;
             let step = machine.step_index();
             (run, steps, step, vehicle.violations, vehicle.requests)
         }));

@@ -15,8 +15,9 @@ use tml_compiler::compile::{self, Feasibility, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
+use tml_runtime::flight::{self, Finish, Limit};
 use tml_runtime::program::Outcome;
-use tml_runtime::vm::{Machine, StepResult};
+use tml_runtime::vm::Machine;
 use tml_sim::{Sim, SimFaultKind};
 use tml_vehicle::world::{self, World};
 
@@ -291,18 +292,8 @@ fn fly(world: &World, verified: &Verified) -> (Flew, String) {
     let mut sim = Sim::new(world, verified.program(), 1);
     sim.set_flight_checks(false);
     let mut machine = Machine::new(verified);
-    let limit = (FLIGHT_SECONDS * Sim::HZ as f64) as u64;
-    let mut outcome = None;
-    while sim.ticks() < limit && sim.fault().is_none() {
-        match machine.step(&mut sim, &mut ()) {
-            StepResult::Running => sim.tick(),
-            StepResult::Ended(o) => {
-                outcome = Some(o);
-                break;
-            }
-            StepResult::Faulted(f) => panic!("VM fault {f:?}"),
-        }
-    }
+    let limit = Limit::Until((FLIGHT_SECONDS * Sim::HZ as f64) as u64);
+    let Ok(finish) = flight::fly(&mut machine, &mut sim, limit, &mut ());
     if let Some(f) = sim.fault() {
         let flew = match f.kind {
             SimFaultKind::Collision { .. } => Flew::Crashed,
@@ -310,8 +301,9 @@ fn fly(world: &World, verified: &Verified) -> (Flew, String) {
         };
         return (flew, format!("{} at t = {:.2} s", f.message, f.t));
     }
-    match outcome {
-        Some(Outcome::Completed) => (Flew::Completed, "completed".into()),
+    match finish {
+        Finish::Outcome(Outcome::Completed) => (Flew::Completed, "completed".into()),
+        Finish::Budget => panic!("VM fault: the instruction budget"),
         o => (Flew::OtherFailure, format!("{o:?}")),
     }
 }

@@ -3,9 +3,11 @@
 //! predicted time and drain must be at least what the simulator spends (`timing`'s margins).
 
 use nalgebra::{Point2, Vector2};
+use std::convert::Infallible;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::profile::Profile;
-use tml_runtime::vm::{Machine, StepResult, VmEvent};
+use tml_runtime::flight::{self, Finish, Limit, Observer};
+use tml_runtime::vm::{Machine, VmEvent};
 use tml_sim::Sim;
 use tml_vehicle::feasibility::*;
 use tml_vehicle::world::{Obstacle, Shape, World, default_world};
@@ -52,37 +54,53 @@ fn fly(world: &World, xml: &str) -> Vec<Span> {
     let verified = tml_runtime::verify(program).expect("verifies");
     let mut sim = Sim::new(world, verified.program(), 0);
     let mut machine = Machine::new(&verified);
-    let mut spans: Vec<Span> = Vec::new();
-    while sim.ticks() < 2000 * Sim::HZ {
-        let mut events = Vec::new();
-        let mut sink = |_: u64, e: VmEvent<'_>| match e {
-            VmEvent::Request { call, .. } => events.push((call, true)),
-            VmEvent::ActionEnd { call, .. } => events.push((call, false)),
+    let mut spans = Spans::default();
+    let limit = Limit::Until(2000 * Sim::HZ);
+    let Ok(finish) = flight::fly(&mut machine, &mut sim, limit, &mut spans);
+    assert!(
+        matches!(finish, Finish::Outcome(_) | Finish::TimeLimit),
+        "{finish:?}: {:?}",
+        sim.fault()
+    );
+    spans.spans
+}
+
+/// Each action's span, from the state after the step that requested it to the state after the
+/// step that saw it end.
+#[derive(Default)]
+struct Spans {
+    spans: Vec<Span>,
+    /// The step's requests and ends: (call, whether it begins).
+    events: Vec<(u32, bool)>,
+}
+
+impl Observer<Sim> for Spans {
+    type Error = Infallible;
+
+    fn event(&mut self, _: u64, e: VmEvent<'_>) {
+        match e {
+            VmEvent::Request { call, .. } => self.events.push((call, true)),
+            VmEvent::ActionEnd { call, .. } => self.events.push((call, false)),
             _ => {}
-        };
-        let result = machine.step(&mut sim, &mut sink);
+        }
+    }
+
+    fn stepped(&mut self, sim: &mut Sim) -> Result<(), Infallible> {
         let s = sim.state();
-        for (call, begins) in events {
+        for (call, begins) in self.events.drain(..) {
             if begins {
                 let start = (sim.ticks(), s.battery, s.pos);
-                spans.push(Span {
+                self.spans.push(Span {
                     call,
                     start,
                     end: (0, 0.0),
                 });
-            } else if let Some(span) = spans.iter_mut().rev().find(|x| x.call == call) {
+            } else if let Some(span) = self.spans.iter_mut().rev().find(|x| x.call == call) {
                 span.end = (sim.ticks(), s.battery);
             }
         }
-        match result {
-            StepResult::Running => {}
-            StepResult::Ended(_) => break,
-            StepResult::Faulted(f) => panic!("VM fault {f:?}"),
-        }
-        sim.tick();
-        assert!(sim.fault().is_none(), "{:?}", sim.fault());
+        Ok(())
     }
-    spans
 }
 
 /// Predicts each action of the flight from its real start and compares.

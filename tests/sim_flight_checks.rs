@@ -4,12 +4,14 @@
 mod support;
 
 use nalgebra::{Point2, Vector2};
+use std::convert::Infallible;
 use support::flying::reason;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
+use tml_runtime::flight::{self, Limit, Observer};
 use tml_runtime::program::NONE;
-use tml_runtime::vm::{Machine, Status, StepResult, VmEvent};
+use tml_runtime::vm::{Machine, Status, VmEvent};
 use tml_sim::Sim;
 use tml_vehicle::test_world::room;
 use tml_vehicle::world::{Obstacle, Shape, World};
@@ -35,19 +37,27 @@ fn fly(world: &World, v: &Verified, checks: bool) -> (Vec<Status>, Sim) {
     let mut sim = Sim::new(world, v.program(), 0);
     sim.set_flight_checks(checks);
     let mut machine = Machine::new(v);
-    let mut ends = Vec::new();
-    while sim.ticks() < 30 * Sim::HZ && sim.fault().is_none() {
-        let mut sink = |_: u64, e: VmEvent<'_>| {
-            if let VmEvent::ActionEnd { status, .. } = e {
-                ends.push(status);
-            }
-        };
-        if machine.step(&mut sim, &mut sink) != StepResult::Running {
-            break;
+    let mut ends = Ends(Vec::new());
+    let Ok(_) = flight::fly(
+        &mut machine,
+        &mut sim,
+        Limit::Until(30 * Sim::HZ),
+        &mut ends,
+    );
+    (ends.0, sim)
+}
+
+/// The statuses of the actions that ended, in order.
+struct Ends(Vec<Status>);
+
+impl Observer<Sim> for Ends {
+    type Error = Infallible;
+
+    fn event(&mut self, _: u64, e: VmEvent<'_>) {
+        if let VmEvent::ActionEnd { status, .. } = e {
+            self.0.push(status);
         }
-        sim.tick();
     }
-    (ends, sim)
 }
 
 fn noted(sim: &mut Sim, text: &str) -> bool {

@@ -5,8 +5,10 @@
 mod support;
 
 use nalgebra::Point3;
+use std::convert::Infallible;
 use support::flying::{compile, fly, mission, tasks};
-use tml_runtime::vm::{Machine, ParamRef, StepResult, Vehicle, VmEvent};
+use tml_runtime::flight::{self, Finish, Limit, Observer};
+use tml_runtime::vm::{Machine, ParamRef, Vehicle};
 use tml_sim::{FlightMode, Sim};
 use tml_vehicle::test_world::{empty_room, room};
 use tml_vehicle::world::{self, Item, Marker, World};
@@ -132,22 +134,39 @@ fn recognitions(w: &World, seed: u64) -> Vec<(bool, bool)> {
     let item = vocabulary.parameter("Item A found").unwrap();
     let mut sim = Sim::new(w, v.program(), seed);
     let mut machine = Machine::new(&v);
-    let mut out = Vec::new();
-    while sim.ticks() < 3300 {
-        if !matches!(
-            machine.step(&mut sim, &mut |_: u64, _: VmEvent<'_>| {}),
-            StepResult::Running
-        ) {
-            break;
-        }
-        sim.tick();
+    let mut seen = Recognitions {
+        markers,
+        item,
+        out: Vec::new(),
+    };
+    let Ok(finish) = flight::fly(&mut machine, &mut sim, Limit::Until(3300), &mut seen);
+    assert!(
+        matches!(finish, Finish::Outcome(_) | Finish::TimeLimit),
+        "{finish:?}: {:?}",
+        sim.fault()
+    );
+    seen.out
+}
+
+/// Per tick after the take-off, whether the marker and the item were recognized.
+struct Recognitions {
+    markers: u32,
+    item: u32,
+    out: Vec<(bool, bool)>,
+}
+
+impl Observer<Sim> for Recognitions {
+    type Error = Infallible;
+
+    fn begin(&mut self, sim: &mut Sim) -> Result<(), Infallible> {
         if sim.ticks() > 350 {
-            let seen = matches!(sim.parameter(markers), Some(ParamRef::Set(ids)) if ids == [7.0]);
-            let found = matches!(sim.parameter(item), Some(ParamRef::Bool(true)));
-            out.push((seen, found));
+            let seen =
+                matches!(sim.parameter(self.markers), Some(ParamRef::Set(ids)) if ids == [7.0]);
+            let found = matches!(sim.parameter(self.item), Some(ParamRef::Bool(true)));
+            self.out.push((seen, found));
         }
+        Ok(())
     }
-    out
 }
 
 fn marker_and_item() -> World {

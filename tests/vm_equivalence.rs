@@ -18,6 +18,7 @@ use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
 use random_mission::{script, script_toml};
 use std::cell::Cell;
+use std::convert::Infallible;
 use std::path::{Path, PathBuf};
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
@@ -26,8 +27,9 @@ use tml_compiler::ir::{self, Module};
 use tml_compiler::limits::Limits;
 use tml_compiler::mission::{ArgValue, LabelId, TaskId};
 use tml_compiler::profile::{ActionId, ParameterId, Profile, SkillId};
+use tml_runtime::flight::{self, Finish, Limit, Observer, Stepped};
 use tml_runtime::program::{self as rt, NONE, Program, Source};
-use tml_runtime::vm::{self, Machine, StepResult, VmEvent};
+use tml_runtime::vm::{self, Machine, VmEvent};
 use tml_runtime::{Verified, binary, verify};
 
 const MAX_STEPS: u64 = 2_000;
@@ -117,10 +119,12 @@ struct ScriptVehicle<'a> {
     /// By profile parameter id, this step.
     values: Vec<Option<ParamValue>>,
     running: bool,
+    step: u64,
 }
 
 impl ScriptVehicle<'_> {
     fn observe(&mut self, step: u64) {
+        self.step = step;
         let observation = self.env.observe(step);
         self.status = match observation.status {
             interp::Status::Running => vm::Status::Running,
@@ -175,6 +179,25 @@ impl vm::Vehicle for ScriptVehicle<'_> {
     }
 
     fn position(&mut self) -> [f64; 3] {
+        [0.0, 0.0, 0.0]
+    }
+}
+
+/// The interpreter's script knows steps, not seconds: one step a second, in place.
+impl Stepped for ScriptVehicle<'_> {
+    fn step(&self) -> u64 {
+        self.step
+    }
+
+    fn next_step(&mut self) {
+        self.observe(self.step + 1);
+    }
+
+    fn time(&self) -> f64 {
+        self.step as f64
+    }
+
+    fn here(&self) -> [f64; 3] {
         [0.0, 0.0, 0.0]
     }
 }
@@ -262,26 +285,58 @@ fn vm_trace(verified: &Verified, profile: &Profile, script: &Script, max_steps: 
         status: vm::Status::Done,
         values: vec![None; profile.parameters.len()],
         running: false,
+        step: 0,
     };
+    vehicle.observe(0);
     let mut machine = Machine::new(verified);
-    let mut trace = Trace::default();
-    for step in 0..=max_steps {
-        vehicle.observe(step);
-        let mut sink = |at: u64, event: VmEvent<'_>| {
-            assert_eq!(at, step);
-            trace
-                .entries
-                .extend(entry(program, profile, &names, at, event));
-        };
-        if machine.step(&mut vehicle, &mut sink) != StepResult::Running {
-            return trace;
-        }
+    let mut entries = Entries {
+        program,
+        profile,
+        names: &names,
+        step: 0,
+        trace: Trace::default(),
+    };
+    let Ok(_) = flight::fly(
+        &mut machine,
+        &mut vehicle,
+        Limit::Steps(max_steps),
+        &mut entries,
+    );
+    entries.trace
+}
+
+/// The VM's events as the interpreter's trace entries, the step limit included.
+struct Entries<'a> {
+    program: &'a Program,
+    profile: &'a Profile,
+    names: &'a Names,
+    step: u64,
+    trace: Trace,
+}
+
+impl<'v> Observer<ScriptVehicle<'v>> for Entries<'_> {
+    type Error = Infallible;
+
+    fn begin(&mut self, vehicle: &mut ScriptVehicle<'v>) -> Result<(), Infallible> {
+        self.step = vehicle.step();
+        Ok(())
     }
-    trace.entries.push(Entry::End {
-        step: max_steps,
-        end: interp::End::StepLimit,
-    });
-    trace
+
+    fn event(&mut self, at: u64, event: VmEvent<'_>) {
+        assert_eq!(at, self.step);
+        let entry = entry(self.program, self.profile, self.names, at, event);
+        self.trace.entries.extend(entry);
+    }
+
+    fn end(&mut self, vehicle: &mut ScriptVehicle<'v>, finish: Finish) -> Result<(), Infallible> {
+        if finish == Finish::StepLimit {
+            self.trace.entries.push(Entry::End {
+                step: vehicle.step(),
+                end: interp::End::StepLimit,
+            });
+        }
+        Ok(())
+    }
 }
 
 fn program(module: &Module, profile: &Profile, xml: &str) -> Program {

@@ -1,6 +1,6 @@
 //! The shipped missions allocate nothing per step on the VM: each is compiled, written, loaded
 //! and run against generated scripts whose observations are computed before the run, with a
-//! counting global allocator armed on this thread only while `Machine::step` runs.
+//! counting global allocator armed on this thread only while `flight::fly` runs.
 
 #[path = "../runtime/tests/support/counting.rs"]
 mod counting;
@@ -10,13 +10,15 @@ mod support;
 
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
+use std::convert::Infallible;
 use tml_compiler::back;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{Environment, ParamValue, Status};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
+use tml_runtime::flight::{self, Limit, Observer, Stepped};
 use tml_runtime::program::{NONE, Source};
-use tml_runtime::vm::{self, CallRef, Machine, ParamRef, StepResult, Vehicle, VmEvent};
+use tml_runtime::vm::{self, CallRef, Machine, ParamRef, Vehicle, VmEvent};
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;
@@ -58,6 +60,42 @@ impl Vehicle for Replay {
     }
     fn position(&mut self) -> [f64; 3] {
         [1.0, 2.0, 3.0]
+    }
+}
+
+impl Stepped for Replay {
+    fn step(&self) -> u64 {
+        self.at as u64
+    }
+    fn next_step(&mut self) {
+        self.at += 1;
+    }
+    /// One step a second.
+    fn time(&self) -> f64 {
+        self.at as f64
+    }
+    fn here(&self) -> [f64; 3] {
+        [1.0, 2.0, 3.0]
+    }
+}
+
+/// Counts the steps and the events.
+#[derive(Default)]
+struct Count {
+    steps: u64,
+    events: u64,
+}
+
+impl Observer<Replay> for Count {
+    type Error = Infallible;
+
+    fn begin(&mut self, _: &mut Replay) -> Result<(), Infallible> {
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn event(&mut self, _: u64, _: VmEvent<'_>) {
+        self.events += 1;
     }
 }
 
@@ -136,19 +174,13 @@ fn shipped_missions_allocate_nothing_per_step() {
                 at: 0,
             };
             let mut machine = Machine::new(&verified);
-            let mut events = 0u64;
-            let mut sink = |_: u64, _: VmEvent<'_>| events += 1;
-            for at in 0..=STEPS {
-                vehicle.at = at;
-                steps += 1;
-                counting::arm();
-                let result = machine.step(&mut vehicle, &mut sink);
-                counting::disarm();
-                if result != StepResult::Running {
-                    break;
-                }
-            }
-            assert!(events > 0);
+            let mut count = Count::default();
+            counting::arm();
+            let limit = Limit::Steps(STEPS as u64);
+            let Ok(_) = flight::fly(&mut machine, &mut vehicle, limit, &mut count);
+            counting::disarm();
+            assert!(count.events > 0);
+            steps += count.steps;
         }
     }
     assert_eq!(counting::count(), 0, "allocations in {steps} steps");

@@ -1,11 +1,13 @@
 //! Flying compiled missions in the simulator, as the integration's driver will.
 
+use std::convert::Infallible;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
+use tml_runtime::flight::{self, Finish, Limit, Observer};
 use tml_runtime::program::Outcome;
-use tml_runtime::vm::{Machine, Status, StepResult, VmEvent};
+use tml_runtime::vm::{Machine, Status, VmEvent};
 use tml_sim::{Note, Sample, Sim, SimFault};
 use tml_vehicle::world::World;
 
@@ -64,7 +66,7 @@ impl Run {
     }
 }
 
-/// The driver loop: step, tick, stop at a fault, at the end or after `seconds`.
+/// Flies to the mission's end, a fault or `seconds`.
 pub fn fly(world: &World, verified: &Verified, seed: u64, seconds: f64) -> Run {
     fly_checked(world, verified, seed, seconds, true)
 }
@@ -79,41 +81,50 @@ fn fly_checked(world: &World, verified: &Verified, seed: u64, seconds: f64, chec
     let mut sim = Sim::new(world, verified.program(), seed);
     sim.set_flight_checks(checks);
     let mut machine = Machine::new(verified);
-    let (mut ends, mut fired) = (Vec::new(), Vec::new());
-    let mut samples = vec![sim.state()];
-    let mut notes = Vec::new();
-    let mut outcome = None;
-    let limit = (seconds * Sim::HZ as f64) as u64;
-    while sim.ticks() < limit {
-        let mut sink = |_: u64, e: VmEvent<'_>| match e {
-            VmEvent::ActionEnd { call, status } => ends.push((call, status)),
-            VmEvent::Fire { event } => fired.push(event),
-            _ => {}
-        };
-        match machine.step(&mut sim, &mut sink) {
-            StepResult::Running => {}
-            StepResult::Ended(o) => {
-                outcome = Some(o);
-                break;
-            }
-            StepResult::Faulted(f) => panic!("VM fault {f:?}"),
-        }
-        sim.tick();
-        samples.push(sim.state());
-        notes.extend(sim.take_notes());
-        if sim.fault().is_some() {
-            break;
-        }
-    }
-    notes.extend(sim.take_notes());
+    let mut record = Record::default();
+    let limit = Limit::Until((seconds * Sim::HZ as f64) as u64);
+    let Ok(finish) = flight::fly(&mut machine, &mut sim, limit, &mut record);
+    let outcome = match finish {
+        Finish::Outcome(o) => Some(o),
+        Finish::Budget => panic!("VM fault: the instruction budget"),
+        Finish::StepLimit | Finish::TimeLimit | Finish::Vehicle(_) => None,
+    };
+    record.notes.extend(sim.take_notes());
     Run {
-        samples,
+        samples: record.samples,
         outcome,
         fault: sim.fault().cloned(),
-        notes,
-        ends,
-        fired,
+        notes: record.notes,
+        ends: record.ends,
+        fired: record.fired,
         sim,
+    }
+}
+
+/// What a test looks at: the state at every tick, the notes, the actions' ends, the events.
+#[derive(Default)]
+struct Record {
+    samples: Vec<Sample>,
+    notes: Vec<Note>,
+    ends: Vec<(u32, Status)>,
+    fired: Vec<u32>,
+}
+
+impl Observer<Sim> for Record {
+    type Error = Infallible;
+
+    fn begin(&mut self, sim: &mut Sim) -> Result<(), Infallible> {
+        self.samples.push(sim.state());
+        self.notes.extend(sim.take_notes());
+        Ok(())
+    }
+
+    fn event(&mut self, _: u64, event: VmEvent<'_>) {
+        match event {
+            VmEvent::ActionEnd { call, status } => self.ends.push((call, status)),
+            VmEvent::Fire { event } => self.fired.push(event),
+            _ => {}
+        }
     }
 }
 
