@@ -8,8 +8,10 @@
 pub mod behavior;
 pub mod binary;
 pub mod disasm;
+pub mod flight;
 pub mod program;
 pub mod script;
+pub mod trace;
 mod verify;
 pub mod vm;
 
