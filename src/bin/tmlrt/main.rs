@@ -246,16 +246,16 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     let mut trace = trace;
     let mut vehicle = script.vehicle();
     let mut machine = Machine::new(&verified);
-    let mut watch = Scripted {
+    let mut sinks = ScriptSinks {
         tracer: trace.is_some().then(|| Tracer::new(program)),
         activity: Activity::new(Names::new(program), false),
         trace: trace.as_mut(),
     };
     let limit = Limit::Steps(cli.max_steps);
-    let finish = flight::fly(&mut machine, &mut vehicle, limit, &mut watch)?;
-    let Scripted {
+    let finish = flight::fly(&mut machine, &mut vehicle, limit, &mut sinks)?;
+    let ScriptSinks {
         tracer, activity, ..
-    } = watch;
+    } = sinks;
     let trace_on_stdout = trace.as_ref().is_some_and(Output::is_stdout);
     if let (Some(mut out), Some(mut tracer)) = (trace, tracer) {
         tracer.flush(&mut out).map_err(|e| out.error(e))?;
@@ -284,13 +284,13 @@ fn exit_code(finish: Finish) -> u8 {
 }
 
 /// `--script`'s sinks: the trace (when asked for, written step by step) and the summary's counts.
-struct Scripted<'p, 'o> {
+struct ScriptSinks<'p, 'o> {
     tracer: Option<Tracer<'p>>,
     activity: Activity<'p>,
     trace: Option<&'o mut Output>,
 }
 
-impl<'s> Observer<ScriptedVehicle<'s>> for Scripted<'_, '_> {
+impl<'s> Observer<ScriptedVehicle<'s>> for ScriptSinks<'_, '_> {
     type Error = Failure;
 
     fn begin(&mut self, vehicle: &mut ScriptedVehicle<'s>) -> Result<(), Failure> {

@@ -82,7 +82,7 @@ pub fn run(
     let mut sim = Sim::new(world, program, opts.seed);
     sim.set_flight_checks(opts.flight_checks);
     let mut machine = Machine::new(verified);
-    let mut watch = Watch {
+    let mut sinks = SimSinks {
         tracer: trace.is_some().then(|| Tracer::new(program)),
         activity: Activity::new(Names::new(program), true),
         trace: trace.as_mut(),
@@ -96,14 +96,14 @@ pub fn run(
         marks: Vec::new(),
     };
     let limit = Limit::Until(opts.max_ticks);
-    let finish = flight::fly(&mut machine, &mut sim, limit, &mut watch)?;
-    let Watch {
+    let finish = flight::fly(&mut machine, &mut sim, limit, &mut sinks)?;
+    let SimSinks {
         tracer,
         activity,
         mut path,
         marks,
         ..
-    } = watch;
+    } = sinks;
     let end = [sim.state().pos[0], sim.state().pos[1]];
     if path.last() != Some(&end) {
         path.push(end);
@@ -135,7 +135,7 @@ pub fn run(
 
 /// `--sim`'s sinks: the trace with its samples and notes, the summary's counts, the progress
 /// lines, the plot's path and marks; and the pace of `--realtime`.
-struct Watch<'p, 'o> {
+struct SimSinks<'p, 'o> {
     tracer: Option<Tracer<'p>>,
     activity: Activity<'p>,
     /// The trace, written tick by tick (held until the end for a regular file).
@@ -154,7 +154,7 @@ struct Watch<'p, 'o> {
     marks: Vec<Mark>,
 }
 
-impl Watch<'_, '_> {
+impl SimSinks<'_, '_> {
     /// Writes the progress gathered (most ticks start no task: nothing to write then, nor to
     /// flush) and the trace's lines.
     fn write(&mut self) -> Result<(), Failure> {
@@ -170,7 +170,7 @@ impl Watch<'_, '_> {
 }
 
 /// Per tick: the simulator's notes and a sample when due, then the VM's step.
-impl Observer<Sim> for Watch<'_, '_> {
+impl Observer<Sim> for SimSinks<'_, '_> {
     type Error = Failure;
 
     fn begin(&mut self, sim: &mut Sim) -> Result<(), Failure> {
