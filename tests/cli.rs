@@ -130,7 +130,6 @@ fn usage_and_io_problems_exit_two() {
         &["--check"],
         &["no/such/file.xml", "--check"],
         &["--bogus"],
-        &["m.xml", "-D", "nonsense"],
     ] {
         let o = tmlc(args, None);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
@@ -147,6 +146,51 @@ fn usage_and_io_problems_exit_two() {
         None,
     );
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// `-D` takes `warnings`; another value is a usage error, said before anything is read or
+/// written (the mission checks clean, so that the value is what is refused).
+#[test]
+fn deny_takes_warnings_and_refuses_other_values() {
+    let dir = temp_dir("deny");
+    let out = dir.join("m.bin");
+    let out = out.to_str().unwrap();
+    for args in [
+        &["missions/search_5_1.xml", "--check", "-D", "nonsense"][..],
+        &["missions/search_5_1.xml", "--check", "-Dfoo"],
+        &["missions/search_5_1.xml", "-D", "warnings", "-D", "foo", "-o", out],
+        &["-", "--check", "-D", "foo"],
+    ] {
+        let value = if args.contains(&"nonsense") { "nonsense" } else { "foo" };
+        let o = tmlc(args, Some(WARNS.as_bytes()));
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err,
+            format!(
+                "error: unknown lint group `{value}`; `-D warnings` is the one there is\n"
+            ),
+            "{args:?}"
+        );
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+    assert!(!std::path::Path::new(out).exists(), "nothing was written");
+    // The same mission with `-D warnings` alone: clean, written.
+    let o = tmlc(&["missions/search_5_1.xml", "-D", "warnings", "-o", out], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(std::path::Path::new(out).exists());
+    // In JSON mode the refusal is a JSON line too.
+    let o = tmlc(
+        &["missions/search_5_1.xml", "--check", "-D", "foo", "--error-format=json"],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_str(stderr(&o).trim_end()).unwrap();
+    assert_eq!(
+        v["message"],
+        "unknown lint group `foo`; `-D warnings` is the one there is"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -420,6 +464,47 @@ fn output_never_overwrites_the_mission() {
         );
         assert_eq!(std::fs::read(&mission).unwrap(), original, "{out}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// In binary mode too (the default output, `-o`): the mission named as its own output is
+/// refused, in any spelling of its path, and stays as it was.
+#[test]
+fn a_binary_never_overwrites_the_mission() {
+    let dir = temp_dir("refuse-binary");
+    let mission = dir.join("m.xml");
+    let original = std::fs::read("missions/search_5_1.xml").unwrap();
+    std::fs::write(&mission, &original).unwrap();
+    let m = mission.to_str().unwrap();
+    let dotted = format!("{}/./m.xml", dir.display());
+    for args in [
+        &[m, "-o", m][..],
+        &[m, "-o", &dotted],
+        &[m, "--strip", "-o", m],
+    ] {
+        let o = tmlc(args, None);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("refusing to overwrite"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert_eq!(std::fs::read(&mission).unwrap(), original, "{args:?}");
+    }
+    // Relative to the folder it runs in, as a user types it.
+    let o = Command::new(env!("CARGO_BIN_EXE_tmlc"))
+        .args(["m.xml", "-o", "m.xml"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("refusing to overwrite"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&mission).unwrap(), original);
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers, ["m.xml"], "nothing else was written");
     std::fs::remove_dir_all(&dir).ok();
 }
 
