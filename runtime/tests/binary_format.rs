@@ -216,13 +216,48 @@ fn records_flags_and_varints() {
         termination,
         "unknown termination bits",
     );
-    // A varint that is not in its shortest form: 0x80 0x00 for 0.
-    let labels = section_at(&good, 9);
-    let mut overlong = good.clone();
-    overlong[labels] |= 0x80;
-    overlong.insert(labels + 1, 0);
-    let (e, _) = refused(&overlong);
-    assert!(e.offset > 0, "{e}");
+}
+
+/// The file with the labels section (one varint) replaced by `content`, the section's length,
+/// the file's length and the checksum fixed up: only what is in the section can be refused.
+fn with_labels(good: &[u8], content: &[u8]) -> (Vec<u8>, usize) {
+    let labels = *sections(good).iter().find(|s| s.kind == 9).unwrap();
+    assert_eq!(labels.len, 1, "the labels section is one byte");
+    assert!(labels.len + content.len() < 128, "its length stays one byte");
+    let mut bytes = good[..labels.offset].to_vec();
+    bytes[labels.len_at] = content.len() as u8;
+    bytes.extend_from_slice(content);
+    bytes.extend_from_slice(&good[labels.offset + 1..]);
+    let total = bytes.len() as u32;
+    bytes[8..12].copy_from_slice(&total.to_le_bytes());
+    programs::fix_checksum(&mut bytes);
+    (bytes, labels.offset)
+}
+
+#[test]
+fn varints_have_one_encoding() {
+    let good = binary::write(&programs::imav());
+    let (same, _) = with_labels(&good, &[2]);
+    assert_eq!(same, good, "the program has 2 labels");
+    // 2 as 0x82 0x00: the same value in a longer form, refused at its last byte.
+    let (overlong, at) = with_labels(&good, &[0x82, 0x00]);
+    assert_refused(
+        &overlong,
+        at + 1,
+        "in section labels: a varint is not in its shortest form",
+    );
+    // Six bytes for a 32-bit field: refused at the fifth, the last a 32-bit varint may take.
+    let (long, at) = with_labels(&good, &[0x82, 0x80, 0x80, 0x80, 0x80, 0x00]);
+    assert_refused(&long, at + 4, "in section labels: a varint is too long");
+    // 2^35 - 1 in five bytes: wider than the field.
+    let (wide, at) = with_labels(&good, &[0xff, 0xff, 0xff, 0xff, 0x7f]);
+    assert_refused(&wide, at, "in section labels: a varint's value is too large");
+    let (cut, at) = with_labels(&good, &[0x82]);
+    assert_refused(
+        &cut,
+        at + 1,
+        "in section labels: a varint runs past the end of the section",
+    );
 }
 
 #[test]

@@ -5,9 +5,10 @@
 mod programs;
 
 use tml_runtime::program::{
-    ArgValue, Argument, Condition, Effect, NONE, Program, Range, StateKind, Termination, Value,
+    Action, ArgValue, Argument, ArgumentDef, Call, Condition, Effect, NONE, Name, Program, Range,
+    StateKind, Termination, Value,
 };
-use tml_runtime::{Table, binary, load, verify};
+use tml_runtime::{MAX_REFERENCES, Table, binary, load, verify};
 
 type Break = fn(&mut Program);
 
@@ -727,4 +728,175 @@ fn a_refusal_names_the_offset_of_the_record() {
     let bytes = binary::write(&p);
     let vocabulary_at = programs::section_at(&bytes, 1);
     assert_eq!(load(&bytes).unwrap_err().offset, vocabulary_at);
+}
+
+/// The vocabulary refusals a file can carry come at the vocabulary section's offset.
+fn refused_at_the_vocabulary(p: &Program, reason: &str) {
+    let bytes = binary::write(p);
+    let e = load(&bytes).unwrap_err();
+    assert_eq!(e.offset, programs::section_at(&bytes, 1), "{e}");
+    assert!(e.reason.contains(reason), "{e} does not say {reason:?}");
+}
+
+#[test]
+fn two_names_with_one_hash() {
+    // A known CRC-32 collision.
+    assert_eq!(Name::hash_of("plumless"), Name::hash_of("buckeroo"));
+    let mut p = programs::imav();
+    p.vocabulary.skills = vec!["plumless".into(), "buckeroo".into()];
+    let e = verify(p.clone()).unwrap_err();
+    assert_eq!((e.table, e.index), (Table::Vocabulary, None), "{e}");
+    let (a, b) = if e.reason.starts_with("skill names `buckeroo`") {
+        ("buckeroo", "plumless")
+    } else {
+        ("plumless", "buckeroo")
+    };
+    assert_eq!(
+        e.reason,
+        format!(
+            "skill names `{a}` and `{b}` have the same hash, so a vehicle cannot tell them apart"
+        )
+    );
+    refused_at_the_vocabulary(&p, "have the same hash");
+    // Stripped, the two are told apart by nothing at all.
+    let e = verify(binary::strip(&p)).unwrap_err();
+    let hash = format!("#{:08x}", Name::hash_of("plumless"));
+    assert_eq!(e.reason, format!("skill name `{hash}` appears twice"));
+}
+
+#[test]
+fn duplicate_words() {
+    check(
+        "argument word",
+        |p| {
+            let values = &mut p.vocabulary.actions[5].arguments[0].values;
+            values[2] = values[0].clone();
+        },
+        "word of argument `direction` of `FLIP` name `front` appears twice",
+        Table::Vocabulary,
+        None,
+    );
+    check(
+        "parameter word",
+        |p| p.vocabulary.parameters[3].values[1] = "timeout".into(),
+        "word of parameter `action_failure` name `timeout` appears twice",
+        Table::Vocabulary,
+        None,
+    );
+    let mut p = programs::imav();
+    p.vocabulary.parameters[3].values[1] = "timeout".into();
+    refused_at_the_vocabulary(&p, "word of parameter `action_failure` name `timeout`");
+}
+
+#[test]
+fn a_name_whose_hash_is_not_its_texts() {
+    let mut p = programs::imav();
+    let name = &mut p.vocabulary.actions[2].name;
+    name.hash ^= 1;
+    let reason = format!(
+        "the name `GO_TO_POINT` does not have its hash {:#010x}",
+        name.hash
+    );
+    let e = verify(p).unwrap_err();
+    assert_eq!((e.table, e.index), (Table::Vocabulary, None), "{e}");
+    assert_eq!(e.reason, reason);
+}
+
+#[test]
+fn a_name_without_its_text_beside_a_debug_section() {
+    let mut p = programs::imav();
+    p.vocabulary.skills[1].text = None;
+    let e = verify(p.clone()).unwrap_err();
+    assert_eq!((e.table, e.index), (Table::Vocabulary, None), "{e}");
+    assert_eq!(
+        e.reason,
+        format!(
+            "the name #{:08x} has no text although the debug section is there",
+            Name::hash_of("RECOGNIZE_ARUCO_MARKERS")
+        )
+    );
+    // Without the debug section a name needs no text.
+    p.debug = None;
+    verify(p).unwrap();
+}
+
+/// `n` leaves under the root, every state switching skill 0 on with the same `per_state`
+/// entry effects (and their exit effects): the states' entries add up to `n + 1` times it.
+fn entries(n: usize, per_state: usize) -> Program {
+    let mut b = programs::Builder::new();
+    let leaves = (0..n)
+        .map(|i| programs::leaf(&format!("t{i}"), "LAND", vec![]))
+        .collect();
+    b.tree(&[], leaves);
+    let mut p = b.finish(false);
+    p.effects = vec![Effect::SkillOn(0); per_state];
+    p.effects.extend(vec![Effect::SkillOff(0); per_state]);
+    for state in &mut p.states {
+        state.entry = Range::new(0, per_state);
+        state.exit = Range::new(per_state, per_state);
+    }
+    p
+}
+
+#[test]
+fn the_entry_effect_budget() {
+    // 4096 states of 4096 entry effects each: exactly the limit.
+    assert_eq!(4096 * 4096, MAX_REFERENCES);
+    verify(entries(4095, 4096)).unwrap();
+    let e = verify(entries(4096, 4096)).unwrap_err();
+    assert_eq!((e.table, e.index), (Table::States, Some(4096)), "{e}");
+    assert_eq!(
+        e.reason,
+        "the states' entry effects add up to more than the limit of 16777216"
+    );
+}
+
+/// The program with an action of 4096 arguments (stripped names: hashes 0 to 4095) and
+/// `calls` calls of it, each giving all of them (one shared range), the last only `last` of
+/// them.
+fn wide_calls(calls: usize, last: usize) -> Program {
+    let mut p = binary::strip(&programs::imav());
+    let action = p.vocabulary.actions.len() as u32;
+    p.vocabulary.actions.push(Action {
+        name: Name::new("WIDE"),
+        commands_vehicle: true,
+        arguments: (0..4096)
+            .map(|i| ArgumentDef {
+                name: Name {
+                    hash: i,
+                    text: None,
+                },
+                writes_label: false,
+                values: Vec::new(),
+            })
+            .collect(),
+    });
+    let start = p.arguments.len();
+    p.arguments.extend((0..4096).map(|index| Argument {
+        index,
+        value: ArgValue::Bool(true),
+    }));
+    for k in 0..calls {
+        let len = if k + 1 == calls { last } else { 4096 };
+        p.calls.push(Call {
+            action,
+            arguments: Range::new(start, len),
+        });
+    }
+    p
+}
+
+#[test]
+fn the_argument_budget() {
+    let given = programs::imav().arguments.len();
+    let calls = programs::imav().calls.len();
+    // 4096 calls of 4096 arguments, with those of the program's own calls: the last one over.
+    let fits = MAX_REFERENCES - given - 4095 * 4096;
+    verify(wide_calls(4096, fits)).unwrap();
+    let e = verify(wide_calls(4096, fits + 1)).unwrap_err();
+    assert_eq!((e.table, e.index), (Table::Calls, Some(calls + 4095)), "{e}");
+    assert_eq!(
+        e.reason,
+        "the calls' arguments add up to more than the limit of 16777216"
+    );
 }
