@@ -114,9 +114,9 @@ pub struct ArgumentDef {
     #[serde(default)]
     pub label: LabelUse,
     #[serde(default)]
-    pub min: Option<f64>,
+    pub min: Option<Spanned<f64>>,
     #[serde(default)]
-    pub max: Option<f64>,
+    pub max: Option<Spanned<f64>>,
     #[serde(default)]
     pub doc: String,
 }
@@ -178,9 +178,9 @@ pub struct ParameterDef {
     #[serde(default)]
     pub unit: Option<String>,
     #[serde(default)]
-    pub min: Option<f64>,
+    pub min: Option<Spanned<f64>>,
     #[serde(default)]
-    pub max: Option<f64>,
+    pub max: Option<Spanned<f64>>,
     /// The skill whose activity feeds this parameter; none means always available.
     #[serde(default)]
     pub skill: Option<Spanned<String>>,

@@ -147,7 +147,7 @@ impl Builder {
                     format!("enum parameter `{}` lists no `values`", def.name.get_ref()),
                 );
             }
-            self.check_range(span_of(&def.name), def.min, def.max);
+            self.check_range(def.min.as_ref(), def.max.as_ref());
             let source = self.source(&def);
             let skill = def
                 .skill
@@ -173,8 +173,8 @@ impl Builder {
                 ty,
                 values: def.values,
                 unit: def.unit,
-                min: def.min,
-                max: def.max,
+                min: def.min.map(Spanned::into_inner),
+                max: def.max.map(Spanned::into_inner),
                 skill,
                 source,
                 doc: def.doc,
@@ -314,7 +314,7 @@ impl Builder {
                 format!("enum argument `{}` lists no `values`", def.name.get_ref()),
             );
         }
-        self.check_range(span_of(&def.name), def.min, def.max);
+        self.check_range(def.min.as_ref(), def.max.as_ref());
         let mut argument = Argument {
             name: def.name.into_inner().trim().to_string(),
             aliases: strings(def.aliases),
@@ -332,8 +332,8 @@ impl Builder {
             default: None,
             required: def.required,
             label: def.label,
-            min: def.min,
-            max: def.max,
+            min: def.min.map(Spanned::into_inner),
+            max: def.max.map(Spanned::into_inner),
             doc: def.doc,
         };
         // An enum without values is reported above: its default cannot be checked.
@@ -348,11 +348,20 @@ impl Builder {
         argument
     }
 
-    fn check_range(&mut self, span: Span, min: Option<f64>, max: Option<f64>) {
+    /// `min` above `max`: shown at the `min` value, with the `max` value beside it.
+    fn check_range(&mut self, min: Option<&Spanned<f64>>, max: Option<&Spanned<f64>>) {
         if let (Some(min), Some(max)) = (min, max)
-            && min > max
+            && min.get_ref() > max.get_ref()
         {
-            self.invalid(span, format!("`min` ({min}) is greater than `max` ({max})"));
+            let (low, high) = (min.get_ref(), max.get_ref());
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::PROFILE_INVALID,
+                    format!("`min` ({low}) is greater than `max` ({high})"),
+                    span_of(min),
+                )
+                .with_label(span_of(max), "`max` is here"),
+            );
         }
     }
 }
