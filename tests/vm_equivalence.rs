@@ -1,8 +1,11 @@
-//! The VM and the reference interpreter agree, step for step: the same actions with the same
-//! arguments, skills and requester, the same events fired and the same end. The VM runs the
-//! emitted program (`back::emit`) against the interpreter's own scripted environment through a
-//! `Vehicle` adapter, and its sink's events are turned back into `interp::Trace` entries
-//! (vocabulary mapped by name), so the comparison is `assert_eq!` on two traces.
+//! The VM and the reference interpreter agree, step for step and event for event: the same
+//! states entered, left and skipped (with the run), the same skills switched, the same actions
+//! requested (with their arguments, skills and requester) and ended, the same labels written,
+//! the same events fired and the same end. The VM runs the emitted program (`back::emit`)
+//! against the interpreter's own scripted environment through a `Vehicle` adapter, and every
+//! event of its sink is turned back into an `interp::Trace` entry (vocabulary mapped by name,
+//! states by the tree order the back end numbers them in), so the comparison is `assert_eq!` on
+//! the VM's trace and the interpreter's detailed one (`interp::run_detailed`).
 //!
 //! Covered: every mission in `missions/`, `missions/defects/` and `../shared` (skipped with a
 //! notice when absent), unoptimized and optimized, through the binary format and the loader,
@@ -17,12 +20,13 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
 use random_mission::{script, script_toml};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{self, Entry, Environment, ParamValue, Script, Trace};
-use tml_compiler::ir::{self, Module};
+use tml_compiler::ir::{self, Handle, Module};
 use tml_compiler::limits::Limits;
 use tml_compiler::mission::{ArgValue, LabelId, TaskId};
 use tml_compiler::profile::{ActionId, ParameterId, Profile, SkillId};
@@ -116,12 +120,18 @@ struct ScriptVehicle<'a> {
     status: vm::Status,
     /// By profile parameter id, this step.
     values: Vec<Option<ParamValue>>,
+    /// The failure reason reported this step, as the script words it.
+    failure: Option<String>,
     running: bool,
 }
 
 impl ScriptVehicle<'_> {
     fn observe(&mut self, step: u64) {
         let observation = self.env.observe(step);
+        self.failure = match observation.status {
+            interp::Status::Failed(word) => Some(word.clone()),
+            interp::Status::Running | interp::Status::Done => None,
+        };
         self.status = match observation.status {
             interp::Status::Running => vm::Status::Running,
             interp::Status::Done => vm::Status::Done,
@@ -179,17 +189,22 @@ impl vm::Vehicle for ScriptVehicle<'_> {
     }
 }
 
-/// A VM event as the interpreter's trace entry, if it is one.
+/// A VM event as the interpreter's trace entry; `tree` is the module's states in the order the
+/// program numbers them, `failure` the reason the vehicle gave this step, in words (the VM
+/// keeps only its index among the reasons the program lists).
 fn entry(
     program: &Program,
     profile: &Profile,
     names: &Names,
+    tree: &[Handle<ir::State>],
+    failure: Option<&str>,
     step: u64,
     event: VmEvent<'_>,
-) -> Option<Entry> {
+) -> Entry {
     let event_name =
         |e: u32| program.debug.as_ref().expect("a debug section").event_names[e as usize].clone();
-    Some(match event {
+    let state = |s: u32| tree[s as usize];
+    match event {
         VmEvent::Request { call, by, skills } => {
             let call = program.calls[call as usize];
             let action = names.actions[call.action as usize];
@@ -246,13 +261,60 @@ fn entry(
                 vm::End::Fault(f) => panic!("the VM faulted at step {step}: {f:?}"),
             },
         },
-        _ => return None,
-    })
+        VmEvent::TaskEnter { state: s, run } => Entry::Enter {
+            step,
+            state: state(s),
+            run,
+        },
+        VmEvent::TaskExit { state: s } => Entry::Exit {
+            step,
+            state: state(s),
+        },
+        VmEvent::TaskSkip { state: s } => Entry::Skip {
+            step,
+            state: state(s),
+        },
+        VmEvent::Skill { skill, on } => Entry::Skill {
+            step,
+            skill: names.skills[skill as usize],
+            on,
+        },
+        VmEvent::ActionEnd { call, status } => Entry::ActionEnd {
+            step,
+            action: names.actions[program.calls[call as usize].action as usize],
+            failed: match status {
+                vm::Status::Done => None,
+                vm::Status::Failed(reason) => {
+                    let word = failure.expect("the vehicle reported a failure");
+                    let listed = names.reasons.iter().position(|r| r == word);
+                    assert_eq!(
+                        listed.map_or(NONE, |i| i as u32),
+                        reason,
+                        "the reason {word:?} at step {step}"
+                    );
+                    Some(word.to_string())
+                }
+                vm::Status::Running => panic!("an action ended running at step {step}"),
+            },
+        },
+        // The point is the vehicle's position, which the interpreter does not model.
+        VmEvent::Memorize { label, point: _ } => Entry::Memorize {
+            step,
+            label: LabelId(label),
+        },
+    }
 }
 
-/// Runs the VM against the script the way `interp::run` runs the interpreter.
-fn vm_trace(verified: &Verified, profile: &Profile, script: &Script, max_steps: u64) -> Trace {
+/// Runs the VM against the script the way `interp::run_detailed` runs the interpreter.
+fn vm_trace(
+    verified: &Verified,
+    module: &Module,
+    profile: &Profile,
+    script: &Script,
+    max_steps: u64,
+) -> Trace {
     let program = verified.program();
+    let tree = module.tree();
     let names = Names::new(program, profile);
     let mut vehicle = ScriptVehicle {
         env: script.environment(profile),
@@ -261,17 +323,26 @@ fn vm_trace(verified: &Verified, profile: &Profile, script: &Script, max_steps: 
         names: &names,
         status: vm::Status::Done,
         values: vec![None; profile.parameters.len()],
+        failure: None,
         running: false,
     };
     let mut machine = Machine::new(verified);
     let mut trace = Trace::default();
     for step in 0..=max_steps {
         vehicle.observe(step);
+        let failure = vehicle.failure.clone();
         let mut sink = |at: u64, event: VmEvent<'_>| {
             assert_eq!(at, step);
-            trace
-                .entries
-                .extend(entry(program, profile, &names, at, event));
+            let e = entry(
+                program,
+                profile,
+                &names,
+                &tree,
+                failure.as_deref(),
+                at,
+                event,
+            );
+            trace.entries.push(e);
         };
         if machine.step(&mut vehicle, &mut sink) != StepResult::Running {
             return trace;
@@ -303,8 +374,8 @@ fn agree(
     script: &Script,
     max_steps: u64,
 ) -> Result<Trace, String> {
-    let want = interp::run(module, profile, script, max_steps);
-    let got = vm_trace(verified, profile, script, max_steps);
+    let want = interp::run_detailed(module, profile, script, max_steps);
+    let got = vm_trace(verified, module, profile, script, max_steps);
     if got == want {
         Ok(want)
     } else {
@@ -314,6 +385,39 @@ fn agree(
             want.render(module, profile),
             got.render(module, profile)
         ))
+    }
+}
+
+/// Every kind of entry, by name.
+const KINDS: [&str; 9] = [
+    "request", "fire", "end", "enter", "exit", "skip", "skill", "action end", "memorize",
+];
+
+fn kind(entry: &Entry) -> &'static str {
+    match entry {
+        Entry::Request { .. } => "request",
+        Entry::Fire { .. } => "fire",
+        Entry::End { .. } => "end",
+        Entry::Enter { .. } => "enter",
+        Entry::Exit { .. } => "exit",
+        Entry::Skip { .. } => "skip",
+        Entry::Skill { .. } => "skill",
+        Entry::ActionEnd { .. } => "action end",
+        Entry::Memorize { .. } => "memorize",
+    }
+}
+
+/// Counts the entries of a trace by kind.
+fn tally(counts: &mut BTreeMap<&'static str, u64>, trace: &Trace) {
+    for e in &trace.entries {
+        *counts.entry(kind(e)).or_default() += 1;
+    }
+}
+
+/// Every kind was compared somewhere.
+fn assert_every_kind(counts: &BTreeMap<&'static str, u64>) {
+    for k in KINDS {
+        assert!(counts.get(k).is_some_and(|&n| n > 0), "no {k}: {counts:?}");
     }
 }
 
@@ -377,7 +481,8 @@ fn every_mission_runs_the_same_on_the_vm() {
     }
     files.sort();
     let scripts = mission_scripts(&profile);
-    let (mut ran, mut requests) = (0, 0);
+    let mut ran = 0;
+    let mut counts = BTreeMap::new();
     for path in &files {
         let xml =
             std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -396,19 +501,16 @@ fn every_mission_runs_the_same_on_the_vm() {
                         panic!("{} (optimize {optimize}):\n{diff}", path.display())
                     });
                 ran += 1;
-                requests += trace
-                    .entries
-                    .iter()
-                    .filter(|e| matches!(e, Entry::Request { .. }))
-                    .count();
+                tally(&mut counts, &trace);
             }
         }
     }
     eprintln!(
-        "vm equivalence: {} files, {ran} runs, {requests} requests",
+        "vm equivalence: {} files, {ran} runs, entries {counts:?}",
         files.len()
     );
     assert!(ran >= 2 * 2 * scripts.len(), "the shipped missions ran");
+    assert_every_kind(&counts);
 }
 
 #[derive(serde::Deserialize)]
@@ -482,7 +584,7 @@ fn generated_missions_run_the_same_on_the_vm() {
     );
     let started = std::time::Instant::now();
     let compiled_count = Cell::new(0u64);
-    let fires = Cell::new(0u64);
+    let counts = RefCell::new(BTreeMap::new());
     let result = TestRunner::new(config).run(&strategy, |(spec, scripts, optimize)| {
         let xml = spec.render();
         let compiled = compile_source(&xml, &profile, &Limits::default(), Options { optimize });
@@ -495,12 +597,7 @@ fn generated_missions_run_the_same_on_the_vm() {
         for script in &scripts {
             let trace = agree(&verified, &module, &profile, script, MAX_STEPS)
                 .map_err(|diff| TestCaseError::fail(format!("--- mission\n{xml}{diff}")))?;
-            let fired = trace
-                .entries
-                .iter()
-                .filter(|e| matches!(e, Entry::Fire { .. }))
-                .count() as u64;
-            fires.set(fires.get() + fired);
+            tally(&mut counts.borrow_mut(), &trace);
         }
         Ok(())
     });
@@ -509,12 +606,15 @@ fn generated_missions_run_the_same_on_the_vm() {
         Err(TestError::Fail(reason, _)) => panic!("{reason}"),
         Err(e) => panic!("{e}"),
     }
+    let counts = counts.into_inner();
     eprintln!(
-        "vm property: {} cases, {} compiled, {} fires, {:.1?}",
+        "vm property: {} cases, {} compiled, entries {counts:?}, {:.1?}",
         cases(),
         compiled_count.get(),
-        fires.get(),
         started.elapsed()
     );
+    if cases() >= 1_000 {
+        assert_every_kind(&counts);
+    }
     assert!(compiled_count.get() * 10 >= u64::from(cases()) * 8);
 }

@@ -75,6 +75,14 @@ fn same_traces(
                     bump(&tally.ends[kind], 1);
                 }
                 interp::Entry::Request { .. } => {}
+                // Only in detailed traces, which the optimizer is not held to: it merges and
+                // removes states.
+                interp::Entry::Enter { .. }
+                | interp::Entry::Exit { .. }
+                | interp::Entry::Skip { .. }
+                | interp::Entry::Skill { .. }
+                | interp::Entry::ActionEnd { .. }
+                | interp::Entry::Memorize { .. } => {}
             }
         }
         if got != want {

@@ -75,6 +75,8 @@ pub struct Machine<'a> {
     step: u64,
     requests: u64,
     trace: Trace,
+    /// Whether the trace is detailed: states, skills, action ends and labels too.
+    detailed: bool,
 }
 
 impl<'a> Machine<'a> {
@@ -99,6 +101,21 @@ impl<'a> Machine<'a> {
             step: 0,
             requests: 0,
             trace: Trace::default(),
+            detailed: false,
+        }
+    }
+
+    /// A machine whose trace is detailed (see [`Entry`]).
+    pub fn detailed(mut self) -> Self {
+        self.detailed = true;
+        self
+    }
+
+    /// Records an entry of the detailed trace.
+    fn note(&mut self, entry: impl FnOnce(u64) -> Entry) {
+        if self.detailed {
+            let entry = entry(self.step);
+            self.trace.entries.push(entry);
         }
     }
 
@@ -134,17 +151,26 @@ impl<'a> Machine<'a> {
                 Status::Running => {}
                 Status::Done => {
                     if let Some(action) = self.handler.as_mut().and_then(|h| h.waiting.take()) {
+                        self.ended(action, &status);
                         self.complete(action);
                     }
                     self.handler_next();
                 }
-                Status::Failed(_) => self.end(Outcome::Failed),
+                Status::Failed(_) => {
+                    if let Some(action) = self.handler.as_ref().and_then(|h| h.waiting) {
+                        self.ended(action, &status);
+                    }
+                    self.end(Outcome::Failed);
+                }
             }
             return;
         }
         self.reported = (status != Status::Running).then(|| status.clone());
         let fired = self.evaluate_events();
         self.reported = None;
+        if status != Status::Running {
+            self.ended(self.leaf_action(), &status);
+        }
         if status == Status::Done {
             self.complete(self.leaf_action());
         }
@@ -215,6 +241,7 @@ impl<'a> Machine<'a> {
                 return;
             }
             self.request(action, by);
+            self.ended(action, &Status::Done);
             self.complete(action);
         }
     }
@@ -269,6 +296,11 @@ impl<'a> Machine<'a> {
         }
         for &a in &ancestors[self.path.len()..] {
             self.push(a);
+            self.note(|step| Entry::Enter {
+                step,
+                state: a,
+                run: 1,
+            });
             self.effects(a, true);
         }
         self.walk(Walk::Enter(target));
@@ -300,11 +332,13 @@ impl<'a> Machine<'a> {
     fn begin_run(&mut self) -> Walk {
         let top = self.path.last_mut().expect("a state is being entered");
         top.began = Some((self.step, self.requests));
-        let state = top.state;
+        let (state, run) = (top.state, top.run);
         if !self.holds(&self.module.states[state].guard) {
             self.path.pop();
+            self.note(|step| Entry::Skip { step, state });
             return Walk::After(state);
         }
+        self.note(|step| Entry::Enter { step, state, run });
         self.effects(state, true);
         match &self.module.states[state].kind {
             StateKind::Compound(children) => Walk::Enter(children[0]),
@@ -331,6 +365,7 @@ impl<'a> Machine<'a> {
         if top.run < repeat {
             top.run += 1;
             self.effects(state, false);
+            self.note(|step| Entry::Exit { step, state });
             return Walk::BeginRun;
         }
         self.leave_top();
@@ -350,6 +385,10 @@ impl<'a> Machine<'a> {
     fn leave_top(&mut self) {
         if let Some(frame) = self.path.pop() {
             self.effects(frame.state, false);
+            self.note(|step| Entry::Exit {
+                step,
+                state: frame.state,
+            });
         }
     }
 
@@ -363,15 +402,21 @@ impl<'a> Machine<'a> {
         }
     }
 
+    /// S4: skill counters; a skill is switched when its counter leaves or reaches 0.
     fn effects(&mut self, state: Handle<State>, entry: bool) {
-        let st = &self.module.states[state];
+        let module = self.module;
+        let st = &module.states[state];
         for effect in if entry { &st.entry } else { &st.exit } {
-            match *effect {
-                Effect::SkillOn(s) => self.skills[s.0 as usize] += 1,
-                Effect::SkillOff(s) => {
-                    let count = &mut self.skills[s.0 as usize];
-                    *count = count.saturating_sub(1);
-                }
+            let (skill, on) = match *effect {
+                Effect::SkillOn(s) => (s, true),
+                Effect::SkillOff(s) => (s, false),
+            };
+            let count = &mut self.skills[skill.0 as usize];
+            let before = *count;
+            *count = if on { before + 1 } else { before.saturating_sub(1) };
+            let switched = if on { before == 0 } else { before == 1 };
+            if switched {
+                self.note(|step| Entry::Skill { step, skill, on });
             }
         }
     }
@@ -431,9 +476,25 @@ impl<'a> Machine<'a> {
 
     /// S5: a finished action's effect on memory.
     fn complete(&mut self, action: Handle<ActionCall>) {
-        for label in self.module.actions[action].written_labels(self.profile) {
+        let (module, profile) = (self.module, self.profile);
+        for label in module.actions[action].written_labels(profile) {
             self.memory[label.0 as usize] = true;
+            self.note(|step| Entry::Memorize { step, label });
         }
+    }
+
+    /// The action that ran ended, done or failed (detailed traces only).
+    fn ended(&mut self, action: Handle<ActionCall>, status: &Status) {
+        let failed = match status {
+            Status::Failed(reason) => Some(reason.clone()),
+            Status::Running | Status::Done => None,
+        };
+        let action = self.module.actions[action].action;
+        self.note(|step| Entry::ActionEnd {
+            step,
+            action,
+            failed,
+        });
     }
 
     fn is_active(&self, state: Handle<State>) -> bool {

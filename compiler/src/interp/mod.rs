@@ -26,6 +26,17 @@ pub fn run(module: &Module, profile: &Profile, script: &Script, max_steps: u64) 
     run_in(module, profile, &mut env, max_steps)
 }
 
+/// Runs the mission against a script with a detailed trace: the states entered, left and
+/// skipped, the skills switched, the actions' ends and the labels written beside the requests,
+/// events and end (for holding the VM to the interpreter event by event; the optimizer keeps
+/// only what [`run`] shows).
+pub fn run_detailed(module: &Module, profile: &Profile, script: &Script, max_steps: u64) -> Trace {
+    let mut env = script.environment(profile);
+    machine::Machine::new(module, profile)
+        .detailed()
+        .run(&mut env, max_steps)
+}
+
 /// Runs the mission against any environment.
 pub fn run_in(
     module: &Module,

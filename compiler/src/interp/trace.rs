@@ -1,10 +1,12 @@
 //! What a run shows: the actions requested (with their arguments and the active skills), the
 //! events fired, and how the mission ended (S12). Two runs behave the same exactly when their
-//! traces are equal; the optimizer and the bytecode VM are held to that. The rendered form, one
-//! line per entry, is specified in `docs/semantics.md` ("The trace").
+//! traces are equal; the optimizer is held to that. A detailed trace ([`super::run_detailed`])
+//! also has what happens inside the machine (states entered, left and skipped, skills switched,
+//! actions ending, labels written), to hold the bytecode VM to every event it reports. The
+//! rendered form, one line per entry, is specified in `docs/semantics.md` ("The trace").
 
-use crate::ir::{Module, Outcome};
-use crate::mission::{ArgValue, TaskId};
+use crate::ir::{Handle, Module, Outcome, State};
+use crate::mission::{ArgValue, LabelId, TaskId};
 use crate::profile::{ActionId, Profile, SkillId};
 use std::fmt::Write;
 
@@ -26,6 +28,41 @@ pub enum Entry {
     End {
         step: u64,
         end: End,
+    },
+    /// A run of a state began (its guard held, or a jump entered it as an ancestor): detailed
+    /// traces only, as are the entries below.
+    Enter {
+        step: u64,
+        state: Handle<State>,
+        run: u32,
+    },
+    /// A run of a state ended.
+    Exit {
+        step: u64,
+        state: Handle<State>,
+    },
+    /// A state's guard was false on entry (S2).
+    Skip {
+        step: u64,
+        state: Handle<State>,
+    },
+    /// A skill was switched on (its first active state entered) or off (its last left).
+    Skill {
+        step: u64,
+        skill: SkillId,
+        on: bool,
+    },
+    /// The action being waited for, or one done at once (S9a), ended: done, or failed with
+    /// the vehicle's reason.
+    ActionEnd {
+        step: u64,
+        action: ActionId,
+        failed: Option<String>,
+    },
+    /// A finished action wrote a label (S5).
+    Memorize {
+        step: u64,
+        label: LabelId,
     },
 }
 
@@ -116,9 +153,48 @@ impl Trace {
                     };
                     let _ = write!(out, "{step} end {what}");
                 }
+                Entry::Enter { step, state, run } => {
+                    let _ = write!(out, "{step} enter {} run {run}", task(module, *state));
+                }
+                Entry::Exit { step, state } => {
+                    let _ = write!(out, "{step} exit {}", task(module, *state));
+                }
+                Entry::Skip { step, state } => {
+                    let _ = write!(out, "{step} skip {}", task(module, *state));
+                }
+                Entry::Skill { step, skill, on } => {
+                    let switched = if *on { "on" } else { "off" };
+                    let _ = write!(out, "{step} skill {} {switched}", profile.skill(*skill).name);
+                }
+                Entry::ActionEnd {
+                    step,
+                    action,
+                    failed,
+                } => {
+                    let name = &profile.action(*action).name;
+                    let _ = match failed {
+                        None => write!(out, "{step} action {name} done"),
+                        Some(reason) => write!(out, "{step} action {name} failed {reason:?}"),
+                    };
+                }
+                Entry::Memorize { step, label } => {
+                    let _ = write!(
+                        out,
+                        "{step} memorize label {:?}",
+                        module.labels[label.0 as usize]
+                    );
+                }
             }
             out.push('\n');
         }
         out
+    }
+}
+
+/// A state by the path of the innermost task it stands for; the root as `mission`.
+fn task(module: &Module, state: Handle<State>) -> String {
+    match module.states[state].tasks.last() {
+        Some(t) => format!("{:?}", module.task_paths[t.0 as usize]),
+        None => "mission".to_string(),
     }
 }
