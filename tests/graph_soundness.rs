@@ -4,16 +4,25 @@
 //! dead event. The same missions also hold the checks to their contract: they never panic, their
 //! spans lie in the text, they are warnings, and they come out the same every time.
 //!
+//! The other checks promise something when they are silent, held to the same runs (detailed
+//! traces, which show when an action ends): without TML0802 no jump or repeat event fires again
+//! before some action that moves the vehicle was requested since it last fired; without TML0803
+//! no run completes with the vehicle in the air; without TML0804 no action that needs the air is
+//! requested on the ground. The vehicle is where the flight checks model it: on the ground at
+//! first, in the air from a TAKE_OFF's request, on the ground once a LAND is done. With TML0805
+//! (the watch limit passed) the contradictions are still looked for, and what they find still
+//! never runs, and nothing else is reported.
+//!
 //! `TML_SOUNDNESS_CASES` sets the number of cases (default 256).
 
 use proptest::prelude::*;
 use std::fmt::Write;
 use tml_compiler::compile::{self, Options};
 use tml_compiler::interp::{self, ParamValue, Script, Status, Trace, script::Step};
-use tml_compiler::interp::{By, Entry};
-use tml_compiler::ir::{Handle, Module, Termination};
+use tml_compiler::interp::{By, End, Entry};
+use tml_compiler::ir::{Handle, Module, Outcome, Termination};
 use tml_compiler::limits::Limits;
-use tml_compiler::profile::{ParameterId, Profile};
+use tml_compiler::profile::{Flight, ParameterId, Profile};
 use tml_compiler::{Diagnostic, Severity, Span, codes};
 
 /// A small deterministic generator (xorshift), so that a case is its seed.
@@ -412,4 +421,149 @@ fn the_generator_makes_missions_that_compile() {
         with_findings > 10,
         "only {with_findings} of 200 generated missions have a dead task or event"
     );
+}
+
+/// The silent checks' promises (TML0802-TML0804) over one run's detailed trace.
+fn silence_holds(
+    module: &Module,
+    profile: &Profile,
+    diagnostics: &[Diagnostic],
+    trace: &Trace,
+) -> Result<(), TestCaseError> {
+    let reported = |code| diagnostics.iter().any(|d| d.code == code);
+    let loops: Vec<&str> = module
+        .events
+        .iter()
+        .filter(|(_, e)| matches!(e.termination, Termination::Jump(_) | Termination::Repeat(_)))
+        .map(|(_, e)| e.name.as_str())
+        .collect();
+    let shown = || trace.render(module, profile);
+    let mut air = false;
+    // By loop event that fired: whether a moving action was requested since.
+    let mut moved: Vec<(&str, bool)> = Vec::new();
+    for entry in &trace.entries {
+        match entry {
+            Entry::Request { step, action, .. } => {
+                let def = profile.action(*action);
+                prop_assert!(
+                    air || def.flight != Flight::Airborne || reported(codes::GROUNDED_MOVE),
+                    "no TML0804, but {} was requested on the ground at step {}:\n{}",
+                    def.name,
+                    step,
+                    shown()
+                );
+                air |= def.flight == Flight::TakeOff;
+                if def.displaces() {
+                    moved.iter_mut().for_each(|m| m.1 = true);
+                }
+            }
+            Entry::ActionEnd {
+                action,
+                failed: None,
+                ..
+            } if profile.action(*action).flight == Flight::Land => air = false,
+            Entry::Fire { step, event } if loops.contains(&event.as_str()) => {
+                match moved.iter_mut().find(|m| m.0 == event) {
+                    Some(m) => {
+                        prop_assert!(
+                            m.1 || reported(codes::IDLE_LOOP),
+                            "no TML0802, but `{}` fired again at step {} with nothing moving since:\n{}",
+                            event,
+                            step,
+                            shown()
+                        );
+                        m.1 = false;
+                    }
+                    None => moved.push((event, false)),
+                }
+            }
+            Entry::End {
+                step,
+                end: End::Outcome(Outcome::Completed),
+            } => prop_assert!(
+                !air || reported(codes::ENDS_AIRBORNE),
+                "no TML0803, but the run completed in the air at step {}:\n{}",
+                step,
+                shown()
+            ),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The watch limit, lowered so that a share of the missions passes it.
+const SMALL_WATCH: usize = 3;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn silence_means_never(seed in any::<u64>(), scripts in prop::collection::vec(any::<u64>(), 1..4)) {
+        let profile = Profile::builtin();
+        let text = mission(seed);
+        let options = Options { optimize: false };
+        let compiled = compile::compile_source(&text, &profile, &Limits::default(), options);
+        let Some(module) = compiled.module else { return Ok(()) };
+        let small = Limits { max_event_watch: SMALL_WATCH, ..Limits::default() };
+        let limited = compile::compile_source(&text, &profile, &small, options);
+        let skipped = limited.diagnostics.iter().any(|d| d.code == codes::ANALYSIS_SKIPPED);
+        if skipped {
+            check_contract(&text, &limited.diagnostics)?;
+            for d in &limited.diagnostics {
+                prop_assert!(
+                    ![codes::IDLE_LOOP, codes::ENDS_AIRBORNE, codes::GROUNDED_MOVE].contains(&d.code),
+                    "{} beside TML0805", d.code
+                );
+            }
+        }
+        for s in scripts {
+            let trace = interp::run_detailed(&module, &profile, &script(&profile, s), 400);
+            silence_holds(&module, &profile, &compiled.diagnostics, &trace)?;
+            if skipped {
+                run_never_reaches(&module, &profile, &limited.diagnostics, &trace)?;
+            }
+        }
+    }
+}
+
+/// The generated missions have each of TML0802-TML0805 often enough, and are silent on each
+/// often enough, for `silence_means_never` to test something.
+#[test]
+fn the_generator_makes_missions_with_and_without_each_flight_finding() {
+    let profile = Profile::builtin();
+    let small = Limits {
+        max_event_watch: SMALL_WATCH,
+        ..Limits::default()
+    };
+    let mut with = std::collections::BTreeMap::new();
+    let mut compiled_count = 0;
+    for seed in 0..300u64 {
+        let text = mission(seed * 7919 + 3);
+        let c = compile::compile_source(&text, &profile, &Limits::default(), Options::default());
+        if c.module.is_none() {
+            continue;
+        }
+        compiled_count += 1;
+        let limited = compile::compile_source(&text, &profile, &small, Options::default());
+        for d in c.diagnostics.iter().chain(&limited.diagnostics) {
+            if [
+                codes::IDLE_LOOP,
+                codes::ENDS_AIRBORNE,
+                codes::GROUNDED_MOVE,
+                codes::ANALYSIS_SKIPPED,
+            ]
+            .contains(&d.code)
+            {
+                with.entry(d.code.to_string()).or_insert_with(std::collections::BTreeSet::new).insert(seed);
+            }
+        }
+    }
+    for code in ["TML0802", "TML0803", "TML0804", "TML0805"] {
+        let n = with.get(code).map_or(0, |s| s.len());
+        assert!(
+            n >= 5 && n + 30 <= compiled_count,
+            "{code}: in {n} of {compiled_count} compiled missions"
+        );
+    }
 }
