@@ -163,18 +163,24 @@ fn every_graph_code_has_a_defect() {
     }
 }
 
+/// The graph checks run only on a mission without errors: one that has none draws no finding.
 fn assert_no_finding(path: &Path) {
     let (text, compiled) = compile_file(path);
-    let found = graph_findings(&compiled);
-    let file = SourceFile {
-        name: &display_name(path),
-        text: &text,
-    };
+    assert_text_draws_no_finding(&display_name(path), &text, &compiled);
+}
+
+fn assert_text_draws_no_finding(name: &str, text: &str, compiled: &Compiled) {
+    assert!(
+        compiled.module.is_some(),
+        "{name} has errors, so the graph checks did not run: {:?}",
+        compiled.diagnostics
+    );
+    let found = graph_findings(compiled);
+    let file = SourceFile { name, text };
     let owned: Vec<Diagnostic> = found.iter().map(|d| (*d).clone()).collect();
     assert!(
         owned.is_empty(),
-        "{}:\n{}",
-        path.display(),
+        "{name}:\n{}",
         render::render_human(&file, &owned)
     );
 }
@@ -194,8 +200,9 @@ fn our_missions_draw_no_finding() {
     assert!(count >= 2);
 }
 
-/// The D1 files and the paper's listings draw no finding. (Appendix A does not compile: its
-/// slips are errors, see `tests/shared_corpus.rs`; `missions/imav2016.xml` is it corrected.)
+/// The D1 files and the paper's listings draw no finding. Appendix A does not compile (its slips
+/// are errors, see `tests/shared_corpus.rs`), so it is checked with its sure fixes applied, as
+/// `tmlc --fix` applies them (`missions/imav2016.xml` is it corrected by hand).
 #[test]
 fn shared_missions_draw_no_finding() {
     let Some(dir) = shared("shared_missions_draw_no_finding") else {
@@ -217,10 +224,24 @@ fn shared_missions_draw_no_finding() {
         assert!(compiled.module.is_some(), "{} compiles", path.display());
         assert_no_finding(path);
     }
-    let example1 = dir.join("paper/example1_mission.xml");
-    assert!(compile_file(&example1).1.module.is_some());
-    assert_no_finding(&example1);
-    assert_no_finding(&dir.join("paper/appendix_a_imav2016.xml"));
+    assert_no_finding(&dir.join("paper/example1_mission.xml"));
+    let appendix = dir.join("paper/appendix_a_imav2016.xml");
+    let (text, compiled) = compile_file(&appendix);
+    assert!(compiled.module.is_none(), "Appendix A has its slips");
+    let fixed = tml_compiler::fix::fix(
+        &text,
+        &Profile::builtin(),
+        &limits_of(&text),
+        compile::Feasibility::WithoutWorld,
+    );
+    assert!(fixed.count() >= 7, "{:?}", fixed.applied);
+    let compiled = compile::compile_source(
+        &fixed.text,
+        &Profile::builtin(),
+        &limits_of(&fixed.text),
+        Options::default(),
+    );
+    assert_text_draws_no_finding("Appendix A, fixed", &fixed.text, &compiled);
 }
 
 #[test]
