@@ -1593,6 +1593,115 @@ fn a_broken_profile_is_reported_on_it_and_cleared_when_mended() {
     client.shutdown();
 }
 
+/// The world a `tml.toml` names (or the `tml.world` setting) with errors: they are published
+/// on the world file, the mission is checked without a world meanwhile, and once the world is
+/// mended the mission is checked in it.
+#[test]
+fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
+    let dir = dir("broken-world");
+    let broken_world = support::root().join("missions/broken/worlds/TML0905_start_in_the_pole.toml");
+    let expected_line = {
+        // `# expect: TML0905 "TEXT"`: the line of the text, 0-based.
+        let text = std::fs::read_to_string(&broken_world).unwrap();
+        let quoted = text.lines().next().unwrap().split('"').nth(1).unwrap().to_string();
+        text.lines().skip(1).position(|l| l.contains(&quoted)).unwrap() as u64 + 1
+    };
+    std::fs::copy(&broken_world, dir.join("hall.toml")).unwrap();
+    std::fs::write(dir.join("tml.toml"), "world = \"hall.toml\"\n").unwrap();
+    // 0.05 m from the pole of the default world: TML1000 in it, nothing without a world.
+    let mission = std::fs::read_to_string(
+        support::root().join("missions/infeasible/TML1000_too_close_to_the_pole.xml"),
+    )
+    .unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, &mission);
+    assert_eq!(codes(&client.diagnostics(&uri, Some(1))), Vec::<String>::new());
+    let world = format!("{}/hall.toml", url(&dir));
+    let on_world = client.diagnostics(&world, None);
+    assert_eq!(codes(&on_world), ["TML0905"], "{on_world:#?}");
+    assert_eq!(on_world[0]["range"]["start"]["line"], expected_line, "{on_world:#?}");
+    let project = format!("{}/tml.toml", url(&dir));
+    assert_eq!(codes(&client.diagnostics(&project, None)), ["TML1101"]);
+    client.wait_for(|m| m["method"] == "window/showMessage");
+    // Mended on disk; the editor reports the change: cleared, and the mission is in the world.
+    std::fs::copy(
+        support::root().join("missions/default_world.toml"),
+        dir.join("hall.toml"),
+    )
+    .unwrap();
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({"changes": [{"uri": world, "type": 2}]}),
+    );
+    assert_eq!(client.diagnostics(&world, None), Vec::<Value>::new());
+    assert_eq!(client.diagnostics(&project, None), Vec::<Value>::new());
+    assert_eq!(codes(&client.diagnostics(&uri, Some(1))), ["TML1000"]);
+    client.shutdown();
+
+    // The setting, under no tml.toml: the same, with a message naming the setting.
+    std::fs::remove_file(dir.join("tml.toml")).unwrap();
+    std::fs::copy(&broken_world, dir.join("hall.toml")).unwrap();
+    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"world": "hall.toml"}));
+    client.open(&uri, &mission);
+    assert_eq!(codes(&client.diagnostics(&uri, Some(1))), Vec::<String>::new());
+    assert_eq!(codes(&client.diagnostics(&world, None)), ["TML0905"]);
+    let message = client.wait_for(|m| m["method"] == "window/showMessage");
+    let text = message["params"]["message"].as_str().unwrap();
+    assert!(
+        text.contains("tml.world") && text.contains("has errors"),
+        "{text}"
+    );
+    client.shutdown();
+}
+
+/// The `debounceMs` setting measured: set far above the default (150 ms), no check is published
+/// before it has passed since the last change (a change meanwhile starts it again), and the
+/// check of the last version comes after it. Only lower bounds are asserted: a slow machine
+/// publishes later, never earlier.
+#[test]
+fn diagnostics_wait_for_the_debounce_setting_after_the_last_change() {
+    use std::time::{Duration, Instant};
+    let debounce = Duration::from_millis(1500);
+    let dir = dir("debounce-measured");
+    let (mut client, _) = Client::initialized(
+        &dir,
+        json!({}),
+        json!({"debounceMs": debounce.as_millis() as u64}),
+    );
+    let uri = mission_url(&dir, "m.xml");
+    client.open(&uri, SEARCH);
+    assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
+    let text = broken("TML0200_unknown_action.xml");
+    let change = |client: &mut Client, version: i64| {
+        client.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": [{"text": text}]}),
+        );
+        Instant::now()
+    };
+    let first = change(&mut client, 2);
+    std::thread::sleep(debounce * 2 / 5);
+    let last = change(&mut client, 3);
+    let published = client.wait_for(|m| {
+        m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri.as_str()
+    });
+    let after_last = last.elapsed();
+    assert_eq!(
+        published["params"]["version"], 3,
+        "the first check after the changes is the last version's"
+    );
+    assert!(
+        after_last >= debounce,
+        "published {after_last:?} after the last change, before the {debounce:?} debounce"
+    );
+    assert!(first.elapsed() >= debounce + debounce * 2 / 5);
+    assert!(
+        codes(published["params"]["diagnostics"].as_array().unwrap()).contains(&"TML0200".into())
+    );
+    client.shutdown();
+}
+
 /// A small deterministic generator (xorshift64*).
 struct Gen(u64);
 
