@@ -2,7 +2,8 @@
 //!
 //! Properties, each over a few hundred generated inputs (raise the count with the environment
 //! variable `TML_FUZZ_CASES`, see `docs/fuzzing.md`):
-//! - arbitrary bytes and arbitrary XML-ish text never panic;
+//! - arbitrary bytes and arbitrary XML-ish text never panic (the bytes mostly text, so that
+//!   they get past the UTF-8 check, which a test measures);
 //! - random mutations of the real missions in `missions/` never panic, and every span of every
 //!   diagnostic (primary, labels, suggestion edits) lies within the input on character
 //!   boundaries, and both renderers accept them;
@@ -169,9 +170,9 @@ fn codes_of(checked: &Checked) -> Vec<String> {
 
 // ---- (a) Arbitrary input ------------------------------------------------------------------------
 
-/// Text made of XML's significant characters, TML's words and a little Unicode.
-fn xmlish_text() -> impl Strategy<Value = String> {
-    let piece = prop_oneof![
+/// One of XML's significant characters, TML's words and a little Unicode.
+fn xmlish_piece() -> impl Strategy<Value = String> {
+    prop_oneof![
         4 => prop::sample::select(vec![
             "<", ">", "/", "\"", "'", "=", "&", ";", "!", "?", "-", " ", "\n", "<!--", "-->",
             "<![CDATA[", "]]>", "<?", "?>", "<!DOCTYPE", "<!ENTITY", "&amp;", "&lt;", "&#", "&#x",
@@ -186,15 +187,58 @@ fn xmlish_text() -> impl Strategy<Value = String> {
         ])
         .prop_map(String::from),
         1 => "[a-z0-9 ]{1,4}",
+    ]
+}
+
+/// Text made of XML's significant characters, TML's words and a little Unicode.
+fn xmlish_text() -> impl Strategy<Value = String> {
+    prop::collection::vec(xmlish_piece(), 0..96).prop_map(|v| v.concat())
+}
+
+/// Arbitrary input that is mostly text: raw random bytes almost never decode as UTF-8
+/// (TML0003), so they test little past the decoder. One case in eight is raw bytes; the others
+/// are any characters mixed with XML-ish pieces, as they come, inside a `<mission>` element, or
+/// escaped as its text (well-formed, so that the checker reads it), and in one case in four a
+/// stray byte or two (which may break the encoding).
+fn arbitrary_bytes() -> impl Strategy<Value = Vec<u8>> {
+    let chars = prop_oneof![
+        3 => xmlish_piece(),
+        2 => any::<char>().prop_map(String::from),
     ];
-    prop::collection::vec(piece, 0..96).prop_map(|v| v.concat())
+    let strays = prop_oneof![
+        3 => Just(Vec::new()),
+        1 => prop::collection::vec((any::<Index>(), any::<u8>()), 1..3),
+    ];
+    let text = (prop::collection::vec(chars, 0..128), 0..3u8, strays).prop_map(
+        |(pieces, shape, strays)| {
+            let body = pieces.concat();
+            let text = match shape {
+                0 => body,
+                1 => format!("<mission name=\"m\">{body}</mission>"),
+                _ => {
+                    let escaped = body.replace('&', "&amp;").replace('<', "&lt;");
+                    format!("<mission name=\"m\">{escaped}</mission>")
+                }
+            };
+            let mut bytes = text.into_bytes();
+            for (at, byte) in strays {
+                let i = at.index(bytes.len() + 1);
+                bytes.insert(i, byte);
+            }
+            bytes
+        },
+    );
+    prop_oneof![
+        1 => prop::collection::vec(any::<u8>(), 0..1024),
+        7 => text,
+    ]
 }
 
 proptest! {
     #![proptest_config(config(512))]
 
     #[test]
-    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
+    fn arbitrary_bytes_never_panic(bytes in arbitrary_bytes()) {
         let checked = check(&bytes);
         assert_sane(&bytes, &checked)?;
     }
@@ -204,6 +248,46 @@ proptest! {
         let checked = check(text.as_bytes());
         assert_sane(text.as_bytes(), &checked)?;
     }
+}
+
+/// How far checking an input got: refused as not UTF-8, refused as not well-formed XML (or
+/// another problem of the file as a whole), or read into elements the checker looked at.
+fn stage(checked: &Checked) -> &'static str {
+    let codes: Vec<u16> = checked.diagnostics.iter().map(|d| d.code.0).collect();
+    if codes.contains(&3) {
+        "not UTF-8"
+    } else if codes.iter().any(|&c| c < 100 && c != 9) {
+        "not XML"
+    } else {
+        "checked"
+    }
+}
+
+/// What `arbitrary_bytes_never_panic` draws gets past the first check: over a thousand inputs,
+/// most decode as UTF-8 and some are well-formed enough to reach the checker, where raw random
+/// bytes almost never decode.
+#[test]
+fn arbitrary_input_gets_past_the_utf8_check() {
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let mut tally = |strategy: &dyn Fn(&mut proptest::test_runner::TestRunner) -> Vec<u8>| {
+        let mut by = std::collections::BTreeMap::new();
+        for _ in 0..1000 {
+            *by.entry(stage(&check(&strategy(&mut runner)))).or_insert(0) += 1;
+        }
+        by
+    };
+    let drawn = tally(&|r| arbitrary_bytes().new_tree(r).unwrap().current());
+    let raw = tally(&|r| {
+        prop::collection::vec(any::<u8>(), 0..1024)
+            .new_tree(r)
+            .unwrap()
+            .current()
+    });
+    eprintln!("how far 1000 drawn inputs got: {drawn:?}; 1000 raw ones: {raw:?}");
+    let at = |by: &std::collections::BTreeMap<&str, usize>, k| by.get(k).copied().unwrap_or(0);
+    assert!(at(&drawn, "not UTF-8") <= 400, "{drawn:?}");
+    assert!(at(&drawn, "checked") >= 150, "{drawn:?}");
+    assert!(at(&raw, "not UTF-8") >= 950, "{raw:?}");
 }
 
 // ---- (b) Mutations of real missions -------------------------------------------------------------
