@@ -299,10 +299,7 @@ fn copy(from: &str, to: &Path) {
 #[test]
 fn neovim_shows_diagnostics_and_applies_quick_fixes() {
     let Some(version) = neovim() else {
-        if std::env::var_os("CI").is_some() {
-            panic!("CI is set but Neovim 0.7 or later (`nvim`) is not installed");
-        }
-        println!("notice: editor_neovim skipped: no Neovim 0.7 or later (`nvim`) on PATH");
+        support::skip("editor_neovim skipped: no Neovim 0.7 or later (`nvim`) on PATH");
         return;
     };
     // A space and a non-ASCII letter in the path: URIs must be percent-encoded and decoded.

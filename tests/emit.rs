@@ -116,7 +116,7 @@ fn snapshots_match_the_missions() {
             expected.extend(outputs.into_iter().map(|(name, _)| name));
         }
     }
-    let shared_present = root().join("../shared").is_dir();
+    let shared_present = shared("snapshots_match_the_missions (stale ../shared snapshots)").is_some();
     let mut present = Vec::new();
     for entry in std::fs::read_dir(root().join("snapshots")).unwrap() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
@@ -143,16 +143,24 @@ fn snapshots_match_the_missions() {
     }
 }
 
-/// Graphviz reads every graph without a warning (when it is installed).
+/// Graphviz reads every graph without a warning; without `dot` (installed by
+/// `.ci/install-tools`) skipped with a notice, failing under CI.
 #[test]
 fn graphviz_accepts_every_graph() {
     use std::io::Write;
     use std::process::{Command, Stdio};
-    if Command::new("dot").arg("-V").output().is_err() {
-        println!("notice: graphviz_accepts_every_graph skipped: `dot` is not installed");
+    if !Command::new("dot")
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        support::skip(
+            "graphviz_accepts_every_graph skipped: `dot` is not installed (apt-get install graphviz)",
+        );
         return;
     }
     let profile = Profile::builtin();
+    let mut drawn = 0;
     for (stem, path) in missions() {
         let Some(module) = compile(&path, &profile, true) else {
             continue;
@@ -176,5 +184,7 @@ fn graphviz_accepts_every_graph() {
             out.status.success() && stderr.is_empty(),
             "{stem}: {stderr}"
         );
+        drawn += 1;
     }
+    assert!(drawn >= 2, "only {drawn} graphs were drawn");
 }

@@ -678,7 +678,7 @@ fn tmlc_fix_dry_run_prints_a_unified_diff_and_writes_nothing() {
             fixed(&original).text
         );
     } else {
-        println!("notice: patch(1) is absent; the diff was not applied");
+        support::skip("the diff was not applied: patch(1) is absent (apt-get install patch)");
     }
     // What is left is found in the fixed text, which is not on disk: it is named so.
     let path = dir.join("left.xml");

@@ -82,8 +82,8 @@ fn mknod(path: &Path, major: u64, minor: u64) -> bool {
 #[test]
 fn a_device_node_is_written_through_and_stays_a_device() {
     if !is_root() {
-        println!(
-            "notice: a_device_node_is_written_through_and_stays_a_device skipped: mknod needs root"
+        support::notice(
+            "a_device_node_is_written_through_and_stays_a_device skipped: mknod needs root",
         );
         return;
     }
@@ -323,7 +323,7 @@ fn what_cannot_be_written_is_refused_before_the_work() {
     std::fs::create_dir(&locked).unwrap();
     std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
     if is_root() {
-        println!("notice: the read-only folder case skipped: root writes in any folder");
+        support::notice("the read-only folder case skipped: root writes in any folder");
     } else {
         let out = locked.join("m.bin");
         let o = run(TMLC, &[&broken, "-o", out.to_str().unwrap()]);

@@ -60,14 +60,9 @@ fn xmllint(test: &str) -> bool {
         .output()
         .is_ok_and(|o| o.status.success());
     if !found {
-        if std::env::var_os("CI").is_some() {
-            panic!(
-                "{test}: xmllint is not installed (apt-get install libxml2-utils), and CI is set"
-            );
-        }
-        println!(
-            "notice: {test} skipped: xmllint is not installed (apt-get install libxml2-utils)"
-        );
+        support::skip(&format!(
+            "{test} skipped: xmllint is not installed (apt-get install libxml2-utils)"
+        ));
     }
     found
 }

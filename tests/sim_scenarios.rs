@@ -24,15 +24,9 @@ fn run(program: &str, args: &[&str]) -> Output {
     support::run(program, args, None)
 }
 
-/// A file of `../shared/`, or None with a notice.
+/// A file of `../shared/`, or None with a notice (a failure under CI).
 fn shared(path: &str) -> Option<PathBuf> {
-    let p = support::shared(path)?.join(path);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipped: ../shared/{path} is absent");
-        None
-    }
+    support::shared_path(path)
 }
 
 /// Compiles a mission file into `dir/name.bin`.

@@ -64,9 +64,11 @@ pub fn check(binary: &str, name: &str, subcommands: &[&str]) {
     {
         assert!(bash.contains(word), "the bash completions have no {word}");
     }
-    let parsed = Command::new("bash").args(["-n", "-c", &bash]).output();
-    if let Ok(o) = parsed {
-        assert!(o.status.success(), "bash -n: {}", text(&o.stderr));
+    match Command::new("bash").args(["-n", "-c", &bash]).output() {
+        Ok(o) => assert!(o.status.success(), "bash -n: {}", text(&o.stderr)),
+        Err(_) => super::skip(&format!(
+            "the {name} bash completions are not parsed: bash is absent"
+        )),
     }
     for (kind, mark) in [
         ("complete-zsh", format!("#compdef {name}")),
@@ -104,11 +106,9 @@ fn render_man(name: &str, man: &str) {
         .stderr(Stdio::piped())
         .spawn();
     let Ok(mut child) = child else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "groff is missing under CI"
-        );
-        println!("notice: the {name} man page is not rendered: groff is absent");
+        super::skip(&format!(
+            "the {name} man page is not rendered: groff is absent (apt-get install groff-base)"
+        ));
         return;
     };
     child

@@ -1,5 +1,6 @@
-//! Helpers shared by the end-to-end tests: locating `../shared`, checking a file, rendering both
-//! ways, and keeping snapshots in the top-level `snapshots/` folder.
+//! Helpers shared by the end-to-end tests: locating `../shared`, skipping with a visible notice
+//! (a failure under CI), checking a file, rendering both ways, and keeping snapshots in the
+//! top-level `snapshots/` folder.
 
 #![allow(dead_code)]
 
@@ -57,13 +58,44 @@ pub fn temp_dir(prefix: &str, test: &str) -> PathBuf {
     dir
 }
 
-/// `../shared` beside the project, or None with a printed notice when it is absent.
+/// Whether the tests run under CI (`CI` set, as CI services set it), where nothing is skipped:
+/// CI has `../shared` and the tools `.ci/install-tools` installs.
+pub fn under_ci() -> bool {
+    std::env::var_os("CI").is_some()
+}
+
+/// A notice in the test output: written to the standard error directly, which libtest does not
+/// capture (it captures `print!` and `eprint!` only), so that `cargo test` shows it.
+pub fn notice(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "notice: {text}");
+}
+
+/// What a test leaves out because something it needs is absent: a visible notice, or, under
+/// CI, a failure.
+pub fn skip(reason: &str) {
+    assert!(!under_ci(), "{reason}; CI is set, where nothing is skipped");
+    notice(reason);
+}
+
+/// `../shared` beside the project, or None when it is absent ([`skip`]: failing under CI).
 pub fn shared(test: &str) -> Option<PathBuf> {
     let dir = root().join("../shared");
     if dir.is_dir() {
         Some(dir)
     } else {
-        println!("notice: {test} skipped: ../shared is absent beside the project");
+        skip(&format!("{test} skipped: ../shared is absent beside the project"));
+        None
+    }
+}
+
+/// The file or folder `relative` of `../shared`, or None when it is absent ([`skip`]).
+pub fn shared_path(relative: &str) -> Option<PathBuf> {
+    let path = shared(relative)?.join(relative);
+    if path.exists() {
+        Some(path)
+    } else {
+        skip(&format!("../shared/{relative} is absent"));
         None
     }
 }

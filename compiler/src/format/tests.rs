@@ -14,7 +14,16 @@ fn missions() -> Vec<std::path::PathBuf> {
     if std::path::Path::new("../../shared").is_dir() {
         dirs.push("../../shared".into());
     } else {
-        println!("notice: ../shared is absent beside the project; only missions/ is read");
+        // Failing under CI, which has it; elsewhere a notice libtest does not capture.
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "../shared is absent beside the project; CI is set, where nothing is skipped"
+        );
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "notice: ../shared is absent beside the project; only missions/ is read"
+        );
     }
     while let Some(dir) = dirs.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
