@@ -158,30 +158,49 @@ fn deny_takes_warnings_and_refuses_other_values() {
     for args in [
         &["missions/search_5_1.xml", "--check", "-D", "nonsense"][..],
         &["missions/search_5_1.xml", "--check", "-Dfoo"],
-        &["missions/search_5_1.xml", "-D", "warnings", "-D", "foo", "-o", out],
+        &[
+            "missions/search_5_1.xml",
+            "-D",
+            "warnings",
+            "-D",
+            "foo",
+            "-o",
+            out,
+        ],
         &["-", "--check", "-D", "foo"],
     ] {
-        let value = if args.contains(&"nonsense") { "nonsense" } else { "foo" };
+        let value = if args.contains(&"nonsense") {
+            "nonsense"
+        } else {
+            "foo"
+        };
         let o = tmlc(args, Some(WARNS.as_bytes()));
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert_eq!(
             err,
-            format!(
-                "error: unknown lint group `{value}`; `-D warnings` is the one there is\n"
-            ),
+            format!("error: unknown lint group `{value}`; `-D warnings` is the one there is\n"),
             "{args:?}"
         );
         assert!(o.stdout.is_empty(), "{args:?}");
     }
     assert!(!std::path::Path::new(out).exists(), "nothing was written");
     // The same mission with `-D warnings` alone: clean, written.
-    let o = tmlc(&["missions/search_5_1.xml", "-D", "warnings", "-o", out], None);
+    let o = tmlc(
+        &["missions/search_5_1.xml", "-D", "warnings", "-o", out],
+        None,
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(std::path::Path::new(out).exists());
     // In JSON mode the refusal is a JSON line too.
     let o = tmlc(
-        &["missions/search_5_1.xml", "--check", "-D", "foo", "--error-format=json"],
+        &[
+            "missions/search_5_1.xml",
+            "--check",
+            "-D",
+            "foo",
+            "--error-format=json",
+        ],
         None,
     );
     assert_eq!(o.status.code(), Some(2));
@@ -498,7 +517,11 @@ fn a_binary_never_overwrites_the_mission() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("refusing to overwrite"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(std::fs::read(&mission).unwrap(), original);
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()

@@ -116,7 +116,8 @@ fn snapshots_match_the_missions() {
             expected.extend(outputs.into_iter().map(|(name, _)| name));
         }
     }
-    let shared_present = shared("snapshots_match_the_missions (stale ../shared snapshots)").is_some();
+    let shared_present =
+        shared("snapshots_match_the_missions (stale ../shared snapshots)").is_some();
     let mut present = Vec::new();
     for entry in std::fs::read_dir(root().join("snapshots")).unwrap() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();

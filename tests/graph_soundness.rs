@@ -555,7 +555,9 @@ fn the_generator_makes_missions_with_and_without_each_flight_finding() {
             ]
             .contains(&d.code)
             {
-                with.entry(d.code.to_string()).or_insert_with(std::collections::BTreeSet::new).insert(seed);
+                with.entry(d.code.to_string())
+                    .or_insert_with(std::collections::BTreeSet::new)
+                    .insert(seed);
             }
         }
     }

@@ -1599,12 +1599,24 @@ fn a_broken_profile_is_reported_on_it_and_cleared_when_mended() {
 #[test]
 fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
     let dir = dir("broken-world");
-    let broken_world = support::root().join("missions/broken/worlds/TML0905_start_in_the_pole.toml");
+    let broken_world =
+        support::root().join("missions/broken/worlds/TML0905_start_in_the_pole.toml");
     let expected_line = {
         // `# expect: TML0905 "TEXT"`: the line of the text, 0-based.
         let text = std::fs::read_to_string(&broken_world).unwrap();
-        let quoted = text.lines().next().unwrap().split('"').nth(1).unwrap().to_string();
-        text.lines().skip(1).position(|l| l.contains(&quoted)).unwrap() as u64 + 1
+        let quoted = text
+            .lines()
+            .next()
+            .unwrap()
+            .split('"')
+            .nth(1)
+            .unwrap()
+            .to_string();
+        text.lines()
+            .skip(1)
+            .position(|l| l.contains(&quoted))
+            .unwrap() as u64
+            + 1
     };
     std::fs::copy(&broken_world, dir.join("hall.toml")).unwrap();
     std::fs::write(dir.join("tml.toml"), "world = \"hall.toml\"\n").unwrap();
@@ -1616,11 +1628,17 @@ fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
     let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, &mission);
-    assert_eq!(codes(&client.diagnostics(&uri, Some(1))), Vec::<String>::new());
+    assert_eq!(
+        codes(&client.diagnostics(&uri, Some(1))),
+        Vec::<String>::new()
+    );
     let world = format!("{}/hall.toml", url(&dir));
     let on_world = client.diagnostics(&world, None);
     assert_eq!(codes(&on_world), ["TML0905"], "{on_world:#?}");
-    assert_eq!(on_world[0]["range"]["start"]["line"], expected_line, "{on_world:#?}");
+    assert_eq!(
+        on_world[0]["range"]["start"]["line"], expected_line,
+        "{on_world:#?}"
+    );
     let project = format!("{}/tml.toml", url(&dir));
     assert_eq!(codes(&client.diagnostics(&project, None)), ["TML1101"]);
     client.wait_for(|m| m["method"] == "window/showMessage");
@@ -1644,7 +1662,10 @@ fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
     std::fs::copy(&broken_world, dir.join("hall.toml")).unwrap();
     let (mut client, _) = Client::initialized(&dir, json!({}), json!({"world": "hall.toml"}));
     client.open(&uri, &mission);
-    assert_eq!(codes(&client.diagnostics(&uri, Some(1))), Vec::<String>::new());
+    assert_eq!(
+        codes(&client.diagnostics(&uri, Some(1))),
+        Vec::<String>::new()
+    );
     assert_eq!(codes(&client.diagnostics(&world, None)), ["TML0905"]);
     let message = client.wait_for(|m| m["method"] == "window/showMessage");
     let text = message["params"]["message"].as_str().unwrap();

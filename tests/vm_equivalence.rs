@@ -390,7 +390,15 @@ fn agree(
 
 /// Every kind of entry, by name.
 const KINDS: [&str; 9] = [
-    "request", "fire", "end", "enter", "exit", "skip", "skill", "action end", "memorize",
+    "request",
+    "fire",
+    "end",
+    "enter",
+    "exit",
+    "skip",
+    "skill",
+    "action end",
+    "memorize",
 ];
 
 fn kind(entry: &Entry) -> &'static str {

@@ -30,7 +30,12 @@ fn tmlc_checks_a_mission_in_the_world_it_is_given() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let o = run(
         TMLC,
-        &[NEAR_THE_POLE, "--check", "--world", "missions/default_world.toml"],
+        &[
+            NEAR_THE_POLE,
+            "--check",
+            "--world",
+            "missions/default_world.toml",
+        ],
         None,
     );
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
@@ -175,15 +180,27 @@ fn the_nearest_tml_toml_gives_the_world() {
         project(&dir, "world = \"pole.toml\"\n", Some(inner));
         let o = check(&dir, &[]);
         let err = text(&o.stderr);
-        assert_eq!(o.status.code(), Some(i32::from(flagged)), "{inner:?}: {err}");
+        assert_eq!(
+            o.status.code(),
+            Some(i32::from(flagged)),
+            "{inner:?}: {err}"
+        );
         assert_eq!(codes(&o).contains(&"TML1000".to_string()), flagged, "{err}");
     }
     // `--world` wins over both.
-    project(&dir, "world = \"pole.toml\"\n", Some("world = \"../pole.toml\"\n"));
+    project(
+        &dir,
+        "world = \"pole.toml\"\n",
+        Some("world = \"../pole.toml\"\n"),
+    );
     let o = check(&dir, &["--world", "empty.toml"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     // A broken world named by the nearest one stops tmlc, pointing into the world file.
-    project(&dir, "world = \"pole.toml\"\n", Some("world = \"broken.toml\"\n"));
+    project(
+        &dir,
+        "world = \"pole.toml\"\n",
+        Some("world = \"broken.toml\"\n"),
+    );
     std::fs::copy(
         root().join("missions/broken/worlds/TML0903_no_bounds.toml"),
         dir.join("outer/inner/broken.toml"),

@@ -223,7 +223,10 @@ fn records_flags_and_varints() {
 fn with_labels(good: &[u8], content: &[u8]) -> (Vec<u8>, usize) {
     let labels = *sections(good).iter().find(|s| s.kind == 9).unwrap();
     assert_eq!(labels.len, 1, "the labels section is one byte");
-    assert!(labels.len + content.len() < 128, "its length stays one byte");
+    assert!(
+        labels.len + content.len() < 128,
+        "its length stays one byte"
+    );
     let mut bytes = good[..labels.offset].to_vec();
     bytes[labels.len_at] = content.len() as u8;
     bytes.extend_from_slice(content);
@@ -251,7 +254,11 @@ fn varints_have_one_encoding() {
     assert_refused(&long, at + 4, "in section labels: a varint is too long");
     // 2^35 - 1 in five bytes: wider than the field.
     let (wide, at) = with_labels(&good, &[0xff, 0xff, 0xff, 0xff, 0x7f]);
-    assert_refused(&wide, at, "in section labels: a varint's value is too large");
+    assert_refused(
+        &wide,
+        at,
+        "in section labels: a varint's value is too large",
+    );
     let (cut, at) = with_labels(&good, &[0x82]);
     assert_refused(
         &cut,

@@ -184,7 +184,10 @@ fn arbitrary_input_reaches_the_sections() {
     eprintln!("how far 1000 drawn inputs got: {drawn:?}");
     let at = |r| drawn.get(&r).copied().unwrap_or(0);
     assert!(at(Reached::Header) <= 200, "{drawn:?}");
-    assert!(at(Reached::Sections) + at(Reached::Loaded) >= 400, "{drawn:?}");
+    assert!(
+        at(Reached::Sections) + at(Reached::Loaded) >= 400,
+        "{drawn:?}"
+    );
     assert!(at(Reached::Loaded) >= 10, "{drawn:?}");
     let raw = count(
         &|r| {

@@ -894,7 +894,11 @@ fn the_argument_budget() {
     let fits = MAX_REFERENCES - given - 4095 * 4096;
     verify(wide_calls(4096, fits)).unwrap();
     let e = verify(wide_calls(4096, fits + 1)).unwrap_err();
-    assert_eq!((e.table, e.index), (Table::Calls, Some(calls + 4095)), "{e}");
+    assert_eq!(
+        (e.table, e.index),
+        (Table::Calls, Some(calls + 4095)),
+        "{e}"
+    );
     assert_eq!(
         e.reason,
         "the calls' arguments add up to more than the limit of 16777216"

@@ -84,7 +84,9 @@ pub fn shared(test: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        skip(&format!("{test} skipped: ../shared is absent beside the project"));
+        skip(&format!(
+            "{test} skipped: ../shared is absent beside the project"
+        ));
         None
     }
 }

@@ -413,7 +413,11 @@ impl<'a> Machine<'a> {
             };
             let count = &mut self.skills[skill.0 as usize];
             let before = *count;
-            *count = if on { before + 1 } else { before.saturating_sub(1) };
+            *count = if on {
+                before + 1
+            } else {
+                before.saturating_sub(1)
+            };
             let switched = if on { before == 0 } else { before == 1 };
             if switched {
                 self.note(|step| Entry::Skill { step, skill, on });

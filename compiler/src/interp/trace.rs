@@ -164,7 +164,11 @@ impl Trace {
                 }
                 Entry::Skill { step, skill, on } => {
                     let switched = if *on { "on" } else { "off" };
-                    let _ = write!(out, "{step} skill {} {switched}", profile.skill(*skill).name);
+                    let _ = write!(
+                        out,
+                        "{step} skill {} {switched}",
+                        profile.skill(*skill).name
+                    );
                 }
                 Entry::ActionEnd {
                     step,
