@@ -368,7 +368,9 @@ fn deny_takes_warnings_and_refuses_other_values() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert_eq!(
             err,
-            format!("error: unknown lint group `{value}`; `-D warnings` is the one there is\n"),
+            format!(
+                "error: `-D {value}`: no diagnostic code or group `{value}`; codes look like TML0602, and `warnings` is every warning\n"
+            ),
             "{args:?}"
         );
         assert!(o.stdout.is_empty(), "{args:?}");
@@ -396,7 +398,7 @@ fn deny_takes_warnings_and_refuses_other_values() {
     let v: serde_json::Value = serde_json::from_str(stderr(&o).trim_end()).unwrap();
     assert_eq!(
         v["message"],
-        "unknown lint group `foo`; `-D warnings` is the one there is"
+        "`-D foo`: no diagnostic code or group `foo`; codes look like TML0602, and `warnings` is every warning"
     );
     std::fs::remove_dir_all(&dir).ok();
 }
