@@ -33,21 +33,13 @@ fn write_profile(dir: &Path, name: &str, text: &str) -> PathBuf {
 /// `[vehicle]` table (as tests/feasibility_checks.rs reads them).
 fn profile_for(mission: &str) -> String {
     let mut profile = BUILTIN_SOURCE.to_string();
-    for line in mission.lines().take(4) {
-        let Some(rest) = line
-            .trim()
-            .strip_prefix("<!-- vehicle:")
-            .and_then(|r| r.strip_suffix("-->"))
-        else {
-            continue;
-        };
-        let (key, value) = rest.split_once('=').expect("KEY = VALUE");
+    for (key, value) in support::vehicle_lines(mission) {
         let old = profile
             .lines()
-            .find(|l| l.starts_with(&format!("{} ", key.trim())))
+            .find(|l| l.starts_with(&format!("{key} ")))
             .expect("the key is in [vehicle]")
             .to_string();
-        profile = profile.replacen(&old, &format!("{} = {}", key.trim(), value.trim()), 1);
+        profile = profile.replacen(&old, &format!("{key} = {value}"), 1);
     }
     profile
 }

@@ -34,18 +34,10 @@ fn compile(text: &str, profile: &Profile) -> Compiled {
 /// The built-in profile with the `<!-- vehicle: KEY = VALUE -->` lines applied.
 fn profile_of(text: &str) -> Profile {
     let mut profile = Profile::builtin();
-    for line in text.lines().take(4) {
-        let Some(rest) = line
-            .trim()
-            .strip_prefix("<!-- vehicle:")
-            .and_then(|r| r.strip_suffix("-->"))
-        else {
-            continue;
-        };
-        let (key, value) = rest.split_once('=').expect("KEY = VALUE");
-        let value: f64 = value.trim().parse().expect("a number");
+    for (key, value) in support::vehicle_lines(text) {
+        let value: f64 = value.parse().expect("a number");
         let v = &mut profile.vehicle;
-        match key.trim() {
+        match key {
             "action_timeout" => v.action_timeout = value,
             "max_speed" => v.max_speed = value,
             "reserve" => v.reserve = value,

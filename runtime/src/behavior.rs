@@ -3,8 +3,9 @@
 //! scripted vehicle and the feasibility checks bind an action by what it does, never by what it
 //! is called. Renaming an action in a profile changes nothing but its name.
 //!
-//! The words here are the profile's (`behavior = "go_to_point"`, `role = "point"`) and the
-//! direction words of a `direction` argument's values; each is written once, here.
+//! The words are the profile's (`behavior = "go_to_point"`, `role = "point"`): each behaviour's
+//! and role's `name`, with its byte, is its tag in `binary::tags`; the direction words of a
+//! `direction` argument's values are written here, once.
 
 /// What an action does to the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -78,50 +79,9 @@ pub enum Direction {
 }
 
 impl Behavior {
-    pub const ALL: [Behavior; 14] = [
-        Behavior::TakeOff,
-        Behavior::Land,
-        Behavior::Stabilize,
-        Behavior::Hover,
-        Behavior::GoToPoint,
-        Behavior::Move,
-        Behavior::MoveForwards,
-        Behavior::Turn,
-        Behavior::Flip,
-        Behavior::FlyThroughFrame,
-        Behavior::Explore,
-        Behavior::PickUp,
-        Behavior::Drop,
-        Behavior::Memorize,
-    ];
-
-    /// The profile's word for it.
-    pub fn word(self) -> &'static str {
-        match self {
-            Behavior::TakeOff => "take_off",
-            Behavior::Land => "land",
-            Behavior::Stabilize => "stabilize",
-            Behavior::Hover => "hover",
-            Behavior::GoToPoint => "go_to_point",
-            Behavior::Move => "move",
-            Behavior::MoveForwards => "move_forwards",
-            Behavior::Turn => "turn",
-            Behavior::Flip => "flip",
-            Behavior::FlyThroughFrame => "fly_through_frame",
-            Behavior::Explore => "explore",
-            Behavior::PickUp => "pick_up",
-            Behavior::Drop => "drop",
-            Behavior::Memorize => "memorize",
-        }
-    }
-
+    /// The behaviour the profile's `word` names.
     pub fn from_word(word: &str) -> Option<Behavior> {
-        Behavior::ALL.into_iter().find(|b| b.word() == word)
-    }
-
-    /// The behaviour of a byte of the program's encoding.
-    pub fn from_u8(byte: u8) -> Option<Behavior> {
-        Behavior::ALL.get(usize::from(byte)).copied()
+        Behavior::ALL.into_iter().find(|b| b.name() == word)
     }
 
     /// The roles its arguments may play, each at most once.
@@ -152,39 +112,10 @@ impl Behavior {
 }
 
 impl Role {
-    pub const ALL: [Role; 9] = [
-        Role::Other,
-        Role::Point,
-        Role::Offset,
-        Role::Direction,
-        Role::Distance,
-        Role::Duration,
-        Role::Heading,
-        Role::Angle,
-        Role::FrameColor,
-    ];
-
-    /// The profile's word for it; [`Role::Other`] is what an argument without `role` plays.
-    pub fn word(self) -> &'static str {
-        match self {
-            Role::Other => "other",
-            Role::Point => "point",
-            Role::Offset => "offset",
-            Role::Direction => "direction",
-            Role::Distance => "distance",
-            Role::Duration => "duration",
-            Role::Heading => "heading",
-            Role::Angle => "angle",
-            Role::FrameColor => "frame_color",
-        }
-    }
-
+    /// The role the profile's `word` names; [`Role::Other`] (`other`) is what an argument
+    /// without `role` plays.
     pub fn from_word(word: &str) -> Option<Role> {
-        Role::ALL.into_iter().find(|r| r.word() == word)
-    }
-
-    pub fn from_u8(byte: u8) -> Option<Role> {
-        Role::ALL.get(usize::from(byte)).copied()
+        Role::ALL.into_iter().find(|r| r.name() == word)
     }
 }
 
@@ -211,6 +142,11 @@ impl Direction {
 
     pub fn from_word(word: &str) -> Option<Direction> {
         Direction::ALL.into_iter().find(|d| d.word() == word)
+    }
+
+    /// The direction a program's word names (bound by hash, so a stripped program binds too).
+    pub fn of(name: &crate::program::Name) -> Option<Direction> {
+        Direction::ALL.into_iter().find(|d| name.is(d.word()))
     }
 
     /// The unit vector in the vehicle's frame: x along the heading, y to its left, z up.
@@ -250,7 +186,7 @@ pub fn refuse_unsupported(
         Some(a) => Err(format!(
             "{vehicle} cannot carry out action `{}`: it has no `{}` behaviour",
             a.name,
-            a.behavior.word()
+            a.behavior.name()
         )),
         None => Ok(()),
     }
@@ -287,19 +223,19 @@ mod tests {
     fn words_and_bytes_round_trip() {
         for (i, b) in Behavior::ALL.into_iter().enumerate() {
             assert_eq!(b as usize, i);
-            assert_eq!(Behavior::from_word(b.word()), Some(b));
-            assert_eq!(Behavior::from_u8(b as u8), Some(b));
+            assert_eq!(Behavior::from_word(b.name()), Some(b));
+            assert_eq!(Behavior::try_from(b as u8), Ok(b));
         }
         for (i, r) in Role::ALL.into_iter().enumerate() {
             assert_eq!(r as usize, i);
-            assert_eq!(Role::from_word(r.word()), Some(r));
-            assert_eq!(Role::from_u8(r as u8), Some(r));
+            assert_eq!(Role::from_word(r.name()), Some(r));
+            assert_eq!(Role::try_from(r as u8), Ok(r));
         }
         for d in Direction::ALL {
             assert_eq!(Direction::from_word(d.word()), Some(d));
         }
-        assert_eq!(Behavior::from_u8(14), None);
-        assert_eq!(Role::from_u8(9), None);
+        assert!(Behavior::try_from(14).is_err());
+        assert!(Role::try_from(9).is_err());
     }
 
     #[test]

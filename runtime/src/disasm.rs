@@ -63,7 +63,7 @@ impl Listing<'_> {
                 out,
                 "  action {i} {} ({})",
                 action.name,
-                action.behavior.word()
+                action.behavior.name()
             );
             if !action.commands_vehicle() {
                 out.push_str(" (instant: does not command the vehicle)");
@@ -75,7 +75,7 @@ impl Listing<'_> {
                     _ = write!(out, " {{{}}}", program::join(&arg.values, ", "));
                 }
                 if arg.role != Role::Other {
-                    _ = write!(out, " ({})", arg.role.word());
+                    _ = write!(out, " ({})", arg.role.name());
                 }
                 if arg.writes_label {
                     out.push_str(" (writes a label)");

@@ -210,8 +210,8 @@ fn roles(action: &Action) -> Result<(), VerifyError> {
             "argument `{}` of action `{}` plays the role `{}`, which the behaviour `{}` does not have",
             argument.name,
             action.name,
-            role.word(),
-            action.behavior.word()
+            role.name(),
+            action.behavior.name()
         );
         ensure!(
             action.arguments[..i].iter().all(|a| a.role != role),
@@ -219,7 +219,7 @@ fn roles(action: &Action) -> Result<(), VerifyError> {
             None,
             "two arguments of action `{}` play the role `{}`",
             action.name,
-            role.word()
+            role.name()
         );
     }
     Ok(())

@@ -10,7 +10,7 @@ use crate::sensors;
 use crate::sim::Sim;
 use crate::state::FlightMode;
 use std::sync::Arc;
-use tml_runtime::behavior::{Behavior, Direction};
+use tml_runtime::behavior::Behavior;
 use tml_runtime::program::NONE;
 use tml_runtime::vm::{ArgRef, CallRef, Status};
 use tml_vehicle::feasibility::Motion;
@@ -259,10 +259,10 @@ impl Sim {
                 let to = match (arg(0), arg(1), number(2)) {
                     (Some(ArgRef::Point(d)), _, _) => est + V3::from(d),
                     (_, Some(ArgRef::Enum(w)), Some(dist)) => {
-                        let Some(&(_, dir)) = bound.directions.iter().find(|(i, _)| *i == w) else {
+                        let Some(dir) = bound.directions.get(w as usize).copied().flatten() else {
                             return Err(self.fail("an unknown direction"));
                         };
-                        est + self.direction(dir) * dist
+                        est + V3::from(dir.world(self.yaw)) * dist
                     }
                     _ => return Err(self.fail("no displacement given")),
                 };
@@ -412,19 +412,6 @@ impl Sim {
                 why,
             }),
             None => Ok(()),
-        }
-    }
-
-    /// A unit vector for MOVE's direction, relative to the heading.
-    fn direction(&self, dir: Direction) -> V3 {
-        let (s, c) = self.yaw.to_radians().sin_cos();
-        match dir {
-            Direction::Forward => V3::new(c, s, 0.0),
-            Direction::Backward => V3::new(-c, -s, 0.0),
-            Direction::Left => V3::new(-s, c, 0.0),
-            Direction::Right => V3::new(s, -c, 0.0),
-            Direction::Up => V3::z(),
-            Direction::Down => -V3::z(),
         }
     }
 

@@ -19,8 +19,8 @@ pub(crate) struct Bound {
     /// By position in the behaviour's roles (`Behavior::roles`): the argument's index, or
     /// [`NONE`].
     pub args: [u32; 3],
-    /// A direction argument's words: (word index, direction).
-    pub directions: Vec<(u32, Direction)>,
+    /// A direction argument's words: the direction of each, by word index.
+    pub directions: Vec<Option<Direction>>,
 }
 
 /// What a vocabulary parameter reads.
@@ -78,13 +78,7 @@ impl Names {
                 Some(d) => def.arguments[d as usize]
                     .values
                     .iter()
-                    .enumerate()
-                    .filter_map(|(i, w)| {
-                        Direction::ALL
-                            .into_iter()
-                            .find(|d| w.is(d.word()))
-                            .map(|d| (i as u32, d))
-                    })
+                    .map(Direction::of)
                     .collect(),
                 None => Vec::new(),
             };

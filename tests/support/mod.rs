@@ -156,3 +156,20 @@ macro_rules! snapshot {
         })
     };
 }
+
+/// A mission's `<!-- vehicle: KEY = VALUE -->` lines (among its first four): the profile's
+/// `[vehicle]` values it is checked with (`missions/infeasible/`), as (key, value) pairs.
+pub fn vehicle_lines(mission: &str) -> Vec<(&str, &str)> {
+    mission
+        .lines()
+        .take(4)
+        .filter_map(|line| {
+            let rest = line
+                .trim()
+                .strip_prefix("<!-- vehicle:")?
+                .strip_suffix("-->")?;
+            let (key, value) = rest.split_once('=').expect("KEY = VALUE");
+            Some((key.trim(), value.trim()))
+        })
+        .collect()
+}

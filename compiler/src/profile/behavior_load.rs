@@ -113,8 +113,8 @@ pub fn behavior(
         out.push(unknown(
             "behaviour",
             &action.behavior,
-            Behavior::ALL.iter().map(|b| b.word()),
-            words(&Behavior::ALL, Behavior::word),
+            Behavior::ALL.iter().map(|b| b.name()),
+            words(&Behavior::ALL, Behavior::name),
         ));
         // Recovery: the rest of the action is still checked.
         let category = action
@@ -133,7 +133,7 @@ pub fn behavior(
                 format!(
                     "action `{}` has the behaviour `{}`, whose category is {}, not {}",
                     action.name.get_ref(),
-                    behavior.word(),
+                    behavior.name(),
                     category_word(category),
                     category_word(*given.get_ref())
                 ),
@@ -172,8 +172,8 @@ pub fn role(
         out.push(unknown(
             "role",
             written,
-            Role::ALL.iter().map(|r| r.word()),
-            words(&Role::ALL, Role::word),
+            Role::ALL.iter().map(|r| r.name()),
+            words(&Role::ALL, Role::name),
         ));
         return Role::Other;
     };
@@ -183,18 +183,18 @@ pub fn role(
     };
     if role != Role::Other && !behavior.roles().contains(&role) {
         let help = match behavior.roles() {
-            [] => format!("the behaviour `{}` reads no argument", behavior.word()),
+            [] => format!("the behaviour `{}` reads no argument", behavior.name()),
             roles => format!(
                 "the roles of `{}` are {}",
-                behavior.word(),
-                words(roles, Role::word)
+                behavior.name(),
+                words(roles, Role::name)
             ),
         };
         out.push(
             invalid(format!(
                 "action `{action}`'s behaviour `{}` has no role `{}`",
-                behavior.word(),
-                role.word()
+                behavior.name(),
+                role.name()
             ))
             .with_help(help),
         );
@@ -207,7 +207,7 @@ pub fn role(
     {
         out.push(invalid(format!(
             "an argument playing `{}` must be of type `{}`",
-            role.word(),
+            role.name(),
             type_word(want)
         )));
         return Role::Other;
@@ -258,7 +258,7 @@ pub fn complete(
                 format!(
                     "two arguments of action `{}` play the role `{}`",
                     action.get_ref(),
-                    a.role.word()
+                    a.role.name()
                 ),
                 span,
             ));
@@ -269,7 +269,7 @@ pub fn complete(
     if !sets.is_empty() && !sets.iter().any(|set| set.iter().all(has)) {
         let wanted = sets
             .iter()
-            .map(|set| words(set, Role::word).replace(", ", " and "))
+            .map(|set| words(set, Role::name).replace(", ", " and "))
             .collect::<Vec<_>>()
             .join(", or ");
         out.push(
@@ -278,7 +278,7 @@ pub fn complete(
                 format!(
                     "action `{}`'s behaviour `{}` needs an argument playing {wanted}",
                     action.get_ref(),
-                    behavior.word()
+                    behavior.name()
                 ),
                 super::load::span_of(action),
             )

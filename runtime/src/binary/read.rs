@@ -277,16 +277,15 @@ fn vocabulary(c: &mut Cursor) -> Result<Vocabulary, LoadError> {
         let name = c.name()?;
         let at = c.at();
         let (count, low) = c.count_and_bits(4)?;
-        let behavior = Behavior::from_u8(low as u8)
-            .ok_or_else(|| c.error_at(at, format!("unknown action behaviour {low}")))?;
+        let behavior = Behavior::try_from(low as u8).map_err(|e| c.error_at(at, e.to_string()))?;
         let mut arguments = Vec::with_capacity(count);
         for _ in 0..count {
             let name = c.name()?;
             let at = c.at();
             let (count, low) = c.count_and_bits(5)?;
             let writes_label = low & 1 == 1;
-            let role = Role::from_u8((low >> 1) as u8)
-                .ok_or_else(|| c.error_at(at, format!("unknown argument role {}", low >> 1)))?;
+            let role =
+                Role::try_from((low >> 1) as u8).map_err(|e| c.error_at(at, e.to_string()))?;
             arguments.push(ArgumentDef {
                 name,
                 writes_label,

@@ -3,11 +3,12 @@
 //! stores `tag as u8`, the reader turns a byte back with `TryFrom<u8>` (a value that is no tag of
 //! the set is an [`UnknownTag`] naming the set), and the disassembler writes a tag's `name`.
 //!
-//! The program's own enums whose discriminants are tags (`ParamType`, `Source`, `Comparison`,
-//! `Outcome`) get their conversions here; the kinds of the records whose variants carry data
+//! The program's own enums whose discriminants are tags (`Behavior`, `Role`, `ParamType`,
+//! `Source`, `Comparison`, `Outcome`) get their conversions here; the kinds of the records whose variants carry data
 //! (conditions, values, arguments, terminations) are enums of their own.
 
 use super::Section;
+use crate::behavior::{Behavior, Role};
 use crate::program::{
     ArgValue, Comparison, Condition, Outcome, ParamType, Source, Termination, Value,
 };
@@ -72,6 +73,35 @@ macro_rules! tags {
         }
     };
 }
+
+tags!(Behavior, "action behaviour", [
+    TakeOff => "take_off",
+    Land => "land",
+    Stabilize => "stabilize",
+    Hover => "hover",
+    GoToPoint => "go_to_point",
+    Move => "move",
+    MoveForwards => "move_forwards",
+    Turn => "turn",
+    Flip => "flip",
+    FlyThroughFrame => "fly_through_frame",
+    Explore => "explore",
+    PickUp => "pick_up",
+    Drop => "drop",
+    Memorize => "memorize",
+]);
+
+tags!(Role, "argument role", [
+    Other => "other",
+    Point => "point",
+    Offset => "offset",
+    Direction => "direction",
+    Distance => "distance",
+    Duration => "duration",
+    Heading => "heading",
+    Angle => "angle",
+    FrameColor => "frame_color",
+]);
 
 tags!(Section, "section kind", [
     Vocabulary => "vocabulary",

@@ -23,11 +23,7 @@ pub(super) fn bind(action: &Action) -> Bound {
         .iter()
         .map(|a| {
             let words = match a.role {
-                Role::Direction => a
-                    .values
-                    .iter()
-                    .map(|w| Direction::ALL.into_iter().find(|d| w.is(d.word())))
-                    .collect(),
+                Role::Direction => a.values.iter().map(Direction::of).collect(),
                 _ => Vec::new(),
             };
             (a.role, words)

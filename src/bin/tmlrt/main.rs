@@ -10,6 +10,7 @@
 mod activity;
 #[path = "../../common.rs"]
 mod common;
+mod record;
 mod sim;
 mod world;
 
@@ -19,13 +20,14 @@ use common::{ColorArg, Output, OutputError, write_stdout};
 
 use activity::Activity;
 use clap::{ArgGroup, CommandFactory, Parser, ValueHint};
+use record::Record;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 use tml_runtime::flight::{self, Finish, Limit, Observer};
 use tml_runtime::program::Outcome;
 use tml_runtime::script::{Script, ScriptedVehicle};
-use tml_runtime::trace::{Here, Names, Tracer, round};
+use tml_runtime::trace::{Here, round};
 use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
 use tml_sim::plot::Format;
 
@@ -247,15 +249,12 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
     let mut vehicle = script.vehicle();
     let mut machine = Machine::new(&verified);
     let mut sinks = ScriptSinks {
-        tracer: trace.is_some().then(|| Tracer::new(program)),
-        activity: Activity::new(Names::new(program), false),
+        record: Record::new(program, trace.is_some(), false),
         trace: trace.as_mut(),
     };
     let limit = Limit::Steps(cli.max_steps);
     let finish = flight::fly(&mut machine, &mut vehicle, limit, &mut sinks)?;
-    let ScriptSinks {
-        tracer, activity, ..
-    } = sinks;
+    let Record { tracer, activity } = sinks.record;
     let trace_on_stdout = trace.as_ref().is_some_and(Output::is_stdout);
     if let (Some(mut out), Some(mut tracer)) = (trace, tracer) {
         tracer.flush(&mut out).map_err(|e| out.error(e))?;
@@ -285,8 +284,7 @@ fn exit_code(finish: Finish) -> u8 {
 
 /// `--script`'s sinks: the trace (when asked for, written step by step) and the summary's counts.
 struct ScriptSinks<'p, 'o> {
-    tracer: Option<Tracer<'p>>,
-    activity: Activity<'p>,
+    record: Record<'p>,
     trace: Option<&'o mut Output>,
 }
 
@@ -294,51 +292,34 @@ impl<'s> Observer<ScriptedVehicle<'s>> for ScriptSinks<'_, '_> {
     type Error = Failure;
 
     fn begin(&mut self, vehicle: &mut ScriptedVehicle<'s>) -> Result<(), Failure> {
-        let here = Here::of(vehicle);
-        if let Some(t) = &mut self.tracer {
-            t.begin(here);
-        }
-        self.activity.begin(here);
+        self.record.begin(Here::of(vehicle));
         Ok(())
     }
 
     fn event(&mut self, _: u64, event: VmEvent<'_>) {
-        if let Some(t) = &mut self.tracer {
-            t.event(event);
-        }
-        self.activity.event(event);
+        self.record.event(event);
     }
 
     fn request(&mut self, call: CallRef<'_>) {
-        if let Some(t) = &mut self.tracer {
-            t.requested(call.call());
-        }
+        self.record.requested(call.call());
     }
 
     fn cancel(&mut self) {
-        if let Some(t) = &mut self.tracer {
-            t.cancelled();
-        }
-        self.activity.cancelled();
+        self.record.cancelled();
     }
 
     fn status(&mut self, vehicle: &ScriptedVehicle<'s>, status: Status) {
-        if let (Some(t), Status::Failed(_)) = (&mut self.tracer, status) {
-            t.set_reason(vehicle.failure_reason());
+        if let Status::Failed(_) = status {
+            self.record.failed(vehicle.failure_reason());
         }
     }
 
     fn stepped(&mut self, _: &mut ScriptedVehicle<'s>) -> Result<(), Failure> {
-        if let (Some(t), Some(out)) = (&mut self.tracer, self.trace.as_deref_mut()) {
-            t.flush(out).map_err(|e| out.error(e))?;
-        }
-        Ok(())
+        self.record.flush(self.trace.as_deref_mut())
     }
 
     fn end(&mut self, _: &mut ScriptedVehicle<'s>, finish: Finish) -> Result<(), Failure> {
-        if let Some(t) = &mut self.tracer {
-            t.end(finish, None);
-        }
+        self.record.end(finish, None);
         Ok(())
     }
 }

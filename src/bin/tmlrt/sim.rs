@@ -8,12 +8,13 @@
 use super::{Failure, exit_code, num};
 use crate::activity::Activity;
 use crate::common::{Output, write_stdout};
+use crate::record::Record;
 use std::io::Write;
 use std::time::{Duration, Instant};
 use tml_runtime::Verified;
 use tml_runtime::flight::{self, Finish, Limit, Observer, VehicleFault};
 use tml_runtime::program::Outcome;
-use tml_runtime::trace::{Here, Names, SampleState, Tracer};
+use tml_runtime::trace::{Here, SampleState};
 use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
 use tml_sim::Sim;
 use tml_sim::plot::{self, Mark, MarkKind, Scene};
@@ -83,8 +84,7 @@ pub fn run(
     sim.set_flight_checks(opts.flight_checks);
     let mut machine = Machine::new(verified);
     let mut sinks = SimSinks {
-        tracer: trace.is_some().then(|| Tracer::new(program)),
-        activity: Activity::new(Names::new(program), true),
+        record: Record::new(program, trace.is_some(), true),
         trace: trace.as_mut(),
         progress: &progress,
         reasons: Reasons::of(verified),
@@ -98,8 +98,7 @@ pub fn run(
     let limit = Limit::Until(opts.max_ticks);
     let finish = flight::fly(&mut machine, &mut sim, limit, &mut sinks)?;
     let SimSinks {
-        tracer,
-        activity,
+        record: Record { tracer, activity },
         mut path,
         marks,
         ..
@@ -136,8 +135,7 @@ pub fn run(
 /// `--sim`'s sinks: the trace with its samples and notes, the summary's counts, the progress
 /// lines, the plot's path and marks; and the pace of `--realtime`.
 struct SimSinks<'p, 'o> {
-    tracer: Option<Tracer<'p>>,
-    activity: Activity<'p>,
+    record: Record<'p>,
     /// The trace, written tick by tick (held until the end for a regular file).
     trace: Option<&'o mut Output>,
     progress: &'o Progress,
@@ -158,14 +156,12 @@ impl SimSinks<'_, '_> {
     /// Writes the progress gathered (most ticks start no task: nothing to write then, nor to
     /// flush) and the trace's lines.
     fn write(&mut self) -> Result<(), Failure> {
-        if let Some(p) = self.activity.progress.as_mut().filter(|p| !p.is_empty()) {
+        let progress = self.record.activity.progress.as_mut();
+        if let Some(p) = progress.filter(|p| !p.is_empty()) {
             self.progress.write(p.as_bytes())?;
             p.clear();
         }
-        if let (Some(t), Some(out)) = (&mut self.tracer, self.trace.as_deref_mut()) {
-            t.flush(out).map_err(|e| out.error(e))?;
-        }
-        Ok(())
+        self.record.flush(self.trace.as_deref_mut())
     }
 }
 
@@ -186,22 +182,19 @@ impl Observer<Sim> for SimSinks<'_, '_> {
             pos: state.pos,
             battery: Some(state.battery),
         };
-        if let Some(t) = &mut self.tracer {
-            t.begin(here);
-        }
-        self.activity.begin(here);
+        self.record.begin(here);
         for note in sim.take_notes() {
             if let Some((_, why)) = note.text.split_once(" fails: ") {
                 self.reasons.why = why.to_string();
             }
-            if let Some(t) = &mut self.tracer {
+            if let Some(t) = &mut self.record.tracer {
                 t.note(note.t, &note.text);
             }
-            self.activity.note(&note.text);
+            self.record.activity.note(&note.text);
             self.marks.extend(note_mark(&note.text, self.at));
         }
         if tick.is_multiple_of(self.sample_ticks) {
-            if let Some(t) = &mut self.tracer {
+            if let Some(t) = &mut self.record.tracer {
                 let carrying = state.carrying.map(|i| sim.items()[i].name.as_str());
                 t.sample(&SampleState {
                     vel: state.vel,
@@ -213,39 +206,34 @@ impl Observer<Sim> for SimSinks<'_, '_> {
             }
             self.path.push(self.at);
         }
-        self.fired = self.activity.fired.len();
+        self.fired = self.record.activity.fired.len();
         Ok(())
     }
 
     fn event(&mut self, _: u64, event: VmEvent<'_>) {
-        if let Some(t) = &mut self.tracer {
-            t.event(event);
-        }
-        self.activity.event(event);
+        self.record.event(event);
     }
 
     fn request(&mut self, call: CallRef<'_>) {
-        if let Some(t) = &mut self.tracer {
-            t.requested(call.call());
-        }
+        self.record.requested(call.call());
     }
 
     fn cancel(&mut self) {
-        if let Some(t) = &mut self.tracer {
-            t.cancelled();
-        }
-        self.activity.cancelled();
+        self.record.cancelled();
     }
 
     fn status(&mut self, _: &Sim, status: Status) {
-        if let (Some(t), Status::Failed(reason)) = (&mut self.tracer, status) {
-            t.set_reason(&self.reasons.word(reason));
+        // The reason in words is for the trace only.
+        if let Status::Failed(reason) = status
+            && self.record.tracer.is_some()
+        {
+            self.record.failed(&self.reasons.word(reason));
         }
     }
 
     fn stepped(&mut self, _: &mut Sim) -> Result<(), Failure> {
-        let names = self.activity.names();
-        for &(event, _) in &self.activity.fired[self.fired..] {
+        let names = self.record.activity.names();
+        for &(event, _) in &self.record.activity.fired[self.fired..] {
             self.marks
                 .push(mark(self.at, &names.event(event), MarkKind::Event));
         }
@@ -258,14 +246,12 @@ impl Observer<Sim> for SimSinks<'_, '_> {
             Finish::Outcome(_) | Finish::Budget | Finish::StepLimit | Finish::TimeLimit => None,
         };
         if let Some(fault) = fault {
-            self.activity.vehicle_fault(&fault.message);
+            self.record.activity.vehicle_fault(&fault.message);
             self.marks
                 .push(mark(self.at, &fault.message, MarkKind::Fault));
         }
         let reason = fault.map(|f| f.message.as_str());
-        if let Some(t) = &mut self.tracer {
-            t.end(finish, reason);
-        }
+        self.record.end(finish, reason);
         self.write()
     }
 }
