@@ -80,6 +80,10 @@ impl Vehicle for Steady {
     fn position(&mut self) -> [f64; 3] {
         [1.0, 2.0, 3.0]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 /// The interpreter's environment with the same observations: done up to step `done_until`,

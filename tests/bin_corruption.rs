@@ -198,6 +198,10 @@ impl Vehicle for Simple {
     fn position(&mut self) -> [f64; 3] {
         [1.0, 2.0, 3.0]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 /// The same at every step, which only the VM's clock tells apart.

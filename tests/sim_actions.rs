@@ -6,7 +6,7 @@ use nalgebra::{Point2, Point3, Vector2};
 use support::flying::{compile, fly, fly_unchecked, mission, reason, tasks};
 use tml_runtime::program::{NONE, Outcome};
 use tml_runtime::vm::Status;
-use tml_sim::FlightMode;
+use tml_sim::{FlightMode, SimFaultKind};
 use tml_vehicle::test_world::{empty_room, room};
 use tml_vehicle::world::{Bucket, Fault, FaultKind, Frame, Item, Marker, Obstacle, Shape, Zone};
 
@@ -32,15 +32,8 @@ fn go(x: f64, y: f64, z: f64) -> String {
 
 /// The paper's search mission from `../shared`, or `None` (with a notice) where it is absent.
 fn search_square() -> Option<String> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/corpus/aerostack/d1_search_in_a_square_gregale.xml"
-    );
-    let text = std::fs::read_to_string(path).ok();
-    if text.is_none() {
-        eprintln!("skipped: {path} is absent (../shared is not beside the project)");
-    }
-    text
+    let path = support::shared_path("corpus/aerostack/d1_search_in_a_square_gregale.xml")?;
+    Some(std::fs::read_to_string(path).unwrap())
 }
 
 #[test]
@@ -383,7 +376,14 @@ fn an_obstacle_that_appears_is_planned_around() {
         0,
         60.0,
     );
-    assert!(run.fault.is_some());
+    let fault = run.fault.expect("a crash");
+    assert_eq!(
+        fault.kind,
+        SimFaultKind::Collision {
+            obstacle: Some("box".into())
+        },
+        "{fault:?}"
+    );
 }
 
 #[test]

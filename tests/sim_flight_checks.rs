@@ -1,5 +1,6 @@
 //! The simulator's feasibility checks in flight: a leg the model refuses is failed with the
-//! reason `infeasible` before the vehicle moves, and flown when it is clear.
+//! reason `infeasible` before the vehicle moves, and flown when it is clear. Each constraint
+//! refuses in a case of its own (`REFUSALS`).
 
 mod support;
 
@@ -12,7 +13,7 @@ use tml_runtime::Verified;
 use tml_runtime::flight::{self, Limit, Observer};
 use tml_runtime::program::NONE;
 use tml_runtime::vm::{Machine, Status, VmEvent};
-use tml_sim::Sim;
+use tml_sim::{Sim, SimFaultKind};
 use tml_vehicle::test_world::room;
 use tml_vehicle::world::{Obstacle, Shape, World};
 
@@ -90,7 +91,14 @@ fn a_straight_leg_past_the_pole_is_refused_and_not_flown() {
 #[test]
 fn without_the_checks_the_same_leg_crashes() {
     let (_, sim) = fly(&room(), &program("(6, 4, 1)", ON_INFEASIBLE), false);
-    assert!(sim.fault().is_some());
+    let fault = sim.fault().expect("a crash");
+    assert_eq!(
+        fault.kind,
+        SimFaultKind::Collision {
+            obstacle: Some("pole".into())
+        },
+        "{fault:?}"
+    );
 }
 
 #[test]
@@ -120,4 +128,147 @@ fn a_program_without_the_word_gets_no_reason() {
     let (ends, sim) = fly(&room(), &v, true);
     assert_eq!(ends[2], Status::Failed(NONE));
     assert!(sim.fault().is_none());
+}
+
+/// One refusal in flight: the world the simulator flies, the mission's actions, the action
+/// refused (by its position) and the words of its note.
+struct Refusal {
+    name: &'static str,
+    world: fn(&mut World),
+    actions: &'static [&'static str],
+    refused: usize,
+    note: &'static str,
+}
+
+const TAKE_OFF: &str = r#"<action name="TAKE_OFF"/>"#;
+const LAND: &str = r#"<action name="LAND"/>"#;
+
+macro_rules! go {
+    ($to:literal) => {
+        concat!(
+            r#"<action name="GO_TO_POINT"><argument name="coordinates" value=""#,
+            $to,
+            r#""/></action>"#
+        )
+    };
+}
+
+/// Every constraint the checks in flight refuse a request for, each in a world the compiler
+/// did not see (so the program compiles, and only the flight knows).
+const REFUSALS: &[Refusal] = &[
+    Refusal {
+        name: "battery",
+        world: |w| w.battery.initial = 1.0,
+        actions: &[TAKE_OFF, go!("(4, 11, 1)")],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: c2 battery",
+    },
+    Refusal {
+        name: "geofence",
+        world: |w| w.bounds.max.x = 7.0,
+        actions: &[TAKE_OFF, go!("(6.8, 6, 1)")],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: geofence",
+    },
+    Refusal {
+        name: "ceiling",
+        world: |w| w.bounds.ceiling = 2.0,
+        actions: &[TAKE_OFF, go!("(4, 6, 1.8)")],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: geofence",
+    },
+    Refusal {
+        name: "speed (the action's timeout)",
+        world: |w| w.vehicle.action_timeout = 4.0,
+        actions: &[TAKE_OFF, go!("(4, 11, 1)")],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: c3 speed",
+    },
+    Refusal {
+        name: "destination clearance",
+        world: |_| {},
+        actions: &[TAKE_OFF, go!("(4.5, 3.8, 1)")],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: c1 clearance",
+    },
+    Refusal {
+        name: "no path",
+        world: |w| {
+            w.obstacles.push(Obstacle {
+                name: "wall".into(),
+                shape: Shape::Box {
+                    center: Point2::new(4.5, 7.0),
+                    size: Vector2::new(9.0, 0.4),
+                },
+                height: 3.0,
+                appears_at: None,
+            })
+        },
+        actions: &[
+            TAKE_OFF,
+            r#"<skill name="AVOID_OBSTACLES"/><action name="GO_TO_POINT"><argument name="coordinates" value="(4, 9, 1)"/></action>"#,
+        ],
+        refused: 1,
+        note: "GO_TO_POINT fails: infeasible: no path",
+    },
+    Refusal {
+        name: "take-off spot",
+        world: |w| w.start.position.x = 4.6,
+        actions: &[TAKE_OFF],
+        refused: 0,
+        note: "TAKE_OFF fails: infeasible: c1 clearance",
+    },
+    Refusal {
+        name: "landing spot",
+        world: |_| {},
+        actions: &[TAKE_OFF, go!("(4, 4, 2)"), go!("(5, 3.8, 2)"), LAND],
+        refused: 3,
+        note: "LAND fails: infeasible: c1 clearance",
+    },
+];
+
+#[test]
+fn every_refusal_in_flight_fails_the_action_before_it_moves() {
+    for case in REFUSALS {
+        let mut world = room();
+        (case.world)(&mut world);
+        let v = support::flying::compile(&support::flying::mission(
+            &support::flying::tasks(case.actions),
+            "",
+        ));
+        let run = support::flying::fly(&world, &v, 0, 60.0);
+        let statuses = run.statuses();
+        let name = case.name;
+        assert!(
+            statuses[..case.refused].iter().all(|s| *s == Status::Done),
+            "{name}: {statuses:?} {:?}",
+            run.notes
+        );
+        assert!(
+            matches!(statuses.get(case.refused), Some(Status::Failed(_))),
+            "{name}: {statuses:?} {:?}",
+            run.notes
+        );
+        let note = run
+            .notes
+            .iter()
+            .find(|n| n.text.contains("fails"))
+            .unwrap_or_else(|| panic!("{name}: no failure noted: {:?}", run.notes));
+        assert!(note.text.starts_with(case.note), "{name}: {note:?}");
+        assert!(run.fault.is_none(), "{name}: {:?}", run.fault);
+        // Refused at the request: where it stood then, it still stands a tick later.
+        let at = run
+            .samples
+            .iter()
+            .position(|s| s.t >= note.t)
+            .expect("a sample at the refusal");
+        let (then, after) = (
+            run.samples[at],
+            run.samples[(at + 1).min(run.samples.len() - 1)],
+        );
+        let moved = (0..3)
+            .map(|i| (after.pos[i] - then.pos[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(moved < 0.02, "{name}: moved {moved} m at the refusal");
+    }
 }

@@ -620,9 +620,29 @@ fn bad_worlds_and_options_are_usage_errors() {
 fn the_committed_plots_exist_and_parse() {
     let plots = root().join("docs/plots");
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    for name in PLOTS {
-        let path = plots.join(format!("{name}.svg"));
-        let svg = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let generate = std::fs::read_to_string(plots.join("generate.sh")).unwrap();
+    let mut committed: Vec<String> = std::fs::read_dir(&plots)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().into_string().unwrap();
+            name.strip_suffix(".svg").map(str::to_owned)
+        })
+        .collect();
+    committed.sort();
+    let mut shown: Vec<String> = readme
+        .split("(docs/plots/")
+        .skip(1)
+        .filter_map(|rest| rest.split_once(".svg)").map(|(name, _)| name.to_owned()))
+        .collect();
+    shown.sort();
+    shown.dedup();
+    assert_eq!(
+        committed, shown,
+        "docs/plots/ holds exactly the plots the README shows"
+    );
+    assert!(committed.len() >= 10, "{committed:?}");
+    for name in &committed {
+        let svg = std::fs::read_to_string(plots.join(format!("{name}.svg"))).unwrap();
         let mut reader = quick_xml::Reader::from_str(&svg);
         let mut elements = 0;
         loop {
@@ -637,21 +657,8 @@ fn the_committed_plots_exist_and_parse() {
         }
         assert!(svg.contains("<svg") && elements > 10, "{name}.svg");
         assert!(
-            readme.contains(&format!("(docs/plots/{name}.svg)")),
-            "the README shows {name}.svg"
+            generate.contains(&format!("fly {name} ")),
+            "docs/plots/generate.sh draws {name}.svg"
         );
     }
 }
-
-/// The committed plots (docs/plots/generate.sh makes them).
-const PLOTS: [&str; 9] = [
-    "search_empty_room",
-    "search_pole",
-    "search_no_avoidance",
-    "search_marker_east",
-    "search_marker_north",
-    "search_marker_west",
-    "search_battery_drop",
-    "example3_takeoff_failure",
-    "imav2016",
-];

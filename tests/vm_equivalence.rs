@@ -187,6 +187,10 @@ impl vm::Vehicle for ScriptVehicle<'_> {
     fn position(&mut self) -> [f64; 3] {
         [0.0, 0.0, 0.0]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 /// A VM event as the interpreter's trace entry; `tree` is the module's states in the order the

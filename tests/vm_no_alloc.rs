@@ -61,6 +61,10 @@ impl Vehicle for Replay {
     fn position(&mut self) -> [f64; 3] {
         [1.0, 2.0, 3.0]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 impl Stepped for Replay {

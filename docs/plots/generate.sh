@@ -31,9 +31,9 @@ fly() {
 fly search_empty_room "$tmp/search.bin" --world missions/worlds/empty_room.toml
 fly search_pole "$tmp/search.bin"
 fly search_no_avoidance "$tmp/straight.bin" --no-flight-checks
-for side in east north west; do
-    fly "search_marker_$side" "$tmp/search.bin" --world "missions/worlds/marker_$side.toml"
-done
+fly search_marker_east "$tmp/search.bin" --world missions/worlds/marker_east.toml
+fly search_marker_north "$tmp/search.bin" --world missions/worlds/marker_north.toml
+fly search_marker_west "$tmp/search.bin" --world missions/worlds/marker_west.toml
 fly search_battery_drop "$tmp/search.bin" --world missions/worlds/battery_drop.toml
 fly imav2016 "$tmp/imav.bin" --world missions/imav_world.toml
 $tmlc missions/feasibility_in_flight.xml -o "$tmp/fif.bin"

@@ -203,4 +203,8 @@ impl<V: Vehicle, O: Observer<V>> Vehicle for Watched<'_, '_, V, O> {
     fn position(&mut self) -> [f64; 3] {
         self.vehicle.position()
     }
+
+    fn behaviors(&self) -> &[crate::behavior::Behavior] {
+        self.vehicle.behaviors()
+    }
 }

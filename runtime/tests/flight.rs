@@ -51,6 +51,10 @@ impl Vehicle for Clock {
     fn position(&mut self) -> [f64; 3] {
         [0.0; 3]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 impl Stepped for Clock {

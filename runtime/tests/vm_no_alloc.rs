@@ -47,6 +47,10 @@ impl Vehicle for Quiet {
     fn position(&mut self) -> [f64; 3] {
         [self.step as f64, 0.0, 1.0]
     }
+
+    fn behaviors(&self) -> &[tml_runtime::behavior::Behavior] {
+        &tml_runtime::behavior::Behavior::ALL
+    }
 }
 
 impl Stepped for Quiet {

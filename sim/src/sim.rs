@@ -256,7 +256,7 @@ impl Sim {
         let forced = match self.mode {
             FlightMode::TakingOff => Some(spec.takeoff_altitude / spec.takeoff_time),
             FlightMode::Landing => Some(-spec.landing_speed),
-            _ => None,
+            FlightMode::Landed | FlightMode::Flying | FlightMode::Crashed => None,
         };
         let mut dv = want - self.vel;
         if forced.is_some() {

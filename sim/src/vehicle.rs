@@ -5,6 +5,7 @@
 use crate::binding::Feed;
 use crate::sim::Sim;
 use crate::state::SimFaultKind;
+use tml_runtime::behavior::Behavior;
 use tml_runtime::flight::{Stepped, Stop, VehicleFault};
 use tml_runtime::vm::{CallRef, ParamRef, Status, Vehicle};
 
@@ -45,6 +46,11 @@ impl Vehicle for Sim {
 
     fn position(&mut self) -> [f64; 3] {
         self.estimate().into()
+    }
+
+    /// All of them: `actions.rs` binds each behaviour to a task of its own.
+    fn behaviors(&self) -> &[Behavior] {
+        &Behavior::ALL
     }
 }
 

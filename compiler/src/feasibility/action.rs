@@ -226,7 +226,11 @@ impl<'a> Checker<'a> {
             Motion::TakeOff if state.airborne => return,
             Motion::Land if !state.airborne => return,
             Motion::TakeOff => state.airborne = false,
-            _ => state.airborne = true,
+            Motion::Land
+            | Motion::GoTo { .. }
+            | Motion::Rotate
+            | Motion::Hover { .. }
+            | Motion::Manipulate => state.airborne = true,
         }
         state.battery = f64::MAX / 4.0;
         let (present, limits) = &self.relaxed;
@@ -280,6 +284,8 @@ fn c1_point(state: &State, motion: &Motion) -> [f64; 3] {
     match *motion {
         Motion::GoTo { to, .. } => to,
         Motion::Land => [x, y, 0.0],
-        _ => state.position,
+        Motion::TakeOff | Motion::Rotate | Motion::Hover { .. } | Motion::Manipulate => {
+            state.position
+        }
     }
 }

@@ -13,7 +13,7 @@ use super::motion::Flight;
 use super::report::{Place, Reporter};
 use super::walk::{Record, Walk};
 use crate::codes::{self, Code};
-use crate::ir::{EventTransition, Handle, State as IrState, Termination};
+use crate::ir::{EventTransition, Handle, State as IrState};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Distinct starting points checked per event at most (the first ones met).
@@ -79,7 +79,7 @@ pub fn follow(cx: &Checker<'_>, records: &[Record], out: &mut Reporter) -> usize
     let module = cx.module;
     let mut paths = Vec::new();
     for (e, event) in module.events.iter() {
-        if matches!(event.termination, Termination::Final(_)) {
+        if event.termination.ends_mission() {
             continue;
         }
         for from in firing_points(cx, records, event.scope) {

@@ -202,6 +202,20 @@ pub enum Termination {
     Final(Handle<State>),
 }
 
+impl Termination {
+    /// Whether the mission ends with the handler (nothing of the task tree runs after it).
+    pub fn ends_mission(&self) -> bool {
+        match self {
+            Termination::Final(_) => true,
+            Termination::Next
+            | Termination::Continue
+            | Termination::Repeat(_)
+            | Termination::Abort(_)
+            | Termination::Jump(_) => false,
+        }
+    }
+}
+
 impl Module {
     pub fn final_state(&self, outcome: Outcome) -> Handle<State> {
         self.finals[outcome as usize]

@@ -4,6 +4,7 @@
 
 use super::motion;
 use super::{Ending, NEVER, Reply, Script, Site, Value};
+use crate::behavior::Behavior;
 use crate::flight::Stepped;
 use crate::program::NONE;
 use crate::vm::{CallRef, ParamRef, Status, Vehicle};
@@ -230,6 +231,11 @@ impl Vehicle for ScriptedVehicle<'_> {
 
     fn position(&mut self) -> [f64; 3] {
         self.pos
+    }
+
+    /// All of them: the script answers every request, whatever it does.
+    fn behaviors(&self) -> &[Behavior] {
+        &Behavior::ALL
     }
 }
 

@@ -3,6 +3,7 @@
 //! into the program's vocabulary, so that the vehicle binds names once, at load time, and a step
 //! neither allocates nor compares strings.
 
+use crate::behavior::Behavior;
 use crate::program::{ArgValue, Call, Program};
 
 /// The status of the action the vehicle is running, as it reports it at a step.
@@ -65,6 +66,10 @@ pub trait Vehicle {
     /// Where the vehicle is now, for the memory actions (MEMORIZE_POINT writes it to a label
     /// when it is done, S5, S9a).
     fn position(&mut self) -> [f64; 3];
+
+    /// The behaviours this vehicle can carry out. Whoever starts a flight refuses, before it,
+    /// a program with an action of any other ([`crate::behavior::refuse_unsupported`]).
+    fn behaviors(&self) -> &[Behavior];
 }
 
 /// An action call with its arguments resolved: constants looked up, labels read from memory.

@@ -458,6 +458,10 @@ impl Vehicle for Scripted {
     fn position(&mut self) -> [f64; 3] {
         self.position
     }
+
+    fn behaviors(&self) -> &[Behavior] {
+        &Behavior::ALL
+    }
 }
 
 fn arg(a: ArgRef<'_>) -> String {

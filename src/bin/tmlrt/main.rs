@@ -24,11 +24,12 @@ use record::Record;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
+use tml_runtime::behavior::refuse_unsupported;
 use tml_runtime::flight::{self, Finish, Limit, Observer};
 use tml_runtime::program::Outcome;
 use tml_runtime::script::{Script, ScriptedVehicle};
 use tml_runtime::trace::{Here, round};
-use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
+use tml_runtime::vm::{CallRef, Machine, Status, Vehicle, VmEvent};
 use tml_sim::plot::Format;
 
 /// The largest mission binary or script read.
@@ -247,6 +248,8 @@ fn run(cli: &Cli) -> Result<ExitCode, Failure> {
 
     let mut trace = trace;
     let mut vehicle = script.vehicle();
+    refuse_unsupported(program, "the scripted vehicle", vehicle.behaviors())
+        .map_err(Failure::Refused)?;
     let mut machine = Machine::new(&verified);
     let mut sinks = ScriptSinks {
         record: Record::new(program, trace.is_some(), false),

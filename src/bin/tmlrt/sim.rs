@@ -12,10 +12,11 @@ use crate::record::Record;
 use std::io::Write;
 use std::time::{Duration, Instant};
 use tml_runtime::Verified;
+use tml_runtime::behavior::refuse_unsupported;
 use tml_runtime::flight::{self, Finish, Limit, Observer, VehicleFault};
 use tml_runtime::program::Outcome;
 use tml_runtime::trace::{Here, SampleState};
-use tml_runtime::vm::{CallRef, Machine, Status, VmEvent};
+use tml_runtime::vm::{CallRef, Machine, Status, Vehicle, VmEvent};
 use tml_sim::Sim;
 use tml_sim::plot::{self, Mark, MarkKind, Scene};
 use tml_vehicle::world::World;
@@ -81,6 +82,7 @@ pub fn run(
     };
     let program = verified.program();
     let mut sim = Sim::new(world, program, opts.seed);
+    refuse_unsupported(program, "the simulator", sim.behaviors()).map_err(Failure::Refused)?;
     sim.set_flight_checks(opts.flight_checks);
     let mut machine = Machine::new(verified);
     let mut sinks = SimSinks {
