@@ -3,7 +3,7 @@
 //! prediction when the action is feasible, else as if it had flown (so that one finding does
 //! not cascade into the actions after it).
 
-use super::motion::{Flight, Step, facing, step};
+use super::motion::{Stage, WalkState, facing, stage};
 use super::report::{self, Context, Place, Reporter, Site, Start};
 use crate::ir::{ActionCall, Handle, Module};
 use crate::profile::{Profile, SkillId};
@@ -68,7 +68,7 @@ impl<'a> Checker<'a> {
     /// Checks `call` from `flight` and advances it; true when a battery finding was reported.
     pub fn perform(
         &self,
-        flight: &mut Flight,
+        flight: &mut WalkState,
         call: Handle<ActionCall>,
         place: Place,
         checks: Checks,
@@ -93,13 +93,13 @@ impl<'a> Checker<'a> {
                 }
             },
         };
-        match step(self.profile, self.world, action, flight) {
-            Step::Nothing => false,
-            Step::Lose => {
+        match stage(self.profile, self.world, action, flight) {
+            Stage::Nothing => false,
+            Stage::Lose => {
                 flight.lost = true;
                 false
             }
-            Step::Memorize(labels) => {
+            Stage::Memorize(labels) => {
                 let at = (!flight.lost).then_some(flight.state.position);
                 for l in labels {
                     if let Some(slot) =
@@ -110,11 +110,11 @@ impl<'a> Checker<'a> {
                 }
                 false
             }
-            Step::Rotate { heading } => {
+            Stage::Rotate { heading } => {
                 flight.heading = heading;
                 false
             }
-            Step::Move {
+            Stage::Move {
                 motion,
                 face,
                 carry,
@@ -129,8 +129,8 @@ impl<'a> Checker<'a> {
                 }
                 failed
             }
-            Step::Through { .. } if flight.lost => false,
-            Step::Through { before, beyond } => {
+            Stage::Through { .. } if flight.lost => false,
+            Stage::Through { before, beyond } => {
                 let to = |to| Motion::GoTo {
                     to,
                     arrive_by: None,
@@ -150,7 +150,7 @@ impl<'a> Checker<'a> {
     #[allow(clippy::too_many_arguments)]
     fn fly(
         &self,
-        flight: &mut Flight,
+        flight: &mut WalkState,
         motion: &Motion,
         face: bool,
         site: &Site<'_>,
@@ -220,7 +220,7 @@ impl<'a> Checker<'a> {
 
     /// Advances past an infeasible action as if it had flown: the prediction without obstacles,
     /// fence or battery limit, else straight to where it was going.
-    fn fly_anyway(&self, flight: &mut Flight, motion: &Motion, face: bool) {
+    fn fly_anyway(&self, flight: &mut WalkState, motion: &Motion, face: bool) {
         let mut state = flight.state;
         match motion {
             Motion::TakeOff if state.airborne => return,
@@ -268,7 +268,7 @@ impl<'a> Checker<'a> {
     }
 }
 
-fn advance(flight: &mut Flight, motion: &Motion, p: &Prediction, face: bool) {
+fn advance(flight: &mut WalkState, motion: &Motion, p: &Prediction, face: bool) {
     if face {
         flight.heading = facing(&p.trajectory, flight.heading);
     }

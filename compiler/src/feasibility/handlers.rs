@@ -9,7 +9,7 @@
 //! within a budget of actions for the whole mission.
 
 use super::action::{Checker, Checks};
-use super::motion::Flight;
+use super::motion::WalkState;
 use super::report::{Place, Reporter};
 use super::walk::{Record, Walk};
 use crate::codes::{self, Code};
@@ -68,7 +68,7 @@ pub fn check(cx: &Checker<'_>, records: &[Record], out: &mut Reporter) {
 struct Path<'r> {
     event: Handle<EventTransition>,
     from: &'r Record,
-    flight: Flight,
+    flight: WalkState,
 }
 
 /// Walks on after every handler whose termination does not end the mission; the findings go

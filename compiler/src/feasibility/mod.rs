@@ -31,7 +31,7 @@ use crate::diagnostic::{self, Diagnostic};
 use crate::ir::Module;
 use crate::profile::Profile;
 use action::Checker;
-use motion::Flight;
+use motion::WalkState;
 use tml_vehicle::feasibility::State;
 use tml_vehicle::world::World;
 
@@ -39,7 +39,7 @@ use tml_vehicle::world::World;
 pub fn check(module: &Module, profile: &Profile, world: &World) -> Vec<Diagnostic> {
     let limits = limits(&profile.vehicle, Some(world));
     let cx = Checker::new(module, profile, world, limits);
-    let start = Flight {
+    let start = WalkState {
         state: State {
             position: world.start.position.into(),
             battery: world.battery.initial,
@@ -63,7 +63,7 @@ pub fn check_without_world(module: &Module, profile: &Profile) -> Vec<Diagnostic
     let mut world = tml_vehicle::world::default_world();
     world.obstacles.clear();
     let cx = Checker::new(module, profile, &world, limits(&profile.vehicle, None));
-    let start = Flight {
+    let start = WalkState {
         state: State {
             position: [0.0; 3],
             battery: 100.0,
@@ -81,7 +81,7 @@ pub fn check_without_world(module: &Module, profile: &Profile) -> Vec<Diagnostic
     run(&cx, start)
 }
 
-fn run(cx: &Checker<'_>, start: Flight) -> Vec<Diagnostic> {
+fn run(cx: &Checker<'_>, start: WalkState) -> Vec<Diagnostic> {
     let mut walk = walk::Walk::new(cx, start);
     walk.run();
     handlers::check(cx, &walk.records, &mut walk.report);

@@ -19,7 +19,7 @@ use tml_vehicle::physics::{
 
 /// What the walk knows of the vehicle at a point of the mission.
 #[derive(Debug, Clone)]
-pub struct Flight {
+pub struct WalkState {
     pub state: State,
     /// Degrees, counter-clockwise from +x.
     pub heading: f64,
@@ -36,7 +36,7 @@ pub struct Flight {
 
 /// One action as the walk sees it.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Step {
+pub enum Stage {
     /// A motion; `face`: the heading turns along the flight (GO_TO_POINT); `carry`: the item is
     /// picked up or dropped; `absolute`: the destination does not depend on where the vehicle
     /// is (checked even when that is not known).
@@ -63,15 +63,15 @@ pub enum Step {
 
 /// The step `call` is, from `flight`: by the action's behaviour and its arguments' roles,
 /// never by its name.
-pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight) -> Step {
+pub fn stage(profile: &Profile, world: &World, call: &ActionCall, flight: &WalkState) -> Stage {
     let Some(def) = profile.actions.get(call.action.0 as usize) else {
-        return Step::Nothing;
+        return Stage::Nothing;
     };
     let args = Args { def, call };
     let at = flight.state.position;
     let hover = |seconds| plain(Motion::Hover { seconds });
     // A flight to a point faces along it; moves by an offset keep the heading.
-    let go = |to: [f64; 3], absolute: bool| Step::Move {
+    let go = |to: [f64; 3], absolute: bool| Stage::Move {
         motion: Motion::GoTo {
             to,
             arrive_by: None,
@@ -80,7 +80,7 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         carry: None,
         absolute,
     };
-    let by = |d: [f64; 3]| Step::Move {
+    let by = |d: [f64; 3]| Stage::Move {
         motion: Motion::GoTo {
             to: add(at, d),
             arrive_by: None,
@@ -89,7 +89,7 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         carry: None,
         absolute: false,
     };
-    let handle = |carry| Step::Move {
+    let handle = |carry| Stage::Move {
         motion: Motion::Manipulate,
         face: false,
         absolute: false,
@@ -101,7 +101,7 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         Behavior::Stabilize => hover(STABILIZE_SECONDS),
         Behavior::Hover => hover(args.number(Role::Duration).unwrap_or(0.0)),
         Behavior::Flip => hover(FLIP_SECONDS),
-        Behavior::Turn => Step::Rotate {
+        Behavior::Turn => Stage::Rotate {
             heading: match (args.number(Role::Heading), args.number(Role::Angle)) {
                 (Some(a), _) => a,
                 (_, Some(a)) => flight.heading + a,
@@ -110,15 +110,15 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         },
         Behavior::PickUp => handle(Some(true)),
         Behavior::Drop => handle(Some(false)),
-        Behavior::Memorize => Step::Memorize(call.written_labels(profile).collect()),
+        Behavior::Memorize => Stage::Memorize(call.written_labels(profile).collect()),
         Behavior::GoToPoint => match (args.get(Role::Point), args.point(Role::Offset)) {
             (Some(ArgValue::Point(p)), _) => go(*p, true),
             (Some(ArgValue::Label(l)), _) => match flight.labels.get(l.0 as usize) {
                 Some(Some(p)) => go(*p, true),
-                _ => Step::Lose,
+                _ => Stage::Lose,
             },
             (_, Some(d)) => go(add(at, d), false),
-            _ => Step::Lose,
+            _ => Stage::Lose,
         },
         Behavior::Move => {
             let offset = match (args.point(Role::Offset), args.word(Role::Direction)) {
@@ -129,7 +129,7 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
                 }),
                 _ => None,
             };
-            offset.map_or(Step::Lose, by)
+            offset.map_or(Stage::Lose, by)
         }
         Behavior::MoveForwards => {
             let d = args.number(Role::Distance).unwrap_or(0.0);
@@ -138,14 +138,14 @@ pub fn step(profile: &Profile, world: &World, call: &ActionCall, flight: &Flight
         Behavior::FlyThroughFrame => args
             .word(Role::FrameColor)
             .and_then(|colour| through(world, colour, at))
-            .unwrap_or(Step::Lose),
+            .unwrap_or(Stage::Lose),
         // Where an exploration ends is not known before flying.
-        Behavior::Explore => Step::Lose,
+        Behavior::Explore => Stage::Lose,
     }
 }
 
-fn plain(motion: Motion) -> Step {
-    Step::Move {
+fn plain(motion: Motion) -> Stage {
+    Stage::Move {
         motion,
         face: false,
         carry: None,
@@ -154,7 +154,7 @@ fn plain(motion: Motion) -> Step {
 }
 
 /// The nearest frame of `colour`, flown through from the side the vehicle is on.
-fn through(world: &World, colour: &str, at: [f64; 3]) -> Option<Step> {
+fn through(world: &World, colour: &str, at: [f64; 3]) -> Option<Stage> {
     let d2 = |c: [f64; 3]| (c[0] - at[0]).powi(2) + (c[1] - at[1]).powi(2) + (c[2] - at[2]).powi(2);
     let frame = world
         .frames
@@ -166,7 +166,7 @@ fn through(world: &World, colour: &str, at: [f64; 3]) -> Option<Step> {
     let ahead = (at[0] - centre[0]) * c + (at[1] - centre[1]) * s > 0.0;
     let sign = if ahead { -1.0 } else { 1.0 };
     let off = [sign * c * THROUGH, sign * s * THROUGH, 0.0];
-    Some(Step::Through {
+    Some(Stage::Through {
         before: [centre[0] - off[0], centre[1] - off[1], centre[2]],
         beyond: add(centre, off),
     })

@@ -10,7 +10,7 @@
 //! with the state the handler left, to the mission's end, within a budget of actions.
 
 use super::action::{Checker, Checks};
-use super::motion::Flight;
+use super::motion::WalkState;
 use super::report::{self, Place, Reporter, Site, Start};
 use crate::ir::{
     ActionCall, Effect, EventTransition, Handle, State as IrState, StateKind, Termination,
@@ -31,7 +31,7 @@ pub struct Frame {
 /// The flight before and after an action of the main line.
 pub struct Record {
     pub leaf: Handle<IrState>,
-    pub flight: Flight,
+    pub flight: WalkState,
     /// The active states, the root first and the leaf last.
     pub path: Vec<Frame>,
     /// After the action (an event firing then finds it done).
@@ -40,7 +40,7 @@ pub struct Record {
 
 pub struct Walk<'c> {
     cx: &'c Checker<'c>,
-    pub flight: Flight,
+    pub flight: WalkState,
     /// How many states hold each skill on, by skill.
     skills: Vec<u32>,
     pub records: Vec<Record>,
@@ -59,7 +59,7 @@ pub struct Walk<'c> {
 }
 
 impl<'c> Walk<'c> {
-    pub fn new(cx: &'c Checker<'c>, flight: Flight) -> Self {
+    pub fn new(cx: &'c Checker<'c>, flight: WalkState) -> Self {
         Walk {
             cx,
             flight,
@@ -81,7 +81,7 @@ impl<'c> Walk<'c> {
     /// left, of `limit` actions at most.
     pub fn after(
         cx: &'c Checker<'c>,
-        flight: Flight,
+        flight: WalkState,
         event: Handle<EventTransition>,
         during: Handle<IrState>,
         limit: usize,
@@ -106,7 +106,7 @@ impl<'c> Walk<'c> {
     /// `n` runs of `s`.
     fn runs(&mut self, s: Handle<IrState>, n: u32) {
         let mut done = 0;
-        let mut last: Option<Flight> = None;
+        let mut last: Option<WalkState> = None;
         while done < n && !self.stopped {
             self.path.push(Frame {
                 state: s,
@@ -132,7 +132,7 @@ impl<'c> Walk<'c> {
 
     /// How many of the `left` runs can be accounted without walking: all but the last when the
     /// battery no longer matters, else those that leave two runs' drain above the reserve.
-    fn skippable(&self, before: &Flight, now: &Flight, left: u32) -> u32 {
+    fn skippable(&self, before: &WalkState, now: &WalkState, left: u32) -> u32 {
         let drain = before.state.battery - now.state.battery;
         let above = now.state.battery - self.cx.limits.reserve;
         if self.battery_out || drain <= 0.0 || above <= 0.0 || now.lost {
@@ -378,7 +378,7 @@ impl<'c> Walk<'c> {
 }
 
 /// Whether two runs of a repeat end alike, but for the battery and the time.
-fn same_place(a: &Flight, b: &Flight) -> bool {
+fn same_place(a: &WalkState, b: &WalkState) -> bool {
     let (s, t) = (&a.state, &b.state);
     let close = |p: [f64; 3], q: [f64; 3]| p.iter().zip(&q).all(|(x, y)| (x - y).abs() < 1e-9);
     close(s.position, t.position)
