@@ -171,7 +171,7 @@ fn main() -> ExitCode {
 enum Failure {
     /// Usage or I/O: exit 2.
     Usage(String),
-    /// The bytecode refused: exit 1.
+    /// The bytecode refused, or a program the vehicle cannot fly: exit 1.
     Refused(String),
     /// A broken input whose diagnostics are written already: exit 2.
     Reported,
