@@ -24,11 +24,6 @@
 //! alone). `TML_LSP_BENCH_SERVER=/path/to/tmlc` times the requests of another build of `tmlc`
 //! (an earlier commit's, for a before and after); requests it does not serve are skipped.
 
-#[path = "../compiler/tests/support/generate.rs"]
-mod generate;
-#[path = "../tests/support/lsp.rs"]
-mod lsp;
-
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use serde_json::json;
 use std::hint::black_box;
@@ -36,6 +31,10 @@ use std::time::{Duration, Instant};
 use tml_compiler::compile::{Feasibility, Options, compile_source_in};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
+use tml_test_support::{generate, lsp};
+
+/// The server timed: this build's `tmlc`.
+const TMLC: &str = env!("CARGO_BIN_EXE_tmlc");
 
 const SIZES: [usize; 2] = [100, 10_000];
 
@@ -71,7 +70,8 @@ fn latency(c: &mut Criterion) {
             })
         });
 
-        let (mut client, _) = lsp::Client::initialized(&dir, json!({}), json!({"debounceMs": 0}));
+        let (mut client, _) =
+            lsp::Client::initialized(TMLC, &dir, json!({}), json!({"debounceMs": 0}));
         let uri = format!("{}/m{tasks}.xml", lsp::url(&dir));
         client.open(&uri, &text);
         assert!(client.diagnostics(&uri, Some(1)).is_empty());
@@ -297,10 +297,8 @@ fn requests_latency(c: &mut Criterion) {
         let path = dir.join(format!("m{tasks}.xml"));
         // On disk too, for the workspace symbols of the folder.
         std::fs::write(&path, &text).unwrap();
-        let client = match std::env::var_os("TML_LSP_BENCH_SERVER") {
-            Some(program) => lsp::Client::start_program(std::path::Path::new(&program), &dir),
-            None => lsp::Client::start(&dir),
-        };
+        let program = std::env::var_os("TML_LSP_BENCH_SERVER").unwrap_or(TMLC.into());
+        let client = lsp::Client::start(program, &dir);
         let (mut client, _) = lsp::Client::initialize(client, &dir, json!({}), json!({}));
         let uri = lsp::url(&path);
         client.open(&uri, &text);

@@ -14,9 +14,6 @@
 //! Both sides see the same observations (numbers 50, yes/no parameters `no`), and every run's
 //! end is asserted, so the two measure the same work. Run with `cargo bench --bench vm`.
 
-#[path = "../compiler/tests/support/generate.rs"]
-mod generate;
-
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -29,6 +26,7 @@ use tml_compiler::profile::{self, Profile};
 use tml_runtime::program::{NONE, Outcome, ParamType, Program};
 use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle};
 use tml_runtime::{Verified, binary};
+use tml_test_support::generate;
 
 const IDLE_STEPS: u64 = 10_000;
 const HELD_ACTION: &str = "EXPLORE_SPACE";

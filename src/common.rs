@@ -1,16 +1,12 @@
-//! What `tmlc` and `tmlrt` share (each includes this file): reading the command line with the
-//! exit codes both promise (2 for a usage error, never clap's own) and clap's colours following
-//! `--color`, reading an input file with a size limit, writing outputs (`output`), reporting
-//! diagnostics and messages (`report`), and the shell completions and man pages (`generate`).
+//! What `tmlc` and `tmlrt` share: reading the command line with the exit codes both promise (2
+//! for a usage error, never clap's own) and clap's colours following `--color`, reading an input
+//! file with a size limit, writing outputs (`output`), reporting diagnostics and messages
+//! (`report`), and the shell completions and man pages (`generate`).
 
-#[path = "common/generate.rs"]
 pub mod generate;
-#[path = "common/output.rs"]
 pub mod output;
-#[path = "common/report.rs"]
 pub mod report;
 
-#[allow(unused_imports)]
 pub use output::{Output, OutputError, in_place_target, rewrite, write_stdout};
 pub use report::{Color, ColorArg};
 

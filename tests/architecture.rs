@@ -53,6 +53,7 @@ fn every_crate_and_top_level_module_is_on_the_map() {
         ("tml-sim", "sim/src/lib.rs"),
         ("tml-lsp", "compiler/lsp/src/lib.rs"),
         ("tml-diagnostics", "diagnostics/src/lib.rs"),
+        ("tml-test-support", "test-support/src/lib.rs"),
     ];
     let mut missing = Vec::new();
     for (krate, lib) in crates {
@@ -73,6 +74,7 @@ fn every_crate_and_top_level_module_is_on_the_map() {
         .find(|l| l.starts_with("| `tml` |"))
         .expect("the tml row");
     for file in [
+        "src/lib.rs",
         "src/common.rs",
         "src/bin/tmlc/main.rs",
         "src/bin/tmlrt/main.rs",

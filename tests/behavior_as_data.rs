@@ -8,6 +8,7 @@ mod support;
 use std::path::{Path, PathBuf};
 use support::{root, run};
 use tml_compiler::profile::BUILTIN_SOURCE;
+use tml_test_support::annotations::{Annotations, Syntax};
 
 const OLD: &str = "GO_TO_POINT";
 const NEW: &str = "FLY_TO";
@@ -29,11 +30,12 @@ fn write_profile(dir: &Path, name: &str, text: &str) -> PathBuf {
     path
 }
 
-/// The built-in profile with a mission's `<!-- vehicle: KEY = VALUE -->` lines applied to its
-/// `[vehicle]` table (as tests/feasibility_checks.rs reads them).
+/// The built-in profile with a mission's `<!-- vehicle: KEY = VALUE -->` annotations applied to
+/// its `[vehicle]` table (as tests/feasibility_checks.rs applies them).
 fn profile_for(mission: &str) -> String {
     let mut profile = BUILTIN_SOURCE.to_string();
-    for (key, value) in support::vehicle_lines(mission) {
+    let annotations = Annotations::of_text(mission, Syntax::Xml, &["expect", "vehicle"]).unwrap();
+    for (key, value) in annotations.settings("vehicle") {
         let old = profile
             .lines()
             .find(|l| l.starts_with(&format!("{key} ")))

@@ -1,12 +1,12 @@
 //! The broken-mission corpus, tested as data: `missions/broken/` holds at least one small mission
 //! per diagnostic code, and `missions/broken/profiles/` a broken profile per profile code.
 //!
-//! Each file states what checking it yields on its first line, as an XML comment
-//! `<!-- expect: TML0305 "sideways" -->` (a TOML comment `# expect: ...` for profiles), or in a
-//! sidecar `NAME.expect` when the file cannot carry a comment (an empty file, invalid UTF-8):
-//! a diagnostic with that code whose primary span covers exactly the quoted text (empty for a
-//! span at the end of the file). Each file draws only diagnostics of its own code, so that a
-//! cascade of unrelated errors fails here; both renderings are pinned by snapshots.
+//! Each file states what checking it yields in its one annotation (`tml_test_support::annotations`):
+//! `<!-- expect: TML0305 "sideways" -->` on its first line (`# expect: ...` for profiles), or in a
+//! sidecar `NAME.expect` when the file cannot carry a comment (an empty file, invalid UTF-8): a
+//! diagnostic with that code whose primary span covers exactly the quoted text (empty for a span
+//! at the end of the file). Each file draws only diagnostics of its own code, so that a cascade
+//! of unrelated errors fails here; both renderings are pinned by snapshots.
 
 mod support;
 
@@ -15,47 +15,21 @@ use support::{check_file, display_name, human, json, root};
 use tml_compiler::codes::{self, Code};
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::{Diagnostic, Level};
+use tml_test_support::annotations::{Annotations, Expectation};
 
-#[derive(Debug)]
-struct Expectation {
-    code: Code,
-    text: String,
-}
+/// The annotation keys of each annotated corpus, for reading any of them.
+const KEYS: [&str; 3] = ["expect", "limits", "vehicle"];
 
-/// Reads `expect: TMLnnnn "text"` anywhere in a line; the text runs to the line's last quote,
-/// so it may itself hold quotes.
-fn parse_expectation(line: &str) -> Option<Expectation> {
-    let rest = &line[line.find("expect:")? + "expect:".len()..];
-    let rest = rest.trim_start();
-    let digits = rest.strip_prefix("TML")?.get(..4)?;
-    let number: u16 = digits.parse().ok()?;
-    let quoted = &rest[3 + 4..];
-    let open = quoted.find('"')?;
-    let close = quoted.rfind('"')?;
-    if close <= open || !quoted[..open].trim().is_empty() {
-        return None;
-    }
-    Some(Expectation {
-        code: Code(number),
-        text: quoted[open + 1..close].to_string(),
-    })
-}
-
+/// A broken file's one expectation.
 fn expectation(path: &Path) -> Expectation {
-    let sidecar = path.with_extension("expect");
-    let line = if sidecar.is_file() {
-        std::fs::read_to_string(&sidecar).unwrap()
-    } else {
-        let bytes = std::fs::read(path).unwrap();
-        let first = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
-        String::from_utf8_lossy(first).into_owned()
-    };
-    parse_expectation(&line).unwrap_or_else(|| {
-        panic!(
-            "{}: the first line (or a sidecar .expect file) must read `expect: TMLnnnn \"text\"`",
+    let annotations = Annotations::of_file(path, &["expect"]).unwrap_or_else(|e| panic!("{e}"));
+    match annotations.expectations() {
+        [one] => one.clone(),
+        _ => panic!(
+            "{}: the first line (or a sidecar .expect file) must read `expect: TMLnnnn \"text\"`, once",
             path.display()
-        )
-    })
+        ),
+    }
 }
 
 fn files(dir: &Path, extension: &str) -> Vec<PathBuf> {
@@ -90,30 +64,30 @@ fn problems(
 ) -> Vec<String> {
     let mut out = Vec::new();
     let name = stem(path);
-    if !name.starts_with(&expect.code.to_string()) {
+    let code = Code(expect.number());
+    if !name.starts_with(&expect.code) {
         out.push(format!(
             "{name}: the file name should start with {}",
             expect.code
         ));
     }
-    if codes::ALL.iter().all(|info| info.code != expect.code) {
+    if codes::ALL.iter().all(|info| info.code != code) {
         out.push(format!("{name}: {} is not a diagnostic code", expect.code));
     }
-    if !diagnostics
-        .iter()
-        .any(|d| d.code == expect.code && span_text(text, d) == expect.text)
-    {
+    let index = tml_compiler::LineIndex::new(text);
+    if !diagnostics.iter().any(|d| {
+        let line = index.line_col(d.primary.span.start as usize).0;
+        expect.is_met_by(&d.code.to_string(), span_text(text, d), line)
+    }) {
         out.push(format!(
-            "{name}: no {} whose primary span covers {:?}; got {:?}",
-            expect.code,
-            expect.text,
+            "{name}: no diagnostic meets {expect}; got {:?}",
             diagnostics
                 .iter()
                 .map(|d| format!("{} {:?}", d.code, span_text(text, d)))
                 .collect::<Vec<_>>()
         ));
     }
-    for d in diagnostics.iter().filter(|d| d.code != expect.code) {
+    for d in diagnostics.iter().filter(|d| d.code != code) {
         out.push(format!(
             "{name}: draws {} {:?} ({}) besides its own {}",
             d.code,
@@ -139,7 +113,7 @@ fn every_broken_mission_draws_its_diagnostic() {
         let is_error = checked
             .diagnostics
             .iter()
-            .any(|d| d.code == expect.code && d.level == Level::Error);
+            .any(|d| d.code == Code(expect.number()) && d.level == Level::Error);
         if is_error && checked.mission.is_some() {
             found.push(format!("{}: an error, yet a mission was built", stem(path)));
         }
@@ -208,7 +182,16 @@ fn every_code_has_a_broken_file() {
         .chain(files(&dir.join("worlds"), "toml").iter())
         .chain(files(&root().join("missions/defects"), "xml").iter())
         .chain(files(&root().join("missions/infeasible"), "xml").iter())
-        .map(|p| expectation(p).code)
+        .flat_map(|p| {
+            let annotations = Annotations::of_file(p, &KEYS).unwrap_or_else(|e| panic!("{e}"));
+            let codes: Vec<Code> = annotations
+                .expectations()
+                .iter()
+                .map(|e| Code(e.number()))
+                .collect();
+            assert!(!codes.is_empty(), "{}: no expect: annotation", p.display());
+            codes
+        })
         .collect();
     covered.sort();
     covered.dedup();
@@ -224,23 +207,6 @@ fn every_code_has_a_broken_file() {
         "no broken mission in missions/broken/ draws {}",
         missing.join(", ")
     );
-}
-
-#[test]
-fn expectations_parse() {
-    let e = parse_expectation(r#"<!-- expect: TML0305 "sideways" -->"#).unwrap();
-    assert_eq!((e.code, e.text.as_str()), (codes::INVALID_ENUM, "sideways"));
-    let e = parse_expectation(r#"<!-- expect: TML0002 "" -->"#).unwrap();
-    assert_eq!((e.code, e.text.as_str()), (codes::UNEXPECTED_EOF, ""));
-    let e = parse_expectation(r#"<!-- expect: TML0115 "name=""" -->"#).unwrap();
-    assert_eq!(e.text, r#"name="""#);
-    let e = parse_expectation(r#"# expect: TML0702 "GO_TO_POINT""#).unwrap();
-    assert_eq!(
-        (e.code, e.text.as_str()),
-        (codes::PROFILE_INVALID, "GO_TO_POINT")
-    );
-    assert!(parse_expectation("<!-- a comment -->").is_none());
-    assert!(parse_expectation("<!-- expect: TML03 \"x\" -->").is_none());
 }
 
 #[test]

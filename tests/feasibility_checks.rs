@@ -2,9 +2,10 @@
 //! missions with one infeasible action each, checked in the default world
 //! (`tml_vehicle::world::DEFAULT_WORLD`) with the built-in profile.
 //!
-//! A file's first line is `<!-- expect: TML10nn "text" line N -->`: the mission draws that code,
-//! and no other diagnostic at all, with its primary span covering exactly the text on line N and the numbers in
-//! its message. A `<!-- vehicle: KEY = VALUE -->` line changes one of the profile's `[vehicle]`
+//! A file's annotations (`tml_test_support::annotations`) start with
+//! `<!-- expect: TML10nn "text" line N -->`: the mission draws that code, and no other diagnostic
+//! at all, with its primary span covering exactly the text on line N and the numbers in its
+//! message. A `<!-- vehicle: KEY = VALUE -->` annotation changes one of the profile's `[vehicle]`
 //! values (the default room has no leg long enough to outlast the 120 s timeout).
 
 mod support;
@@ -14,7 +15,11 @@ use support::root;
 use tml_compiler::compile::{self, Compiled, Feasibility, Options};
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
+use tml_test_support::annotations::{Annotations, Expectation};
 use tml_vehicle::world::{self, World};
+
+/// The annotations an infeasible mission may carry.
+const KEYS: [&str; 2] = ["expect", "vehicle"];
 
 fn default_world() -> World {
     world::parse(world::DEFAULT_WORLD).expect("the default world reads")
@@ -31,10 +36,10 @@ fn compile(text: &str, profile: &Profile) -> Compiled {
     )
 }
 
-/// The built-in profile with the `<!-- vehicle: KEY = VALUE -->` lines applied.
-fn profile_of(text: &str) -> Profile {
+/// The built-in profile with the `<!-- vehicle: KEY = VALUE -->` annotations applied.
+fn profile_of(annotations: &Annotations) -> Profile {
     let mut profile = Profile::builtin();
-    for (key, value) in support::vehicle_lines(text) {
+    for (key, value) in annotations.settings("vehicle") {
         let value: f64 = value.parse().expect("a number");
         let v = &mut profile.vehicle;
         match key {
@@ -45,24 +50,6 @@ fn profile_of(text: &str) -> Profile {
         }
     }
     profile
-}
-
-/// `expect: TML10nn "text" line N` in the first line: the code, the primary span's text and
-/// the line it is on (a mission names the same action more than once).
-fn expected(text: &str) -> Option<(String, String, usize)> {
-    let line = text.lines().next()?;
-    let rest = line[line.find("expect:")? + 7..].trim_start();
-    let code = rest.get(..7)?.to_string();
-    let quoted = &rest[7..];
-    let (open, close) = (quoted.find('"')?, quoted.rfind('"')?);
-    let at_line = quoted[close + 1..]
-        .trim_start()
-        .strip_prefix("line ")?
-        .split_whitespace()
-        .next()?
-        .parse()
-        .ok()?;
-    (close > open).then(|| (code, quoted[open + 1..close].to_string(), at_line))
 }
 
 /// The 1-based line of a byte offset.
@@ -98,15 +85,19 @@ fn every_infeasible_mission_draws_exactly_its_finding() {
     for path in &all {
         let text = std::fs::read_to_string(path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let Some((code, span, at_line)) = expected(&text) else {
+        let annotations = Annotations::of_file(path, &KEYS).unwrap_or_else(|e| panic!("{e}"));
+        let [expect @ Expectation { line: Some(_), .. }] = annotations.expectations() else {
             failures.push(format!(
-                "{name}: no `<!-- expect: TML10nn \"text\" line N -->` first line"
+                "{name}: not one `<!-- expect: TML10nn \"text\" line N -->` annotation"
             ));
             continue;
         };
-        assert!(name.starts_with(&code), "{name} is named after its code");
-        codes.push(code.clone());
-        let compiled = compile(&text, &profile_of(&text));
+        assert!(
+            name.starts_with(&expect.code),
+            "{name} is named after its code"
+        );
+        codes.push(expect.code.clone());
+        let compiled = compile(&text, &profile_of(&annotations));
         let found: Vec<(String, &str, usize, &str)> = compiled
             .diagnostics
             .iter()
@@ -117,14 +108,12 @@ fn every_infeasible_mission_draws_exactly_its_finding() {
             })
             .collect();
         match found.as_slice() {
-            [(c, at, line, message)] if *c == code && *at == span && *line == at_line => {
+            [(c, at, line, message)] if expect.is_met_by(c, at, *line) => {
                 if !has_numbers(message) {
                     failures.push(format!("{name}: no numbers in {message:?}"));
                 }
             }
-            _ => failures.push(format!(
-                "{name}: expected only {code} on {span:?} at line {at_line}, got {found:?}"
-            )),
+            _ => failures.push(format!("{name}: expected only {expect}, got {found:?}")),
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));

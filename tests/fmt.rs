@@ -7,18 +7,13 @@
 //!   every element of them leads to the same canonical text, and changes nothing in it.
 //! - `tests/fmt/cases.toml`: small cases with the output each must give, each also with CRLF
 //!   line breaks and with a BOM; and ranges.
-//! - Generated and random missions (`compiler/tests/support/`) are canonical already; in any
+//! - Generated and random missions (`tml_test_support::generate`, `random_mission`) are canonical already; in any
 //!   layout (re-indented, on one line, their order-free children shuffled, quotes and empty
 //!   elements spelt otherwise) they format back to exactly themselves.
 //! - `tmlc fmt` as a process: in place, `--check` with its diff, `-`, a file that is not XML,
 //!   several files, folders, links, line breaks, exit codes.
 
 mod support;
-
-#[path = "../compiler/tests/support/generate.rs"]
-mod generate;
-#[path = "../compiler/tests/support/random_mission.rs"]
-mod random_mission;
 
 use proptest::prelude::*;
 use serde::Deserialize;
@@ -33,6 +28,7 @@ use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::span::Span;
 use tml_compiler::{check, ir, syntax};
+use tml_test_support::{generate, random_mission};
 
 /// What a text means to the compiler: the codes of its diagnostics and, when it compiles, its
 /// state machine before and after the optimizer.

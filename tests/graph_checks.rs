@@ -1,9 +1,10 @@
 //! The graph checks (TML08xx) as data: `missions/defects/` holds our own missions with one
 //! planted defect each, and every clean mission draws no finding at all.
 //!
-//! A defect file's first line is `<!-- expect: TML08nn "text" -->`: compiling it draws that code
-//! with its primary span covering exactly the text. A defect that implies another finding names
-//! it on the next line, `<!-- also: TML08nn "text" -->`; nothing else may be drawn. Both
+//! A defect file's annotations (`tml_test_support::annotations`) start with
+//! `<!-- expect: TML08nn "text" -->`: compiling it draws that code with its primary span covering
+//! exactly the text. A defect that implies another finding expects it too, on the next line;
+//! nothing else may be drawn. `<!-- limits: max_event_watch = N -->` lowers a limit. Both
 //! renderings are pinned by snapshots.
 
 mod support;
@@ -15,6 +16,11 @@ use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::{Diagnostic, Level};
+use tml_test_support::annotations::{Annotations, Expectation, Syntax};
+use tml_test_support::generate;
+
+/// The annotations a defect file may carry.
+const KEYS: [&str; 2] = ["expect", "limits"];
 
 fn compile_file(path: &Path) -> (String, Compiled) {
     let text =
@@ -28,17 +34,15 @@ fn compile_file(path: &Path) -> (String, Compiled) {
     (text, compiled)
 }
 
-/// The default limits, or those a `<!-- limits: max_event_watch=N -->` line lowers (TML0805 is
-/// drawn with a small mission that way).
+/// The default limits, or those a `<!-- limits: max_event_watch = N -->` annotation lowers
+/// (TML0805 is drawn with a small mission that way).
 fn limits_of(text: &str) -> Limits {
     let mut limits = Limits::default();
-    for line in text.lines().take(4) {
-        if let Some(n) = line
-            .trim()
-            .strip_prefix("<!-- limits: max_event_watch=")
-            .and_then(|rest| rest.strip_suffix(" -->"))
-        {
-            limits.max_event_watch = n.parse().expect("a number of pairs");
+    let annotations = Annotations::of_text(text, Syntax::Xml, &KEYS).unwrap();
+    for (name, value) in annotations.settings("limits") {
+        match name {
+            "max_event_watch" => limits.max_event_watch = value.parse().expect("a number of pairs"),
+            other => panic!("no limit `{other}` in this test"),
         }
     }
     limits
@@ -52,13 +56,12 @@ fn graph_findings(compiled: &Compiled) -> Vec<&Diagnostic> {
         .collect()
 }
 
-/// `KEY: TML08nn "text"` in a line, with the text running to the line's last quote.
-fn parse(line: &str, key: &str) -> Option<(String, String)> {
-    let rest = line[line.find(key)? + key.len()..].trim_start();
-    let code = rest.get(..7)?.to_string();
-    let quoted = &rest[7..];
-    let (open, close) = (quoted.find('"')?, quoted.rfind('"')?);
-    (close > open).then(|| (code, quoted[open + 1..close].to_string()))
+/// The diagnostics a defect file expects, in the order written.
+fn expectations(path: &Path) -> Vec<Expectation> {
+    Annotations::of_file(path, &KEYS)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .expectations()
+        .to_vec()
 }
 
 fn defects() -> Vec<PathBuf> {
@@ -80,16 +83,9 @@ fn every_defect_draws_exactly_its_finding() {
         let (text, compiled) = compile_file(path);
         let name = display_name(path);
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-        let mut lines = text.lines();
-        let expected: Vec<(String, String)> = lines
-            .next()
-            .and_then(|l| parse(l, "expect:"))
+        let expected: Vec<(String, String)> = expectations(path)
             .into_iter()
-            .chain(
-                lines
-                    .filter(|l| !l.contains("<!-- limits:"))
-                    .map_while(|l| parse(l, "also:")),
-            )
+            .map(|e| (e.code, e.text))
             .collect();
         let file = SourceFile {
             name: &name,
@@ -112,7 +108,7 @@ fn every_defect_draws_exactly_its_finding() {
         got_sorted.sort();
         if expected.is_empty() {
             failures.push(format!(
-                "{stem}: the first line must read `<!-- expect: TML08nn \"text\" -->`"
+                "{stem}: no `<!-- expect: TML08nn \"text\" -->` annotation"
             ));
         } else if !stem.starts_with(&expected[0].0) {
             failures.push(format!(
@@ -148,8 +144,8 @@ fn every_defect_draws_exactly_its_finding() {
 fn every_graph_code_has_a_defect() {
     let covered: Vec<String> = defects()
         .iter()
-        .filter_map(|p| parse(std::fs::read_to_string(p).ok()?.lines().next()?, "expect:"))
-        .map(|(code, _)| code)
+        .filter_map(|p| expectations(p).into_iter().next())
+        .map(|e| e.code)
         .collect();
     for info in tml_compiler::codes::ALL
         .iter()
@@ -243,22 +239,6 @@ fn shared_missions_draw_no_finding() {
     );
     assert_text_draws_no_finding("Appendix A, fixed", &fixed.text, &compiled);
 }
-
-#[test]
-fn expectations_parse() {
-    let e = parse(
-        r#"<!-- expect: TML0803 "<action name="TAKE_OFF"/>" -->"#,
-        "expect:",
-    );
-    assert_eq!(
-        e,
-        Some(("TML0803".into(), r#"<action name="TAKE_OFF"/>"#.into()))
-    );
-    assert_eq!(parse("<!-- A comment. -->", "also:"), None);
-}
-
-#[path = "../compiler/tests/support/generate.rs"]
-mod generate;
 
 /// The benchmark's generated missions (a take-off, sections with skills, repeats, conditions
 /// and labels, events that jump and land) are clean: they draw no finding at any size.

@@ -2,20 +2,19 @@
 //! the session's life, diagnostics, quick fixes, help while typing, the profile it picks, and
 //! input that must not bring it down.
 
-#[path = "../compiler/tests/support/generate.rs"]
-mod generate;
-#[path = "support/lsp.rs"]
-mod lsp;
 mod support;
 
-use lsp::{Client, apply_edits, url};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
+use support::TMLC;
 use tml_compiler::compile::{self, Options};
 use tml_compiler::format;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::span::Span;
+use tml_test_support::annotations::Annotations;
+use tml_test_support::generate;
+use tml_test_support::lsp::{self, Client, apply_edits, url};
 
 fn dir(test: &str) -> PathBuf {
     support::temp_dir("tml-lsp", test)
@@ -23,7 +22,7 @@ fn dir(test: &str) -> PathBuf {
 
 fn start(test: &str) -> (Client, PathBuf) {
     let dir = dir(test);
-    let (client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     (client, dir)
 }
 
@@ -108,7 +107,7 @@ fn position_of(text: &str, needle: &str) -> Value {
 #[test]
 fn a_session_initializes_and_shuts_down_cleanly() {
     let dir = dir("session");
-    let (client, result) = Client::initialized(&dir, json!({}), Value::Null);
+    let (client, result) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let caps = &result["capabilities"];
     assert_eq!(caps["positionEncoding"], "utf-16");
     assert_eq!(caps["textDocumentSync"]["change"], 2, "incremental");
@@ -145,7 +144,7 @@ fn a_session_initializes_and_shuts_down_cleanly() {
     assert_eq!(result["serverInfo"]["name"], "tmlc");
     assert_eq!(client.shutdown().code(), Some(0));
     let prepares = json!({"textDocument": {"rename": {"prepareSupport": true}}});
-    let (client, result) = Client::initialized(&dir, prepares, Value::Null);
+    let (client, result) = Client::initialized(TMLC, &dir, prepares, Value::Null);
     assert_eq!(
         result["capabilities"]["renameProvider"],
         json!({"prepareProvider": true})
@@ -156,7 +155,7 @@ fn a_session_initializes_and_shuts_down_cleanly() {
 #[test]
 fn exit_without_shutdown_and_requests_before_initialize_follow_the_protocol() {
     let dir = dir("lifecycle");
-    let mut client = Client::start(&dir);
+    let mut client = Client::start(TMLC, &dir);
     let early = client.request("textDocument/hover", json!({})).unwrap_err();
     assert_eq!(early["code"], -32002, "ServerNotInitialized: {early}");
     client
@@ -172,7 +171,7 @@ fn exit_without_shutdown_and_requests_before_initialize_follow_the_protocol() {
     client.notify("exit", Value::Null);
     assert_eq!(client.wait().code(), Some(0));
 
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     client.notify("exit", Value::Null);
     assert_eq!(client.wait().code(), Some(1), "exit without shutdown");
 }
@@ -181,7 +180,7 @@ fn exit_without_shutdown_and_requests_before_initialize_follow_the_protocol() {
 fn utf8_positions_are_used_when_the_client_offers_them() {
     let dir = dir("utf8");
     let caps = json!({"general": {"positionEncodings": ["utf-8", "utf-16"]}});
-    let (mut client, result) = Client::initialized(&dir, caps, Value::Null);
+    let (mut client, result) = Client::initialized(TMLC, &dir, caps, Value::Null);
     assert_eq!(result["capabilities"]["positionEncoding"], "utf-8");
     let uri = mission_url(&dir, "m.xml");
     let text =
@@ -270,7 +269,7 @@ fn changes_recheck_and_close_clears() {
 #[test]
 fn typing_is_debounced_to_one_check_of_the_last_version() {
     let dir = dir("debounce");
-    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"debounceMs": 400}));
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), json!({"debounceMs": 400}));
     let uri = mission_url(&dir, "m.xml");
     let text = broken("TML0200_unknown_action.xml");
     client.open(&uri, &text);
@@ -485,7 +484,7 @@ fn fix_all_is_computed_when_the_client_resolves_it() {
     let dir = dir("fix-all-resolve");
     let capabilities =
         json!({"textDocument": {"codeAction": {"resolveSupport": {"properties": ["edit"]}}}});
-    let (mut client, init) = Client::initialized(&dir, capabilities, Value::Null);
+    let (mut client, init) = Client::initialized(TMLC, &dir, capabilities, Value::Null);
     assert_eq!(
         init["capabilities"]["codeActionProvider"]["resolveProvider"],
         true
@@ -522,7 +521,7 @@ fn fix_all_is_computed_when_the_client_resolves_it() {
 /// `capabilities`.
 fn missing_argument_fix(test: &str, capabilities: Value) -> (Client, String, String, Value) {
     let dir = dir(test);
-    let (mut client, _) = Client::initialized(&dir, capabilities, Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, capabilities, Value::Null);
     let text = broken("TML0301_missing_argument.xml");
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, &text);
@@ -1042,7 +1041,7 @@ fn rename_a_task_everywhere_it_is_named_and_the_mission_checks_the_same() {
     // A label, from one of its reads; a client that takes versioned changes gets them.
     let dir = dir_of(&dir, "versioned");
     let caps = json!({"workspace": {"workspaceEdit": {"documentChanges": true}}});
-    let (mut versioned, _) = Client::initialized(&dir, caps, Value::Null);
+    let (mut versioned, _) = Client::initialized(TMLC, &dir, caps, Value::Null);
     let uri = mission_url(&dir, "nav.xml");
     versioned.open(&uri, NAVIGATION);
     let edit = versioned
@@ -1188,7 +1187,7 @@ fn folding_ranges_of_elements_and_comments() {
     client.shutdown();
     // A client that wants at most three gets the outermost.
     let caps = json!({"textDocument": {"foldingRange": {"rangeLimit": 3}}});
-    let (mut client, _) = Client::initialized(&dir, caps, Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, caps, Value::Null);
     client.open(&uri, NAVIGATION);
     assert_eq!(
         folds(&mut client),
@@ -1223,7 +1222,7 @@ fn workspace_symbols_of_every_mission_of_the_project() {
     .unwrap();
     // Outside the project: not searched.
     std::fs::write(dir.join("outside.xml"), NAVIGATION).unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let open = format!("{}/missions/more/nav.xml", url(&project));
     // The editor's text, not yet saved, wins over the file's.
     client.open(&open, &NAVIGATION.replace("\"Back\"", "\"Come back\""));
@@ -1315,7 +1314,7 @@ fn workspace_symbols_of_every_mission_of_the_project() {
 
     // No tml.toml: the workspace folder.
     std::fs::remove_file(project.join("tml.toml")).unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let found = search(&mut client, "come back");
     assert_eq!(found, []);
     let back: Vec<String> = search(&mut client, "back")
@@ -1335,7 +1334,7 @@ fn the_profile_comes_from_tml_toml_or_the_setting() {
     std::fs::write(project.join("tml.toml"), "profile = \"sprayer.toml\"\n").unwrap();
     let mission = SPRAY_MISSION;
 
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let inside = format!("{}/fields/m.xml", url(&project));
     let outside = mission_url(&dir, "m.xml");
     client.open(&inside, mission);
@@ -1346,7 +1345,8 @@ fn the_profile_comes_from_tml_toml_or_the_setting() {
 
     // The setting, for missions under no tml.toml; relative to the workspace root.
     std::fs::copy(project.join("sprayer.toml"), dir.join("sprayer.toml")).unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"profile": "sprayer.toml"}));
+    let (mut client, _) =
+        Client::initialized(TMLC, &dir, json!({}), json!({"profile": "sprayer.toml"}));
     client.open(&outside, mission);
     assert!(!codes(&client.diagnostics(&outside, Some(1))).contains(&"TML0200".to_string()));
     client.shutdown();
@@ -1356,7 +1356,7 @@ fn the_profile_comes_from_tml_toml_or_the_setting() {
 fn a_broken_project_file_is_reported_on_it_and_the_built_in_profile_used() {
     let dir = dir("broken-project");
     std::fs::write(dir.join("tml.toml"), "profil = \"x.toml\"\n").unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, SEARCH);
     assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
@@ -1472,8 +1472,12 @@ fn a_client_that_vanishes_ends_the_server() {
 fn levels_per_code_from_the_settings() {
     let dir = dir("levels");
     let levels = json!({"TML0206": "allow", "warnings": "deny", "TML0200": "allow"});
-    let (mut client, _) =
-        Client::initialized(&dir, json!({}), json!({"diagnostics": {"levels": levels}}));
+    let (mut client, _) = Client::initialized(
+        TMLC,
+        &dir,
+        json!({}),
+        json!({"diagnostics": {"levels": levels}}),
+    );
     let warning = client.wait_for(|m| m["method"] == "window/showMessage");
     let message = warning["params"]["message"].as_str().unwrap();
     assert!(
@@ -1505,7 +1509,8 @@ fn settings_change_in_flight_and_unknown_keys_are_named() {
     let dir = dir("settings");
     std::fs::write(dir.join("sprayer.toml"), sprayer_profile()).unwrap();
     let mission = SPRAY_MISSION;
-    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"profil": "sprayer.toml"}));
+    let (mut client, _) =
+        Client::initialized(TMLC, &dir, json!({}), json!({"profil": "sprayer.toml"}));
     let warning = client.wait_for(|m| m["method"] == "window/showMessage");
     assert!(
         warning["params"]["message"]
@@ -1556,7 +1561,7 @@ fn settings_change_in_flight_and_unknown_keys_are_named() {
 #[test]
 fn typing_on_a_large_mission_answers_every_request_and_checks_once() {
     let dir = dir("large");
-    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"debounceMs": 300}));
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), json!({"debounceMs": 300}));
     let uri = mission_url(&dir, "large.xml");
     let text = generate::mission(10_000).text;
     client.open(&uri, &text);
@@ -1604,7 +1609,7 @@ fn a_broken_profile_is_reported_on_it_and_cleared_when_mended() {
     let dir = dir("broken-profile");
     std::fs::write(dir.join("tml.toml"), "profile = \"quad.toml\"\n").unwrap();
     std::fs::write(dir.join("quad.toml"), "[profile]\nname = \"quad\n").unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, SEARCH);
     assert_eq!(client.diagnostics(&uri, Some(1)), Vec::<Value>::new());
@@ -1637,19 +1642,13 @@ fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
     let broken_world =
         support::root().join("missions/broken/worlds/TML0905_start_in_the_pole.toml");
     let expected_line = {
-        // `# expect: TML0905 "TEXT"`: the line of the text, 0-based.
+        // The line of its `# expect: TML0905 "TEXT"`'s text, 0-based.
         let text = std::fs::read_to_string(&broken_world).unwrap();
-        let quoted = text
-            .lines()
-            .next()
-            .unwrap()
-            .split('"')
-            .nth(1)
-            .unwrap()
-            .to_string();
+        let annotations = Annotations::of_file(&broken_world, &["expect"]).unwrap();
+        let quoted = &annotations.expectations()[0].text;
         text.lines()
             .skip(1)
-            .position(|l| l.contains(&quoted))
+            .position(|l| l.contains(quoted.as_str()))
             .unwrap() as u64
             + 1
     };
@@ -1660,7 +1659,7 @@ fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
         support::root().join("missions/infeasible/TML1000_too_close_to_the_pole.xml"),
     )
     .unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, &mission);
     assert_eq!(
@@ -1695,7 +1694,7 @@ fn a_broken_world_is_reported_on_it_and_the_mission_checked_without_one() {
     // The setting, under no tml.toml: the same, with a message naming the setting.
     std::fs::remove_file(dir.join("tml.toml")).unwrap();
     std::fs::copy(&broken_world, dir.join("hall.toml")).unwrap();
-    let (mut client, _) = Client::initialized(&dir, json!({}), json!({"world": "hall.toml"}));
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), json!({"world": "hall.toml"}));
     client.open(&uri, &mission);
     assert_eq!(
         codes(&client.diagnostics(&uri, Some(1))),
@@ -1721,6 +1720,7 @@ fn diagnostics_wait_for_the_debounce_setting_after_the_last_change() {
     let debounce = Duration::from_millis(1500);
     let dir = dir("debounce-measured");
     let (mut client, _) = Client::initialized(
+        TMLC,
         &dir,
         json!({}),
         json!({"debounceMs": debounce.as_millis() as u64}),
@@ -1917,14 +1917,14 @@ fn attribute_names_complete_with_their_quotes_for_clients_that_take_snippets() {
             .find(|i| i["label"] == "parameter")
             .unwrap_or_else(|| panic!("{items:#}"))
     };
-    let (mut client, _) = Client::initialized(&dir, caps, Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, caps, Value::Null);
     let uri = mission_url(&dir, "m.xml");
     client.open(&uri, text);
     let snippet = item(&mut client, &uri);
     assert_eq!(snippet["textEdit"]["newText"], "parameter=\"$1\"");
     assert_eq!(snippet["insertTextFormat"], 2);
     client.shutdown();
-    let (mut client, _) = Client::initialized(&dir, json!({}), Value::Null);
+    let (mut client, _) = Client::initialized(TMLC, &dir, json!({}), Value::Null);
     client.open(&uri, text);
     let plain = item(&mut client, &uri);
     assert_eq!(plain["textEdit"]["newText"], "parameter");

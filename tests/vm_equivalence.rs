@@ -12,14 +12,11 @@
 //! with hand-written and generated scripts; every case of `tests/semantics/`; and 10 000
 //! generated missions with generated scripts (`TML_VM_CASES` for long runs).
 
-#[path = "../compiler/tests/support/random_mission.rs"]
-mod random_mission;
 mod support;
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
-use random_mission::{script, script_toml};
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -33,6 +30,7 @@ use tml_compiler::profile::{ActionId, ParameterId, Profile, SkillId};
 use tml_runtime::program::{self as rt, NONE, Program, Source};
 use tml_runtime::vm::{self, Machine, StepResult, VmEvent};
 use tml_runtime::{Verified, binary, verify};
+use tml_test_support::random_mission::{self, script, script_toml};
 
 const MAX_STEPS: u64 = 2_000;
 

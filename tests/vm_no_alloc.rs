@@ -2,10 +2,6 @@
 //! and run against generated scripts whose observations are computed before the run, with a
 //! counting global allocator armed on this thread only while `flight::fly` runs.
 
-#[path = "../runtime/tests/support/counting.rs"]
-mod counting;
-#[path = "../compiler/tests/support/random_mission.rs"]
-mod random_mission;
 mod support;
 
 use proptest::strategy::{Strategy, ValueTree};
@@ -19,6 +15,7 @@ use tml_compiler::profile::Profile;
 use tml_runtime::flight::{self, Limit, Observer, Stepped};
 use tml_runtime::program::{NONE, Source};
 use tml_runtime::vm::{self, CallRef, Machine, ParamRef, Vehicle, VmEvent};
+use tml_test_support::{counting, random_mission};
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;

@@ -1,6 +1,6 @@
 //! How checking scales, against bare XML tokenization of the same bytes.
 //!
-//! For missions of 10^3 to 10^6 tasks (generated once per size by `tests/support/generate.rs`:
+//! For missions of 10^3 to 10^6 tasks (generated once per size by `tml_test_support::generate`:
 //! nested compounds, leaves with GO_TO_POINT points, WAIT durations, rotations, moves, flips,
 //! memorized points flown back to, skills, conditions, and an event handling with a
 //! `currentTask` reference), three groups:
@@ -14,9 +14,6 @@
 //! so that a broken fast path cannot pass for a fast one. Run with
 //! `cargo bench -p tml-compiler --bench check`; figures are in `docs/performance.md`.
 
-#[path = "../tests/support/generate.rs"]
-mod generate;
-
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use quick_xml::events::Event;
 use quick_xml::reader::Reader;
@@ -26,6 +23,7 @@ use tml_compiler::check;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::syntax;
+use tml_test_support::generate;
 
 const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 

@@ -6,15 +6,13 @@
 //! Every run asserts its result, so a broken fast path cannot pass for a fast one. Run with
 //! `cargo bench -p tml-compiler --bench middle`; figures are in `docs/performance.md`.
 
-#[path = "../tests/support/generate.rs"]
-mod generate;
-
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::{analysis, check, ir, opt};
+use tml_test_support::generate;
 
 const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 

@@ -4,13 +4,11 @@
 //!
 //! `cargo run --release -p tml-compiler --example format -- TASKS [RUNS]`
 
-#[path = "../tests/support/generate.rs"]
-mod generate;
-
 use std::time::Instant;
 use tml_compiler::format;
 use tml_compiler::limits::Limits;
 use tml_compiler::syntax;
+use tml_test_support::generate;
 
 /// The mission on one line, the skills, repeats and parameter conditions of the mission, of
 /// every task and of every event moved after its other children (the formatter moves them back; a condition on a

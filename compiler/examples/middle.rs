@@ -3,13 +3,11 @@
 //!
 //! `cargo run --release -p tml-compiler --example middle -- TASKS [RUNS]`
 
-#[path = "../tests/support/generate.rs"]
-mod generate;
-
 use std::time::Instant;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::{analysis, check, ir, opt};
+use tml_test_support::generate;
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -3,10 +3,10 @@
 //!
 //! `cargo run --release -p tml-compiler --example ratio -- TASKS [RUNS]`
 
-#[path = "../tests/support/generate.rs"]
-mod generate;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+use tml_test_support::generate;
+
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 unsafe impl GlobalAlloc for Counting {

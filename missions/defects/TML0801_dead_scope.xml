@@ -1,5 +1,5 @@
 <!-- expect: TML0801 "Survey" -->
-<!-- also: TML0800 "observed_color" comparison="not equal to" value="red" -->
+<!-- expect: TML0800 "observed_color" comparison="not equal to" value="red" -->
 <!-- The event watches "Survey", which never runs (its conditions clash), so the event never fires. -->
 <mission name="Survey">
   <task name="Take off">

@@ -1,5 +1,5 @@
 <!-- expect: TML0805 "Battery low" -->
-<!-- limits: max_event_watch=5 -->
+<!-- limits: max_event_watch = 5 -->
 <!--
   Two events that watch every task: 2 x 3 pairs, past the lowered limit of 5 (the default is
   2^24). The graph checks are skipped and say so, on the event that watches the most tasks (the

@@ -3,7 +3,6 @@
 //! all), then with the header's length and checksum made to agree, so that the decoder and the
 //! verifier themselves meet every corrupted byte.
 
-#[path = "support/programs.rs"]
 mod programs;
 
 use std::time::Instant;

@@ -2,7 +2,6 @@
 //! with its offset; and hostile counts refused before anything is allocated for them (a counting
 //! allocator measures what loading allocates).
 
-#[path = "support/programs.rs"]
 mod programs;
 
 use std::alloc::{GlobalAlloc, Layout, System};

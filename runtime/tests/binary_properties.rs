@@ -4,7 +4,6 @@
 //! mostly a valid file whose body is mutated behind a header made valid again (length and
 //! checksum): it reaches the section table and the sections, which a test measures.
 
-#[path = "support/programs.rs"]
 mod programs;
 
 use proptest::prelude::*;

@@ -1,7 +1,6 @@
 //! The encoding round-trips, is deterministic, and loads; stripping drops exactly the debug
 //! section; the disassembly names everything.
 
-#[path = "support/programs.rs"]
 mod programs;
 
 use tml_runtime::{binary, disasm, load, verify};

@@ -1,7 +1,6 @@
 //! One test per verifier rule: each case breaks exactly that rule in a program that verifies,
 //! and checks the reason, the table and the record the refusal names.
 
-#[path = "support/programs.rs"]
 mod programs;
 
 use tml_runtime::behavior::{Behavior, Role};

@@ -3,14 +3,13 @@
 //! move (repeats and S3's shortcut, guards, skills, handlers that preempt and memorize, pending
 //! edges, each termination, failures, the end).
 
-#[path = "support/counting.rs"]
-mod counting;
 mod vm_support;
 
 use std::convert::Infallible;
 use tml_runtime::flight::{self, Limit, Observer, Stepped};
 use tml_runtime::program::{Comparison, Outcome};
 use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, Vehicle, VmEvent};
+use tml_test_support::counting;
 use vm_support::*;
 
 #[global_allocator]

@@ -126,18 +126,15 @@ impl Output {
     }
 
     /// The name as given.
-    #[allow(dead_code)] // by tmlc only
     pub fn name(&self) -> &str {
         &self.name
     }
 
     /// Standard output, by `-` or by a path naming it.
-    #[allow(dead_code)] // by tmlrt only
     pub fn is_stdout(&self) -> bool {
         matches!(self.sink, Sink::Stdout)
     }
 
-    #[allow(dead_code)] // by tmlc only
     pub fn is_terminal(&self) -> bool {
         match &self.sink {
             Sink::Stdout => std::io::stdout().is_terminal(),
@@ -512,7 +509,6 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), OutputError> {
 
 /// The file that a tool rewriting `name` in place rewrites: the one it names through symbolic
 /// links (which stay links), refused unless it is a regular file.
-#[allow(dead_code)] // by tmlc only
 pub fn in_place_target(name: &str) -> Result<PathBuf, String> {
     let fail = |e: std::io::Error| format!("cannot read `{name}`: {e}");
     let path = std::fs::canonicalize(name).map_err(fail)?;
@@ -528,7 +524,6 @@ pub fn in_place_target(name: &str) -> Result<PathBuf, String> {
 /// no longer holds `original`: a file that changed while a tool worked on it (an editor saved it)
 /// is refused and left as it is, and so is a read-only one. A file with other names (hard
 /// links), which a rename would leave behind, is written through instead.
-#[allow(dead_code)]
 pub fn rewrite(path: &Path, original: &[u8], bytes: &[u8]) -> Result<(), String> {
     let fail = |e: std::io::Error| format!("cannot read `{}`: {e}", path.display());
     let cannot = |e: std::io::Error| format!("cannot write `{}`: {e}", path.display());

@@ -224,7 +224,6 @@ impl Reporter {
     }
 
     /// A problem, for people and tools alike (see [`problem`]).
-    #[allow(dead_code)] // by tmlc only
     pub fn problem(&self, level: Level, text: &str) {
         problem(self.json, self.color, level, text);
     }

@@ -1,11 +1,15 @@
-//! Helpers shared by the end-to-end tests: locating `../shared`, skipping with a visible notice
-//! (a failure under CI), checking a file, rendering both ways, and keeping snapshots in the
-//! top-level `snapshots/` folder.
+//! Helpers the end-to-end tests alone share: running the binaries, checking a file, rendering
+//! both ways, and keeping snapshots in the top-level `snapshots/` folder. Locating the root and
+//! `../shared` and every skip are the workspace's (`tml_test_support::skip`), re-exported here.
 
-#![allow(dead_code)]
+// Each test uses some of them.
+#![allow(dead_code, unused_imports)]
 
 pub mod flying;
 pub mod generated;
+
+pub use tml_test_support::root;
+pub use tml_test_support::skip::{notice, shared, shared_path, skip, under_ci};
 
 use std::path::{Path, PathBuf};
 use tml_compiler::check::{self, Checked};
@@ -13,9 +17,8 @@ use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 
-pub fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+/// This build of `tmlc`, for the language server's client (`tml_test_support::lsp`).
+pub const TMLC: &str = env!("CARGO_BIN_EXE_tmlc");
 
 /// Runs one of the built binaries in the project's root, feeding it `stdin` when given.
 pub fn run(program: &str, args: &[&str], stdin: Option<&[u8]>) -> std::process::Output {
@@ -57,50 +60,6 @@ pub fn temp_dir(prefix: &str, test: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("a temporary directory");
     dir
-}
-
-/// Whether the tests run under CI (`CI` set, as CI services set it), where nothing is skipped:
-/// CI has `../shared` and the tools `.ci/install-tools` installs.
-pub fn under_ci() -> bool {
-    std::env::var_os("CI").is_some()
-}
-
-/// A notice in the test output: written to the standard error directly, which libtest does not
-/// capture (it captures `print!` and `eprint!` only), so that `cargo test` shows it.
-pub fn notice(text: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "notice: {text}");
-}
-
-/// What a test leaves out because something it needs is absent: a visible notice, or, under
-/// CI, a failure.
-pub fn skip(reason: &str) {
-    assert!(!under_ci(), "{reason}; CI is set, where nothing is skipped");
-    notice(reason);
-}
-
-/// `../shared` beside the project, or None when it is absent ([`skip`]: failing under CI).
-pub fn shared(test: &str) -> Option<PathBuf> {
-    let dir = root().join("../shared");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        skip(&format!(
-            "{test} skipped: ../shared is absent beside the project"
-        ));
-        None
-    }
-}
-
-/// The file or folder `relative` of `../shared`, or None when it is absent ([`skip`]).
-pub fn shared_path(relative: &str) -> Option<PathBuf> {
-    let path = shared(relative)?.join(relative);
-    if path.exists() {
-        Some(path)
-    } else {
-        skip(&format!("../shared/{relative} is absent"));
-        None
-    }
 }
 
 pub fn check_file(path: &Path) -> (String, Checked) {
@@ -155,21 +114,4 @@ macro_rules! snapshot {
             insta::assert_snapshot!($name, $value);
         })
     };
-}
-
-/// A mission's `<!-- vehicle: KEY = VALUE -->` lines (among its first four): the profile's
-/// `[vehicle]` values it is checked with (`missions/infeasible/`), as (key, value) pairs.
-pub fn vehicle_lines(mission: &str) -> Vec<(&str, &str)> {
-    mission
-        .lines()
-        .take(4)
-        .filter_map(|line| {
-            let rest = line
-                .trim()
-                .strip_prefix("<!-- vehicle:")?
-                .strip_suffix("-->")?;
-            let (key, value) = rest.split_once('=').expect("KEY = VALUE");
-            Some((key.trim(), value.trim()))
-        })
-        .collect()
 }

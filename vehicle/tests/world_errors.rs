@@ -1,14 +1,13 @@
 //! The world files as data: every shipped world parses, and `missions/broken/worlds/` holds a
-//! broken world per diagnostic code. Each broken file says on its first line what it draws,
-//! `# expect: TML09nn "text"`: a diagnostic of that code whose primary span covers exactly the
-//! quoted text (empty for a span of no width), and no diagnostic of another code.
+//! broken world per diagnostic code. Each broken file says in its one annotation
+//! (`tml_test_support::annotations`) what it draws, `# expect: TML09nn "text"`: a diagnostic of
+//! that code whose primary span covers exactly the quoted text (empty for a span of no width),
+//! and no diagnostic of another code.
 
 use std::path::{Path, PathBuf};
+use tml_test_support::annotations::{Annotations, Expectation};
+use tml_test_support::root;
 use tml_vehicle::world::{self, WorldError, codes};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 fn files(dir: &Path) -> Vec<PathBuf> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -20,13 +19,13 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// `# expect: TML0905 "text"`: the code and the text, which runs to the line's last quote.
-fn expectation(text: &str) -> Option<(String, String)> {
-    let line = text.lines().next()?;
-    let rest = line.strip_prefix("# expect: ")?;
-    let (code, quoted) = rest.split_once(' ')?;
-    let inner = quoted.strip_prefix('"')?.strip_suffix('"')?;
-    Some((code.to_string(), inner.to_string()))
+/// A broken world's one expectation, `# expect: TML0905 "text"`.
+fn expectation(path: &Path) -> Option<Expectation> {
+    let annotations = Annotations::of_file(path, &["expect"]).unwrap_or_else(|e| panic!("{e}"));
+    match annotations.expectations() {
+        [one] => Some(one.clone()),
+        _ => None,
+    }
 }
 
 fn describe(text: &str, errors: &[WorldError]) -> Vec<String> {
@@ -52,13 +51,14 @@ fn every_broken_world_draws_its_diagnostic() {
     for path in &all {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(path).unwrap();
-        let Some((code, span)) = expectation(&text) else {
+        let Some(expect) = expectation(path) else {
             failures.push(format!(
                 "{name}: the first line must read `# expect: TML09nn \"text\"`"
             ));
             continue;
         };
-        if !name.starts_with(&code) {
+        let code = &expect.code;
+        if !name.starts_with(code) {
             failures.push(format!("{name}: the file name should start with {code}"));
         }
         let errors = match world::parse(&text) {
@@ -68,13 +68,14 @@ fn every_broken_world_draws_its_diagnostic() {
             }
             Err(errors) => errors,
         };
-        let hit = errors
-            .iter()
-            .any(|e| e.code == code && text.get(e.span.clone()) == Some(span.as_str()));
+        let hit = errors.iter().any(|e| {
+            let at = text.get(e.span.clone()).unwrap_or("<outside>");
+            expect.is_met_by(e.code, at, e.line_col(&text).0 as usize)
+        });
         let others = errors.iter().any(|e| e.code != code);
         if !hit || others {
             failures.push(format!(
-                "{name}: expected {code} at {span:?}, got\n  {}",
+                "{name}: expected {expect}, got\n  {}",
                 describe(&text, &errors).join("\n  ")
             ));
         }
@@ -91,7 +92,7 @@ fn every_broken_world_draws_its_diagnostic() {
 fn every_world_code_has_a_broken_world() {
     let covered: Vec<String> = broken()
         .iter()
-        .filter_map(|p| expectation(&std::fs::read_to_string(p).unwrap()).map(|e| e.0))
+        .filter_map(|p| expectation(p).map(|e| e.code))
         .collect();
     for code in codes::ALL {
         assert!(

@@ -2,18 +2,16 @@
 //!
 //! Beyond "never panics" (and, under the sanitizer, no memory error, no unbounded recursion),
 //! it asserts the invariants every caller relies on, the same ones the property tests assert
-//! (`compiler/tests/support/invariants.rs`).
+//! (`tml_test_support::invariants`).
 
 #![no_main]
-
-#[path = "../../tests/support/invariants.rs"]
-mod invariants;
 
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 use tml_compiler::check;
 use tml_compiler::limits::Limits;
 use tml_compiler::profile::Profile;
+use tml_test_support::invariants;
 
 fn profile() -> &'static Profile {
     static PROFILE: OnceLock<Profile> = OnceLock::new();

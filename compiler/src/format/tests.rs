@@ -10,21 +10,10 @@ use crate::profile::Profile;
 
 fn missions() -> Vec<std::path::PathBuf> {
     let mut out = Vec::new();
-    let mut dirs = vec![std::path::PathBuf::from("../missions")];
-    if std::path::Path::new("../../shared").is_dir() {
-        dirs.push("../../shared".into());
-    } else {
-        // Failing under CI, which has it; elsewhere a notice libtest does not capture.
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "../shared is absent beside the project; CI is set, where nothing is skipped"
-        );
-        use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "notice: ../shared is absent beside the project; only missions/ is read"
-        );
-    }
+    let mut dirs = vec![tml_test_support::root().join("missions")];
+    dirs.extend(tml_test_support::skip::shared(
+        "the formatter's reading of ../shared",
+    ));
     while let Some(dir) = dirs.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();

@@ -371,7 +371,6 @@ mod tests {
     use super::*;
     use crate::limits::Limits;
     use crate::syntax::{ElementId, parse};
-    use std::path::Path;
 
     #[test]
     fn the_tree_closes_what_the_author_left_open() {
@@ -399,21 +398,10 @@ mod tests {
     /// shared corpus beside the repository; without it a notice, or a failure under CI).
     #[test]
     fn agrees_with_the_parser_on_the_shipped_missions() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let shared = root.join("../shared");
-        let mut dirs = vec![root.join("missions")];
-        if shared.is_dir() {
-            dirs.push(shared);
-        } else if std::env::var_os("CI").is_some() {
-            panic!("{} is missing, and CI is set", shared.display());
-        } else {
-            use std::io::Write;
-            let _ = writeln!(
-                std::io::stderr(),
-                "notice: agrees_with_the_parser_on_the_shipped_missions: {} is absent, only missions/ is read",
-                shared.display()
-            );
-        }
+        let mut dirs = vec![tml_test_support::root().join("missions")];
+        dirs.extend(tml_test_support::skip::shared(
+            "agrees_with_the_parser_on_the_shipped_missions on ../shared",
+        ));
         let mut seen = 0;
         while let Some(dir) = dirs.pop() {
             for entry in std::fs::read_dir(dir).unwrap() {

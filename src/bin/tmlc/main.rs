@@ -7,16 +7,14 @@
 //! [`Session::report`], and what a flag does with a compiled mission is its own function
 //! ([`compile_one`] for checking and compiling).
 
-#[path = "../../common.rs"]
-mod common;
 mod diff;
 mod fix;
 mod fmt;
 mod folders;
 
-use common::generate;
 use common::report::{Level, Reporter};
 use common::{ColorArg, Output, OutputError, read_text, write_stdout};
+use tml::common::{self, generate};
 
 use clap::{ArgMatches, CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
 use std::collections::BTreeMap;

@@ -8,15 +8,13 @@
 //! the step or time limit, 1 the file refused, 2 usage or I/O (a bad script or world included).
 
 mod activity;
-#[path = "../../common.rs"]
-mod common;
 mod record;
 mod sim;
 mod world;
 
-use common::generate;
 use common::report::{Level, Reporter};
 use common::{ColorArg, Output, OutputError, write_stdout};
+use tml::common::{self, generate};
 
 use activity::Activity;
 use clap::{ArgGroup, CommandFactory, Parser, ValueHint};

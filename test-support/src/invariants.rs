@@ -1,5 +1,6 @@
 //! What every result of `check_bytes` must satisfy, whatever the input: shared by the property
-//! tests and the fuzz target, so both hold the compiler to the same contract. A checked mission
+//! tests (`tests/robustness.rs`) and the fuzz target, so both hold the compiler to the same
+//! contract. A checked mission
 //! is also taken through the middle end: lowering, validation, the graph checks, the optimizer
 //! and the reference interpreter.
 

@@ -1,6 +1,6 @@
 //! A global allocator that counts the allocations made on this thread while it is armed. The
-//! tests that show the VM allocates nothing per step include this file (`#[path]`) and install
-//! [`Counting`] as their crate's allocator.
+//! tests that show the VM allocates nothing per step (`runtime/tests/vm_no_alloc.rs`,
+//! `tests/vm_no_alloc.rs`) install [`Counting`] as their test's allocator.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -1,12 +1,12 @@
-//! A language-server client for the tests and the latency benchmark: it starts `tmlc lsp`,
+//! A language-server client for the tests and the latency benchmark: it starts `tmlc lsp` (the
+//! caller's build of it, `env!("CARGO_BIN_EXE_tmlc")` in the root package's tests and benches),
 //! writes JSON-RPC frames to its standard input and reads what it answers, with every wait
 //! bounded so that a broken server fails a test instead of hanging it. Messages are decoded
 //! when they are waited for, not when they arrive, so that [`Client::request_raw`] can time a
 //! response without the cost of decoding it into a `serde_json::Value`.
 
-#![allow(dead_code)]
-
 use serde_json::{Value, json};
+use std::ffi::OsStr;
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
@@ -26,13 +26,8 @@ pub struct Client {
 }
 
 impl Client {
-    /// Starts the server in `dir` (no initialize sent yet).
-    pub fn start(dir: &Path) -> Client {
-        Client::start_program(Path::new(env!("CARGO_BIN_EXE_tmlc")), dir)
-    }
-
-    /// Starts `program lsp` in `dir`: another build of `tmlc`, for the benchmark.
-    pub fn start_program(program: &Path, dir: &Path) -> Client {
+    /// Starts `program lsp` in `dir`, `program` a build of `tmlc` (no initialize sent yet).
+    pub fn start(program: impl AsRef<OsStr>, dir: &Path) -> Client {
         let mut child = Command::new(program)
             .arg("lsp")
             .current_dir(dir)
@@ -64,8 +59,13 @@ impl Client {
     }
 
     /// Starts the server and initializes it with `capabilities` and `options`.
-    pub fn initialized(dir: &Path, capabilities: Value, options: Value) -> (Client, Value) {
-        Client::initialize(Client::start(dir), dir, capabilities, options)
+    pub fn initialized(
+        program: impl AsRef<OsStr>,
+        dir: &Path,
+        capabilities: Value,
+        options: Value,
+    ) -> (Client, Value) {
+        Client::initialize(Client::start(program, dir), dir, capabilities, options)
     }
 
     /// Initializes a started server.

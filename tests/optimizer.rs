@@ -6,14 +6,10 @@
 //! It also checks that the generator is useful: most missions compile, and the optimizer
 //! changes a good share of them, with each pass doing something on some. 10 000 missions in
 //! `cargo test` (1 to 4 scripts each); for a long run (`docs/optimizer.md`):
-//! `TML_OPT_CASES=1000000 cargo test --release -p tml-compiler --test optimizer -- --nocapture`.
-
-#[path = "support/random_mission.rs"]
-mod random_mission;
+//! `TML_OPT_CASES=1000000 cargo test --release --test optimizer -- --nocapture`.
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
-use random_mission::{MissionSpec, script, script_toml};
 use std::cell::Cell;
 use tml_compiler::check;
 use tml_compiler::interp::{self, End, Script};
@@ -21,6 +17,7 @@ use tml_compiler::ir::{self, Module};
 use tml_compiler::limits::Limits;
 use tml_compiler::opt::{self, PASSES};
 use tml_compiler::profile::Profile;
+use tml_test_support::random_mission::{self, MissionSpec, script, script_toml};
 
 const MAX_STEPS: u64 = 2_000;
 

@@ -1,5 +1,6 @@
-//! A generator of large, realistic and clean TML missions, shared by the robustness tests
-//! (`tests/robustness.rs`) and the benchmark (`benches/check.rs`, through `#[path]`).
+//! A generator of large, realistic and clean TML missions, for the robustness tests
+//! (`tests/robustness.rs`), the formatter's and the language server's tests, and the
+//! benchmarks and examples that measure the compiler at sizes no hand-written mission has.
 //!
 //! A mission of `n` tasks is: a take-off task, sections of up to ten groups of up to eight leaf
 //! tasks each, then a landing task. Leaves cycle through the profile's actions with realistic
@@ -8,8 +9,6 @@
 //! `known` conditions; an `<event_handling>` has events with a `currentTask` reference, a
 //! `JUMP_TO_TASK` target and a label read. The result checks with no diagnostic at all, which
 //! the tests and the benchmark assert.
-
-#![allow(dead_code)]
 
 use std::fmt::Write;
 

@@ -1,5 +1,6 @@
 //! Random small missions and scripted environments, as proptest strategies, for the optimizer's
-//! equivalence property (`tests/optimizer.rs`).
+//! equivalence property (`tests/optimizer.rs`), the VM's (`tests/vm_equivalence.rs`,
+//! `tests/vm_no_alloc.rs`) and the formatter's (`tests/fmt.rs`).
 //!
 //! A mission is generated as a [`MissionSpec`] (a tree of tasks of depth at most 4, mission
 //! skills, events) and rendered as TML text, so it goes through checking and lowering like a real
@@ -11,8 +12,6 @@
 //! events scoped by `currentTask` with every termination mode (jumps to any task), and handler
 //! bodies that repeat. A script gives statuses (running, done, failed with a reason) and
 //! parameter values that change over the steps, within the profile's ranges.
-
-#![allow(dead_code)]
 
 use proptest::prelude::*;
 use proptest::sample::Index;

@@ -15,11 +15,6 @@
 //! counts (TML0012), a billion-laughs DOCTYPE (TML0004, nothing expanded), and bounds on the
 //! memory the tree and the whole check take for a large mission.
 
-#[path = "support/generate.rs"]
-mod generate;
-#[path = "support/invariants.rs"]
-mod invariants;
-
 use proptest::prelude::*;
 use proptest::sample::Index;
 use proptest::strategy::ValueTree;
@@ -32,6 +27,7 @@ use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::{ArgType, LabelUse, ParamType, Profile};
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::syntax::{self, Attribute, Element};
+use tml_test_support::{generate, invariants};
 
 // ---- Measuring memory ---------------------------------------------------------------------------
 
@@ -125,7 +121,7 @@ fn config(default: u32) -> ProptestConfig {
 fn missions() -> &'static [Vec<u8>] {
     static MISSIONS: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     MISSIONS.get_or_init(|| {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions");
+        let dir = tml_test_support::root().join("missions");
         let mut files: Vec<_> = std::fs::read_dir(&dir)
             .unwrap_or_else(|e| panic!("reading {}: {e}", dir.display()))
             .map(|entry| entry.unwrap().path())

@@ -1,7 +1,8 @@
 //! Hand-built programs for the runtime's tests: a realistic vocabulary and a builder that lays
 //! out a task tree the way the compiler's back end does (states in depth-first order, child
 //! lists contiguous, exit effects undoing entry effects), so tests need not depend on the
-//! compiler. Use with `#[path = "support/programs.rs"] mod programs;`.
+//! compiler. A module of the runtime's tests (`mod programs;`) like `vm_support`: they alone
+//! use it, and the shared `tml-test-support` cannot depend on the runtime they test.
 #![allow(dead_code)]
 
 use tml_runtime::behavior::{Behavior, Role};
