@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 use tml_compiler::compile::{Compiled, Feasibility, Options, compile_source_in};
 use tml_compiler::feasibility;
 use tml_compiler::ir::Module;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_vehicle::world::{World, default_world};
 
@@ -156,7 +156,7 @@ fn compile(text: &str, profile: &Profile, optimize: bool) -> Compiled {
     compile_source_in(
         text,
         profile,
-        &Limits::default(),
+        &InputLimits::default(),
         Options { optimize },
         Feasibility::Off,
     )

@@ -29,7 +29,7 @@ use serde_json::json;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use tml_compiler::compile::{Feasibility, Options, compile_source_in};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_test_support::{generate, lsp};
 
@@ -62,7 +62,7 @@ fn latency(c: &mut Criterion) {
                 let compiled = compile_source_in(
                     black_box(text),
                     &profile,
-                    &Limits::default(),
+                    &InputLimits::default(),
                     options,
                     Feasibility::WithoutWorld,
                 );

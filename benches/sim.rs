@@ -13,7 +13,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
 use tml_runtime::flight::{self, Finish, Limit};
@@ -29,7 +29,7 @@ fn read(path: &str) -> String {
 
 fn compile(xml: &str) -> Verified {
     let profile = Profile::builtin();
-    let compiled = compile_source(xml, &profile, &Limits::default(), Options::default());
+    let compiled = compile_source(xml, &profile, &InputLimits::default(), Options::default());
     let module = compiled.module.expect("the mission compiles");
     tml_runtime::verify(tml_compiler::back::emit(&module, &profile, None)).expect("verifies")
 }

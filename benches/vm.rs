@@ -21,7 +21,7 @@ use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{self, Entry, Environment, Observation, ParamValue};
 use tml_compiler::ir::{self, Module};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::{self, Profile};
 use tml_runtime::program::{NONE, Outcome, ParamType, Program};
 use tml_runtime::vm::{CallRef, Machine, ParamRef, Status, StepResult, Vehicle};
@@ -126,7 +126,7 @@ impl Environment for Fixed {
     }
 }
 
-fn compile(xml: &str, profile: &Profile, limits: &Limits) -> Module {
+fn compile(xml: &str, profile: &Profile, limits: &InputLimits) -> Module {
     compile_source(xml, profile, limits, Options::default())
         .module
         .expect("the mission compiles")
@@ -167,7 +167,7 @@ fn idle_machine<'v>(verified: &'v Verified, held: u32) -> (Machine<'v>, Steady, 
 
 fn steps(c: &mut Criterion) {
     let profile = Profile::builtin();
-    let limits = Limits::default();
+    let limits = InputLimits::default();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/missions/imav2016.xml");
     let xml = std::fs::read_to_string(path).expect("missions/imav2016.xml");
     let module = compile(&xml, &profile, &limits);
@@ -283,7 +283,7 @@ fn steps(c: &mut Criterion) {
 
 fn load(c: &mut Criterion) {
     let profile = Profile::builtin();
-    let limits = Limits::default();
+    let limits = InputLimits::default();
     let mut files = Vec::new();
     for name in ["imav2016", "search_5_1"] {
         let path = format!("{}/missions/{name}.xml", env!("CARGO_MANIFEST_DIR"));

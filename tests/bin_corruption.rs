@@ -16,7 +16,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::binary::{self, HEADER_LEN};
 use tml_runtime::flight::{self, Finish, Limit, Stepped};
@@ -74,7 +74,7 @@ fn samples(dir: &str) -> Vec<Sample> {
     let mut out = Vec::new();
     for path in mission_files(dir) {
         let xml = std::fs::read_to_string(&path).expect("a mission");
-        let module = compile_source(&xml, &profile, &Limits::default(), Options::default())
+        let module = compile_source(&xml, &profile, &InputLimits::default(), Options::default())
             .module
             .unwrap_or_else(|| panic!("{} compiles", path.display()));
         let file = path.file_name().expect("a name").to_string_lossy();

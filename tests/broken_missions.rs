@@ -211,7 +211,7 @@ fn every_code_has_a_broken_file() {
 
 #[test]
 fn file_too_large() {
-    let limits = tml_compiler::limits::Limits {
+    let limits = tml_compiler::limits::InputLimits {
         max_file_bytes: 64,
         ..Default::default()
     };

@@ -544,7 +544,7 @@ fn library_ir(path: &str, optimize: bool) -> String {
     let compiled = compile_bytes(
         &bytes,
         &profile,
-        &tml_compiler::limits::Limits::default(),
+        &tml_compiler::limits::InputLimits::default(),
         Options { optimize },
     );
     tml_compiler::ir::text::print(&compiled.module.expect("compiles"), &profile)
@@ -858,7 +858,7 @@ fn library_binary(path: &str, optimize: bool) -> Vec<u8> {
     let module = compile_bytes(
         &bytes,
         &profile,
-        &tml_compiler::limits::Limits::default(),
+        &tml_compiler::limits::InputLimits::default(),
         Options { optimize },
     )
     .module

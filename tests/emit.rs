@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use support::{root, shared};
 use tml_compiler::compile::{Options, compile_bytes};
 use tml_compiler::ir::{self, Module};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 
 /// The missions to show, each with the stem of its snapshots' names.
@@ -52,7 +52,13 @@ fn walk(base: &Path, dir: &Path, found: &mut Vec<(String, PathBuf)>) {
 
 fn compile(path: &Path, profile: &Profile, optimize: bool) -> Option<Module> {
     let bytes = std::fs::read(path).unwrap();
-    compile_bytes(&bytes, profile, &Limits::default(), Options { optimize }).module
+    compile_bytes(
+        &bytes,
+        profile,
+        &InputLimits::default(),
+        Options { optimize },
+    )
+    .module
 }
 
 /// The snapshots each compilable mission has, by name.

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use support::{root, shared};
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_bytes};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::binary;
 
@@ -48,8 +48,13 @@ fn every_mission_round_trips_and_verifies() {
         let bytes = std::fs::read(&path).unwrap();
         let source = String::from_utf8_lossy(&bytes);
         for optimize in [true, false] {
-            let Some(module) =
-                compile_bytes(&bytes, &profile, &Limits::default(), Options { optimize }).module
+            let Some(module) = compile_bytes(
+                &bytes,
+                &profile,
+                &InputLimits::default(),
+                Options { optimize },
+            )
+            .module
             else {
                 continue;
             };
@@ -95,7 +100,7 @@ fn the_shipped_missions_meet_the_size_targets() {
         let bytes = std::fs::read(&path).unwrap();
         let source = String::from_utf8_lossy(&bytes);
         let options = Options { optimize: true };
-        let module = compile_bytes(&bytes, &profile, &Limits::default(), options)
+        let module = compile_bytes(&bytes, &profile, &InputLimits::default(), options)
             .module
             .expect("a shipped mission compiles");
         let file = format!("missions/{name}");

@@ -20,7 +20,7 @@ mod support;
 use tml_compiler::check;
 use tml_compiler::codes::{self, Code, CodeInfo};
 use tml_compiler::compile::{self, Options};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
 use tml_compiler::{Diagnostic, Level};
@@ -134,7 +134,7 @@ fn example_problem(
 }
 
 fn check_xml(code: Code, text: &str) -> Vec<Diagnostic> {
-    let (profile, limits) = (Profile::builtin(), Limits::default());
+    let (profile, limits) = (Profile::builtin(), InputLimits::default());
     if code.0 / 100 == 8 {
         compile::compile_source(text, &profile, &limits, Options::default()).diagnostics
     } else if code.0 / 100 == 10 {

@@ -12,7 +12,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use tml_compiler::compile::{self, Feasibility, Options};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
 use tml_runtime::flight::{self, Finish, Limit};
@@ -257,7 +257,7 @@ fn compile(xml: &str, world: &World, profile: &Profile) -> (Vec<String>, Verifie
     let checked = compile::compile_source_in(
         xml,
         profile,
-        &Limits::default(),
+        &InputLimits::default(),
         Options::default(),
         Feasibility::In(world),
     );
@@ -275,7 +275,7 @@ fn compile(xml: &str, world: &World, profile: &Profile) -> (Vec<String>, Verifie
     assert!(other.is_empty(), "the generator wrote\n{xml}\n{other:#?}");
     let module = match checked.module {
         Some(m) => m,
-        None => compile::compile_source(xml, profile, &Limits::default(), Options::default())
+        None => compile::compile_source(xml, profile, &InputLimits::default(), Options::default())
             .module
             .expect("compiles without the feasibility checks"),
     };

@@ -13,7 +13,7 @@ mod support;
 use std::path::PathBuf;
 use support::root;
 use tml_compiler::compile::{self, Compiled, Feasibility, Options};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_test_support::annotations::{Annotations, Expectation};
 use tml_vehicle::world::{self, World};
@@ -30,7 +30,7 @@ fn compile(text: &str, profile: &Profile) -> Compiled {
     compile::compile_source_in(
         text,
         profile,
-        &Limits::default(),
+        &InputLimits::default(),
         Options::default(),
         Feasibility::In(&world),
     )

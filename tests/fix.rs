@@ -16,7 +16,7 @@ use tml_compiler::compile::{self, Compiled, Feasibility, Options};
 use tml_compiler::diagnostic::{Applicability, Diagnostic};
 use tml_compiler::fix::{self, Fixed};
 use tml_compiler::ir;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 
 const TMLC: &str = env!("CARGO_BIN_EXE_tmlc");
@@ -25,7 +25,7 @@ fn compiled(text: &str, optimize: bool, feasibility: Feasibility) -> Compiled {
     compile::compile_source_in(
         text,
         &Profile::builtin(),
-        &Limits::default(),
+        &InputLimits::default(),
         Options { optimize },
         feasibility,
     )
@@ -40,7 +40,7 @@ fn fixed(text: &str) -> Fixed {
     fix::fix(
         text,
         &Profile::builtin(),
-        &Limits::default(),
+        &InputLimits::default(),
         Feasibility::WithoutWorld,
     )
 }
@@ -59,7 +59,7 @@ fn xml_errors(diagnostics: &[Diagnostic]) -> usize {
 }
 
 fn parses(text: &str) -> bool {
-    tml_compiler::syntax::parse(text, &Limits::default())
+    tml_compiler::syntax::parse(text, &InputLimits::default())
         .0
         .well_formed
 }

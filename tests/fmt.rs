@@ -24,7 +24,7 @@ use tml_compiler::codes::{self, Code};
 use tml_compiler::compile::{self, Options};
 use tml_compiler::format::{format, format_range};
 use tml_compiler::layout::{self, Layout};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::span::Span;
 use tml_compiler::{check, ir, syntax};
@@ -44,7 +44,7 @@ fn meaning(text: &str, profile: &Profile) -> Meaning {
     let mut compiles = true;
     for (i, optimize) in [false, true].into_iter().enumerate() {
         let compiled =
-            compile::compile_source(text, profile, &Limits::DEFAULT, Options { optimize });
+            compile::compile_source(text, profile, &InputLimits::DEFAULT, Options { optimize });
         codes = compiled.diagnostics.iter().map(|d| d.code).collect();
         match &compiled.module {
             Some(module) => machine[i] = ir::text::print(module, profile),
@@ -112,7 +112,7 @@ fn corpus() -> Vec<PathBuf> {
 
 /// The byte spans of every element's name in a well-formed text.
 fn element_names(text: &str) -> Vec<Span> {
-    let (doc, _) = syntax::parse(text, &Limits::DEFAULT);
+    let (doc, _) = syntax::parse(text, &InputLimits::DEFAULT);
     doc.elements.iter().map(|e| e.name_span).collect()
 }
 
@@ -135,17 +135,17 @@ fn every_mission_formats_to_a_fixed_point_that_means_the_same() {
         let bytes = std::fs::read(&path).unwrap();
         let Ok(text) = std::str::from_utf8(&bytes) else {
             // `tmlc fmt` refuses it with the decoder's diagnostic, as the checker does.
-            let checked = check::check_bytes(&bytes, &profile, &Limits::DEFAULT);
+            let checked = check::check_bytes(&bytes, &profile, &InputLimits::DEFAULT);
             assert_eq!(checked.diagnostics[0].code, codes::INVALID_UTF8, "{name}");
             refused += 1;
             continue;
         };
         match format(text) {
             Err(diagnostics) => {
-                let checked = check::check_source(text, &profile, &Limits::DEFAULT);
+                let checked = check::check_source(text, &profile, &InputLimits::DEFAULT);
                 assert_eq!(diagnostics, checked.diagnostics, "{name}");
                 assert!(
-                    !syntax::parse(text, &Limits::DEFAULT).0.well_formed,
+                    !syntax::parse(text, &InputLimits::DEFAULT).0.well_formed,
                     "{name}"
                 );
                 refused += 1;
@@ -265,7 +265,7 @@ fn the_small_cases_give_their_output() {
                 (Err(diagnostics), None) => {
                     let got: Vec<String> = diagnostics.iter().map(|d| d.code.to_string()).collect();
                     assert_eq!(got, case.codes, "{name}");
-                    let checked = check::check_source(&input, &profile, &Limits::DEFAULT);
+                    let checked = check::check_source(&input, &profile, &InputLimits::DEFAULT);
                     assert_eq!(diagnostics, checked.diagnostics, "{name}");
                 }
                 (got, want) => panic!("{name}: got {got:?}, wanted {want:?}"),
@@ -645,7 +645,7 @@ proptest! {
         let profile = Profile::builtin();
         match format(&text) {
             Err(diagnostics) => {
-                let checked = check::check_source(&text, &profile, &Limits::DEFAULT);
+                let checked = check::check_source(&text, &profile, &InputLimits::DEFAULT);
                 prop_assert_eq!(diagnostics, checked.diagnostics);
             }
             Ok(out) => {

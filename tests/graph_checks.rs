@@ -12,7 +12,7 @@ mod support;
 use std::path::{Path, PathBuf};
 use support::{display_name, root, shared};
 use tml_compiler::compile::{self, Compiled, Options};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::{Diagnostic, Level};
@@ -36,8 +36,8 @@ fn compile_file(path: &Path) -> (String, Compiled) {
 
 /// The default limits, or those a `<!-- limits: max_event_watch = N -->` annotation lowers
 /// (TML0805 is drawn with a small mission that way).
-fn limits_of(text: &str) -> Limits {
-    let mut limits = Limits::default();
+fn limits_of(text: &str) -> InputLimits {
+    let mut limits = InputLimits::default();
     let annotations = Annotations::of_text(text, Syntax::Xml, &KEYS).unwrap();
     for (name, value) in annotations.settings("limits") {
         match name {
@@ -249,7 +249,7 @@ fn generated_missions_draw_no_finding() {
         let compiled = compile::compile_source(
             &text,
             &Profile::builtin(),
-            &Limits::default(),
+            &InputLimits::default(),
             Options::default(),
         );
         assert!(compiled.module.is_some(), "{n} tasks");

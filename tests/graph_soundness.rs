@@ -21,7 +21,7 @@ use tml_compiler::compile::{self, Options};
 use tml_compiler::interp::{self, ParamValue, Script, Status, Trace, script::Step};
 use tml_compiler::interp::{By, End, Entry};
 use tml_compiler::ir::{Handle, Module, Outcome, Termination};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::{Flight, ParameterId, Profile};
 use tml_compiler::{Diagnostic, Level, Span, codes};
 
@@ -373,9 +373,9 @@ proptest! {
         let profile = Profile::builtin();
         let text = mission(seed);
         let options = Options { optimize: false };
-        let compiled = compile::compile_source(&text, &profile, &Limits::default(), options);
+        let compiled = compile::compile_source(&text, &profile, &InputLimits::default(), options);
         check_contract(&text, &compiled.diagnostics)?;
-        let again = compile::compile_source(&text, &profile, &Limits::default(), options);
+        let again = compile::compile_source(&text, &profile, &InputLimits::default(), options);
         prop_assert_eq!(&compiled.diagnostics, &again.diagnostics);
         let Some(module) = compiled.module else { return Ok(()) };
         for s in scripts {
@@ -393,7 +393,7 @@ fn the_generator_makes_missions_that_compile() {
             compile::compile_source(
                 &mission(seed * 7919 + 1),
                 &profile,
-                &Limits::default(),
+                &InputLimits::default(),
                 Options::default(),
             )
             .module
@@ -409,7 +409,7 @@ fn the_generator_makes_missions_that_compile() {
             let c = compile::compile_source(
                 &mission(seed * 7919 + 1),
                 &profile,
-                &Limits::default(),
+                &InputLimits::default(),
                 Options::default(),
             );
             c.diagnostics
@@ -503,9 +503,9 @@ proptest! {
         let profile = Profile::builtin();
         let text = mission(seed);
         let options = Options { optimize: false };
-        let compiled = compile::compile_source(&text, &profile, &Limits::default(), options);
+        let compiled = compile::compile_source(&text, &profile, &InputLimits::default(), options);
         let Some(module) = compiled.module else { return Ok(()) };
-        let small = Limits { max_event_watch: SMALL_WATCH, ..Limits::default() };
+        let small = InputLimits { max_event_watch: SMALL_WATCH, ..InputLimits::default() };
         let limited = compile::compile_source(&text, &profile, &small, options);
         let skipped = limited.diagnostics.iter().any(|d| d.code == codes::ANALYSIS_SKIPPED);
         if skipped {
@@ -532,15 +532,16 @@ proptest! {
 #[test]
 fn the_generator_makes_missions_with_and_without_each_flight_finding() {
     let profile = Profile::builtin();
-    let small = Limits {
+    let small = InputLimits {
         max_event_watch: SMALL_WATCH,
-        ..Limits::default()
+        ..InputLimits::default()
     };
     let mut with = std::collections::BTreeMap::new();
     let mut compiled_count = 0;
     for seed in 0..300u64 {
         let text = mission(seed * 7919 + 3);
-        let c = compile::compile_source(&text, &profile, &Limits::default(), Options::default());
+        let c =
+            compile::compile_source(&text, &profile, &InputLimits::default(), Options::default());
         if c.module.is_none() {
             continue;
         }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use support::TMLC;
 use tml_compiler::compile::{self, Options};
 use tml_compiler::format;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::span::Span;
 use tml_test_support::annotations::Annotations;
@@ -32,7 +32,7 @@ fn checked(text: &str) -> Vec<tml_compiler::Diagnostic> {
     let compiled = compile::compile_source_in(
         text,
         &Profile::builtin(),
-        &Limits::default(),
+        &InputLimits::default(),
         Options { optimize: false },
         compile::Feasibility::WithoutWorld,
     );
@@ -409,7 +409,7 @@ fn fix_all_gives_what_tmlc_fix_gives() {
         let want = tml_compiler::fix::fix(
             &text,
             &Profile::builtin(),
-            &Limits::default(),
+            &InputLimits::default(),
             compile::Feasibility::WithoutWorld,
         );
         match fix_all(&mut client, &uri).as_slice() {
@@ -449,7 +449,7 @@ fn fix_all_follows_the_document_as_it_changes() {
         tml_compiler::fix::fix(
             text,
             &Profile::builtin(),
-            &Limits::default(),
+            &InputLimits::default(),
             compile::Feasibility::WithoutWorld,
         )
         .text
@@ -504,7 +504,7 @@ fn fix_all_is_computed_when_the_client_resolves_it() {
     let want = tml_compiler::fix::fix(
         &text,
         &Profile::builtin(),
-        &Limits::default(),
+        &InputLimits::default(),
         compile::Feasibility::WithoutWorld,
     );
     assert_eq!(apply_edits(&text, edits), want.text);

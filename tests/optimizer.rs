@@ -14,7 +14,7 @@ use std::cell::Cell;
 use tml_compiler::check;
 use tml_compiler::interp::{self, End, Script};
 use tml_compiler::ir::{self, Module};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::opt::{self, PASSES};
 use tml_compiler::profile::Profile;
 use tml_test_support::random_mission::{self, MissionSpec, script, script_toml};
@@ -107,7 +107,7 @@ fn one_case(
 ) -> Result<(), TestCaseError> {
     bump(&tally.cases, 1);
     let xml = spec.render();
-    let checked = check::check_source(&xml, profile, &Limits::default());
+    let checked = check::check_source(&xml, profile, &InputLimits::default());
     let Some(mission) = checked.mission else {
         return Ok(());
     };

@@ -22,7 +22,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::OnceLock;
 use tml_compiler::check::{self, Checked};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::mission::{Comparison, Mode};
 use tml_compiler::profile::{ArgType, LabelUse, ParamType, Profile};
 use tml_compiler::render::{self, SourceFile};
@@ -153,7 +153,7 @@ fn assert_sane(input: &[u8], checked: &Checked) -> Result<(), TestCaseError> {
 }
 
 fn check(input: &[u8]) -> Checked {
-    check::check_bytes(input, profile(), &Limits::default())
+    check::check_bytes(input, profile(), &InputLimits::default())
 }
 
 fn codes_of(checked: &Checked) -> Vec<String> {
@@ -1014,7 +1014,7 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
 fn nesting_at_the_limit_is_checked_in_full_on_a_small_stack() {
     // The root is depth 1: under it, 125 nested tasks, the action and its argument reach the
     // limit of 128 exactly.
-    let limit = Limits::default().max_depth;
+    let limit = InputLimits::default().max_depth;
     let tasks = limit - 3;
     let mut text = String::from("<mission name=\"deep\">");
     for i in 0..tasks {
@@ -1050,7 +1050,7 @@ fn nesting_at_the_limit_is_checked_in_full_on_a_small_stack() {
 
 #[test]
 fn huge_attribute_counts_are_refused() {
-    let max = Limits::default().max_attributes;
+    let max = InputLimits::default().max_attributes;
     let element = |n: usize| {
         let mut text = String::from("<mission name=\"m\"");
         for i in 1..n {
@@ -1079,7 +1079,7 @@ fn repeated_duplicate_attributes_are_bounded_too() {
     let checked = check(text.as_bytes());
     let codes = codes_of(&checked);
     assert!(
-        codes.len() <= Limits::default().max_attributes,
+        codes.len() <= InputLimits::default().max_attributes,
         "{} diagnostics",
         codes.len()
     );
@@ -1120,7 +1120,7 @@ fn billion_laughs_is_refused_and_nothing_is_expanded() {
     assert!(heap < 64 * 1024, "checking took {heap} bytes of heap");
 
     // The tree holds the references as written, never expanded.
-    let (doc, _) = syntax::parse(&text, &Limits::default());
+    let (doc, _) = syntax::parse(&text, &InputLimits::default());
     for a in &doc.attributes {
         assert!(
             a.value.len() <= a.value_span.len(),
@@ -1142,7 +1142,7 @@ fn large_mission_is_clean_and_its_tree_is_small() {
     );
     assert_eq!(checked.mission.unwrap().tasks.len(), 10_000);
 
-    let (doc, diagnostics) = syntax::parse(text, &Limits::default());
+    let (doc, diagnostics) = syntax::parse(text, &InputLimits::default());
     assert!(diagnostics.is_empty());
     assert_eq!(doc.elements.len(), generated.elements);
     assert_eq!(doc.attributes.len(), generated.attributes);
@@ -1170,7 +1170,8 @@ fn large_mission_is_clean_and_its_tree_is_small() {
     );
 
     // The whole check, tree and mission and all: bounded by a small multiple of the input too.
-    let (checked, heap) = peak_heap(|| check::check_source(text, profile(), &Limits::default()));
+    let (checked, heap) =
+        peak_heap(|| check::check_source(text, profile(), &InputLimits::default()));
     assert!(checked.diagnostics.is_empty());
     let ratio = heap as f64 / text.len() as f64;
     println!("check: peak heap {heap} bytes ({ratio:.2}x the input)");

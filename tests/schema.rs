@@ -15,7 +15,7 @@ use support::{root, run, shared, temp_dir, text};
 use tml_compiler::check;
 use tml_compiler::check::schema::ELEMENTS;
 use tml_compiler::codes::{self, Code};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::syntax;
 use tml_compiler::xsd::{ENFORCED, PARTLY_ENFORCED, XML_LEVEL};
@@ -183,7 +183,7 @@ fn xml_files(dir: &Path) -> Vec<PathBuf> {
 
 /// The checker's verdict on raw bytes, as `tmlc` reads a file: the error codes, in order.
 fn checker_errors(bytes: &[u8]) -> Vec<Code> {
-    let checked = check::check_bytes(bytes, &Profile::builtin(), &Limits::default());
+    let checked = check::check_bytes(bytes, &Profile::builtin(), &InputLimits::default());
     checked
         .diagnostics
         .iter()
@@ -781,7 +781,7 @@ fn name_of(path: &Path) -> String {
 /// first or last child of each kind; each attribute removed, emptied, padded, respelt in other
 /// case and `_`, or made unknown.
 fn mutations(name: &str, source: &str) -> Vec<(String, Vec<u8>)> {
-    let (doc, _) = syntax::parse(source, &Limits::default());
+    let (doc, _) = syntax::parse(source, &InputLimits::default());
     let mut out: Vec<(String, Vec<u8>)> = Vec::new();
     let mut push =
         |what: String, text: String| out.push((format!("{name}: {what}"), text.into_bytes()));
@@ -1068,7 +1068,11 @@ fn place(name: &str, attrs: &[(&str, &str)], extra: &str) -> String {
 }
 
 fn has_message(mission: &str, message: &str) -> bool {
-    let checked = check::check_bytes(mission.as_bytes(), &Profile::builtin(), &Limits::default());
+    let checked = check::check_bytes(
+        mission.as_bytes(),
+        &Profile::builtin(),
+        &InputLimits::default(),
+    );
     checked.diagnostics.iter().any(|d| d.message == message)
 }
 

@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{self, Script};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{SourceFile, render_human};
 
@@ -57,7 +57,7 @@ fn cases() -> Vec<(String, PathBuf, Case)> {
 /// The trace of one case, or why there is none.
 fn run(path: &Path, case: &Case, options: Options) -> Result<String, String> {
     let profile = Profile::builtin();
-    let compiled = compile_source(&case.mission, &profile, &Limits::default(), options);
+    let compiled = compile_source(&case.mission, &profile, &InputLimits::default(), options);
     let Some(module) = compiled.module else {
         let name = path.display().to_string();
         let file = SourceFile {

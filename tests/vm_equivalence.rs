@@ -24,7 +24,7 @@ use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{self, Entry, Environment, ParamValue, Script, Trace};
 use tml_compiler::ir::{self, Handle, Module};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::mission::{ArgValue, LabelId, TaskId};
 use tml_compiler::profile::{ActionId, ParameterId, Profile, SkillId};
 use tml_runtime::program::{self as rt, NONE, Program, Source};
@@ -497,7 +497,12 @@ fn every_mission_runs_the_same_on_the_vm() {
         let xml =
             std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         for optimize in [false, true] {
-            let compiled = compile_source(&xml, &profile, &Limits::default(), Options { optimize });
+            let compiled = compile_source(
+                &xml,
+                &profile,
+                &InputLimits::default(),
+                Options { optimize },
+            );
             let Some(module) = compiled.module else {
                 continue;
             };
@@ -548,7 +553,7 @@ fn every_semantics_case_runs_the_same_on_the_vm() {
             let compiled = compile_source(
                 &case.mission,
                 &profile,
-                &Limits::default(),
+                &InputLimits::default(),
                 Options { optimize },
             );
             let module = compiled.module.expect("the case compiles");
@@ -597,7 +602,12 @@ fn generated_missions_run_the_same_on_the_vm() {
     let counts = RefCell::new(BTreeMap::new());
     let result = TestRunner::new(config).run(&strategy, |(spec, scripts, optimize)| {
         let xml = spec.render();
-        let compiled = compile_source(&xml, &profile, &Limits::default(), Options { optimize });
+        let compiled = compile_source(
+            &xml,
+            &profile,
+            &InputLimits::default(),
+            Options { optimize },
+        );
         let Some(module) = compiled.module else {
             return Ok(());
         };

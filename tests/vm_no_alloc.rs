@@ -10,7 +10,7 @@ use std::convert::Infallible;
 use tml_compiler::back;
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{Environment, ParamValue, Status};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::flight::{self, Limit, Observer, Stepped};
 use tml_runtime::program::{NONE, Source};
@@ -115,7 +115,7 @@ fn shipped_missions_allocate_nothing_per_step() {
     for name in ["imav2016.xml", "search_5_1.xml"] {
         let xml = std::fs::read_to_string(support::root().join("missions").join(name))
             .expect("a shipped mission");
-        let module = compile_source(&xml, &profile, &Limits::default(), Options::default())
+        let module = compile_source(&xml, &profile, &InputLimits::default(), Options::default())
             .module
             .expect("it compiles");
         let bytes = tml_runtime::binary::write(&back::emit(&module, &profile, None));

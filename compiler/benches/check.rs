@@ -20,7 +20,7 @@ use quick_xml::reader::Reader;
 use std::hint::black_box;
 use std::time::Duration;
 use tml_compiler::check;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::syntax;
 use tml_test_support::generate;
@@ -72,9 +72,9 @@ fn benches(c: &mut Criterion) {
     let profile = Profile::builtin();
     // The 10^6-task mission is about 150 MB, past the 64 MiB file limit: lift it so that every
     // size is checked the same way.
-    let limits = Limits {
+    let limits = InputLimits {
         max_file_bytes: usize::MAX,
-        ..Limits::DEFAULT
+        ..InputLimits::DEFAULT
     };
     for n in SIZES {
         let generated = generate::mission(n);

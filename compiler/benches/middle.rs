@@ -9,7 +9,7 @@
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::{analysis, check, ir, opt};
 use tml_test_support::generate;
@@ -18,9 +18,9 @@ const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 
 fn benches(c: &mut Criterion) {
     let profile = Profile::builtin();
-    let limits = Limits {
+    let limits = InputLimits {
         max_file_bytes: usize::MAX,
-        ..Limits::DEFAULT
+        ..InputLimits::DEFAULT
     };
     for n in SIZES {
         let text = generate::mission(n).text;

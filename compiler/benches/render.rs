@@ -15,7 +15,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tml_compiler::Diagnostic;
 use tml_compiler::check;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 
@@ -41,7 +41,7 @@ fn long_line(bytes: usize) -> String {
 }
 
 fn diagnostics(text: &str, expected: usize) -> Vec<Diagnostic> {
-    let limits = Limits::default();
+    let limits = InputLimits::default();
     let found = check::check_source(text, &Profile::builtin(), &limits).diagnostics;
     assert_eq!(found.len(), expected);
     found

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 use tml_compiler::format;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::syntax;
 use tml_test_support::generate;
 
@@ -66,7 +66,7 @@ fn main() {
         let mut times = [0.0; 4];
         for (i, text) in [&canonical, &messy].into_iter().enumerate() {
             let t = Instant::now();
-            let (doc, _) = syntax::parse(text, &Limits::DEFAULT);
+            let (doc, _) = syntax::parse(text, &InputLimits::DEFAULT);
             times[2 * i] = t.elapsed().as_secs_f64();
             assert!(doc.well_formed);
             drop(doc);

@@ -4,7 +4,7 @@
 //! `cargo run --release -p tml-compiler --example middle -- TASKS [RUNS]`
 
 use std::time::Instant;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::{analysis, check, ir, opt};
 use tml_test_support::generate;
@@ -18,9 +18,9 @@ fn main() {
     let runs: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(5);
     let text = generate::mission(n).text;
     let profile = Profile::builtin();
-    let limits = Limits {
+    let limits = InputLimits {
         max_file_bytes: usize::MAX,
-        ..Limits::DEFAULT
+        ..InputLimits::DEFAULT
     };
     const STAGES: [&str; 5] = ["check", "lower", "validate", "analyse", "optimize"];
     let mut best = [f64::MAX; 5];

@@ -31,7 +31,7 @@ fn main() {
         .expect("usage: ratio TASKS [RUNS]");
     let text = generate::mission(n).text;
     let profile = tml_compiler::profile::Profile::builtin();
-    let limits = tml_compiler::limits::Limits {
+    let limits = tml_compiler::limits::InputLimits {
         max_file_bytes: usize::MAX,
         ..Default::default()
     };

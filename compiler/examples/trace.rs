@@ -3,7 +3,7 @@
 
 use tml_compiler::compile::{Options, compile_source};
 use tml_compiler::interp::{self, Script};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 
 fn main() {
@@ -13,7 +13,7 @@ fn main() {
     let compiled = compile_source(
         &source,
         &profile,
-        &Limits::default(),
+        &InputLimits::default(),
         Options { optimize: false },
     );
     let Some(module) = compiled.module else {

@@ -4,7 +4,7 @@
 use crate::check::{self, Checked};
 use crate::diagnostic::{self, Diagnostic};
 use crate::ir::{self, Module};
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 use crate::{analysis, feasibility, opt};
 use tml_vehicle::world::World;
@@ -47,7 +47,7 @@ impl Compiled {
 pub fn compile_bytes(
     bytes: &[u8],
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     options: Options,
 ) -> Compiled {
     compile_bytes_in(bytes, profile, limits, options, Feasibility::Off)
@@ -56,7 +56,7 @@ pub fn compile_bytes(
 pub fn compile_source(
     source: &str,
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     options: Options,
 ) -> Compiled {
     compile_source_in(source, profile, limits, options, Feasibility::Off)
@@ -66,7 +66,7 @@ pub fn compile_source(
 pub fn compile_bytes_in(
     bytes: &[u8],
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     options: Options,
     feasibility: Feasibility<'_>,
 ) -> Compiled {
@@ -79,7 +79,7 @@ pub fn compile_bytes_in(
 pub fn compile_source_in(
     source: &str,
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     options: Options,
     feasibility: Feasibility<'_>,
 ) -> Compiled {
@@ -91,7 +91,7 @@ fn middle(
     checked: Checked,
     source: &str,
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     options: Options,
     feasibility: Feasibility<'_>,
 ) -> Compiled {

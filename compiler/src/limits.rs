@@ -1,4 +1,4 @@
-//! Limits on untrusted input, each with its own diagnostic.
+//! InputLimits on untrusted input, each with its own diagnostic.
 //!
 //! They bound the work and memory a hostile file can cause: the file is read whole (so memory is
 //! at most the file plus a tree of a few words per element), nesting is bounded so that no pass
@@ -6,7 +6,7 @@
 //! duplicate check stays linear; the graph checks follow a bounded number of event edges.
 
 #[derive(Clone, Copy, Debug)]
-pub struct Limits {
+pub struct InputLimits {
     /// Largest accepted file, in bytes (TML0007).
     pub max_file_bytes: usize,
     /// Deepest element nesting, the root counting as depth 1 (TML0006).
@@ -19,8 +19,8 @@ pub struct Limits {
     pub max_event_watch: usize,
 }
 
-impl Limits {
-    pub const DEFAULT: Limits = Limits {
+impl InputLimits {
+    pub const DEFAULT: InputLimits = InputLimits {
         max_file_bytes: 64 * 1024 * 1024,
         max_depth: 128,
         max_attributes: 64,
@@ -28,8 +28,8 @@ impl Limits {
     };
 }
 
-impl Default for Limits {
+impl Default for InputLimits {
     fn default() -> Self {
-        Limits::DEFAULT
+        InputLimits::DEFAULT
     }
 }

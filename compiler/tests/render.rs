@@ -15,7 +15,7 @@ use std::ops::Range;
 use tml_compiler::check::{self, Checked};
 use tml_compiler::codes;
 use tml_compiler::diagnostic::{Applicability, Edit};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, HumanOptions, SourceFile};
 use tml_compiler::{Diagnostic, Span};
@@ -52,7 +52,7 @@ fn one_line(parts: &[&str]) -> String {
 }
 
 fn checked(text: &str) -> Checked {
-    check::check_source(text, &Profile::builtin(), &Limits::default())
+    check::check_source(text, &Profile::builtin(), &InputLimits::default())
 }
 
 fn human(text: &str, diagnostics: &[Diagnostic]) -> String {

@@ -111,7 +111,11 @@ pub fn middle_violation(
     if let Err(e) = ir::validate(&module, profile) {
         return Some(format!("lowering: {e}"));
     }
-    for d in analysis::analyse(&module, profile, &tml_compiler::limits::Limits::default()) {
+    for d in analysis::analyse(
+        &module,
+        profile,
+        &tml_compiler::limits::InputLimits::default(),
+    ) {
         if d.primary.span.end as usize > input_len {
             return Some(format!("{} points past the input", d.code));
         }

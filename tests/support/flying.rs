@@ -2,7 +2,7 @@
 
 use std::convert::Infallible;
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_runtime::Verified;
 use tml_runtime::flight::{self, Finish, Limit, Observer};
@@ -14,7 +14,7 @@ use tml_vehicle::world::World;
 /// A mission of tasks (each `(name, action xml)`) and event handlers, compiled and verified.
 pub fn compile(xml: &str) -> Verified {
     let profile = Profile::builtin();
-    let compiled = compile_source(xml, &profile, &Limits::default(), Options::default());
+    let compiled = compile_source(xml, &profile, &InputLimits::default(), Options::default());
     let Some(module) = compiled.module else {
         panic!("does not compile: {:#?}\n{xml}", compiled.diagnostics);
     };

@@ -13,7 +13,7 @@ pub use tml_test_support::skip::{notice, shared, shared_path, skip, under_ci};
 
 use std::path::{Path, PathBuf};
 use tml_compiler::check::{self, Checked};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 
@@ -64,7 +64,7 @@ pub fn temp_dir(prefix: &str, test: &str) -> PathBuf {
 
 pub fn check_file(path: &Path) -> (String, Checked) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
-    let checked = check::check_bytes(&bytes, &Profile::builtin(), &Limits::default());
+    let checked = check::check_bytes(&bytes, &Profile::builtin(), &InputLimits::default());
     (String::from_utf8_lossy(&bytes).into_owned(), checked)
 }
 

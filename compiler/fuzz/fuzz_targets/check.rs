@@ -9,7 +9,7 @@
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 use tml_compiler::check;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_test_support::invariants;
 
@@ -19,7 +19,7 @@ fn profile() -> &'static Profile {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let checked = check::check_bytes(data, profile(), &Limits::default());
+    let checked = check::check_bytes(data, profile(), &InputLimits::default());
     if let Some(violation) = invariants::violation(data, &checked, profile()) {
         panic!("{violation}");
     }

@@ -17,7 +17,7 @@ use tml_compiler::compile::Feasibility;
 use tml_compiler::diagnostic::{Applicability, Diagnostic, Edit, Suggestion};
 use tml_compiler::fix;
 use tml_compiler::levels::Levels;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 
 pub const FIX_ALL: lsp::CodeActionKind = lsp::CodeActionKind::new("source.fixAll.tml");
 
@@ -177,7 +177,7 @@ fn fix_document(r: &Request) -> Option<(usize, lsp::WorkspaceEdit)> {
         .as_ref()
         .map_or(Feasibility::WithoutWorld, Feasibility::In);
     let text = r.text.as_str();
-    let limits = Limits::default();
+    let limits = InputLimits::default();
     let fixed = fix::fix_with_levels(text, &r.setup.profile, &limits, feasibility, r.levels);
     if fixed.text == text {
         return None;

@@ -26,7 +26,7 @@ use tml_compiler::compile::{self, Feasibility, Options};
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::format;
 use tml_compiler::levels::Levels;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 
 /// The pause in typing after which a mission is checked again, unless the settings say otherwise.
 pub const DEBOUNCE: Duration = Duration::from_millis(150);
@@ -565,7 +565,7 @@ impl Server {
             .as_ref()
             .map_or(Feasibility::WithoutWorld, Feasibility::In);
         let options = Options { optimize: false };
-        let limits = Limits::default();
+        let limits = InputLimits::default();
         let compiled = compile::compile_source_in(
             doc.text.as_str(),
             &setup.profile,

@@ -20,14 +20,14 @@ mod tree;
 use crate::codes;
 use crate::diagnostic::{self, Diagnostic};
 use crate::ir::{EventTransition, Handle, Module};
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 use cfg::Cfg;
 use dead_tasks::Dead;
 use tree::{Skills, Tree};
 
 /// Every finding about the lowered mission, in source order.
-pub fn analyse(module: &Module, profile: &Profile, limits: &Limits) -> Vec<Diagnostic> {
+pub fn analyse(module: &Module, profile: &Profile, limits: &InputLimits) -> Vec<Diagnostic> {
     let tree = Tree::new(module);
     let skills = Skills::new(module, profile, &tree);
     let task_clashes: Vec<_> = tree
@@ -99,7 +99,7 @@ fn watched(module: &Module, tree: &Tree) -> Vec<(Handle<EventTransition>, usize)
 fn skipped(
     module: &Module,
     watched: &[(Handle<EventTransition>, usize)],
-    limits: &Limits,
+    limits: &InputLimits,
 ) -> Diagnostic {
     let total: usize = watched.iter().map(|(_, n)| n).sum();
     let (widest, leaves) = watched
@@ -125,7 +125,7 @@ fn skipped(
 #[cfg(test)]
 mod tests {
     use crate::compile::{Options, compile_source};
-    use crate::limits::Limits;
+    use crate::limits::InputLimits;
     use crate::profile::Profile;
 
     /// The graph findings for a mission: code and primary text.
@@ -133,7 +133,7 @@ mod tests {
         let compiled = compile_source(
             text,
             &Profile::builtin(),
-            &Limits::default(),
+            &InputLimits::default(),
             Options::default(),
         );
         assert!(compiled.module.is_some(), "{:?}", compiled.diagnostics);

@@ -464,7 +464,7 @@ pub fn describe(module: &Module, profile: &Profile, c: Handle<Condition>) -> Str
 mod tests {
     use super::*;
     use crate::check;
-    use crate::limits::Limits;
+    use crate::limits::InputLimits;
 
     /// The contradiction in the first task's guard of a mission with these conditions.
     fn found(conditions: &str) -> Option<(String, Option<String>)> {
@@ -473,7 +473,7 @@ mod tests {
             "<mission name=\"m\"><task name=\"t\">{conditions}<action name=\"WAIT\"><argument name=\"duration\" value=\"1\"/></action></task>\
              <task name=\"w\"><action name=\"MEMORIZE_POINT\"><argument name=\"coordinates\" label=\"L\"/></action></task></mission>"
         );
-        let checked = check::check_source(&text, &profile, &Limits::default());
+        let checked = check::check_source(&text, &profile, &InputLimits::default());
         let mission = checked.mission.expect("the test mission checks");
         let module = crate::ir::lower(&mission, &profile);
         let guard = module.states[Handle::new(1)].guard.clone();

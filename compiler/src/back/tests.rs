@@ -2,7 +2,7 @@ use super::{DebugInput, emit};
 use crate::LineIndex;
 use crate::compile::{Options, compile_source};
 use crate::ir::{self, Module, StateKind};
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 use tml_runtime::program::{self as rt, NONE, Program};
 
@@ -38,7 +38,12 @@ const CONSTANTS: &str = r#"<mission name="Constants">
 </mission>"#;
 
 fn module(source: &str, optimize: bool, profile: &Profile) -> Module {
-    let compiled = compile_source(source, profile, &Limits::default(), Options { optimize });
+    let compiled = compile_source(
+        source,
+        profile,
+        &InputLimits::default(),
+        Options { optimize },
+    );
     compiled.module.expect("the mission compiles")
 }
 

@@ -17,7 +17,7 @@ mod tasks;
 use crate::codes;
 use crate::diagnostic::{self, Applicability, Diagnostic, Edit};
 use crate::layout::Layout;
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::mission::{Event, Label, LabelId, Mission, Task, TaskId};
 use crate::profile::Profile;
 use crate::span::Span;
@@ -49,14 +49,14 @@ impl Checked {
 }
 
 /// Reads, parses and checks raw bytes.
-pub fn check_bytes(bytes: &[u8], profile: &Profile, limits: &Limits) -> Checked {
+pub fn check_bytes(bytes: &[u8], profile: &Profile, limits: &InputLimits) -> Checked {
     match syntax::decode(bytes, limits) {
         Ok(source) => check_source(source, profile, limits),
         Err(d) => Checked::new(None, vec![*d]),
     }
 }
 
-pub fn check_source(source: &str, profile: &Profile, limits: &Limits) -> Checked {
+pub fn check_source(source: &str, profile: &Profile, limits: &InputLimits) -> Checked {
     let (doc, mut diagnostics) = syntax::parse(source, limits);
     let mut mission = None;
     if doc.well_formed {

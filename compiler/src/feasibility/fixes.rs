@@ -9,14 +9,14 @@ use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Suggestion};
 use crate::fix::indent::{self, Child, Place};
 use crate::layout::Layout;
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 use crate::span::Span;
 use crate::syntax::{self, ElementId};
 use std::collections::BTreeMap;
 
 /// Attaches the fixes to `found`, the findings on the mission read from `source`.
-pub fn attach(found: &mut [Diagnostic], source: &str, profile: &Profile, limits: &Limits) {
+pub fn attach(found: &mut [Diagnostic], source: &str, profile: &Profile, limits: &InputLimits) {
     if !found
         .iter()
         .any(|d| d.code == codes::STRAIGHT_INTO_OBSTACLE)

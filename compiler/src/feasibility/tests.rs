@@ -1,7 +1,7 @@
 //! The checks on the section 5.1 mission; `tests/feasibility_checks.rs` has one mission per code.
 
 use crate::compile::{Feasibility, Options, compile_source_in};
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 use tml_vehicle::world::default_world;
 
@@ -11,7 +11,7 @@ pub(super) fn in_default_world(text: &str) -> Vec<crate::Diagnostic> {
     let compiled = compile_source_in(
         text,
         &Profile::builtin(),
-        &Limits::default(),
+        &InputLimits::default(),
         Options::default(),
         Feasibility::In(&world),
     );

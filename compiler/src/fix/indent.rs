@@ -147,7 +147,7 @@ pub fn insert_children(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::limits::Limits;
+    use crate::limits::InputLimits;
 
     fn apply(source: &str, edit: &Edit) -> String {
         let mut out = source.to_string();
@@ -157,7 +157,7 @@ mod tests {
 
     /// `text` inserted into the first element named `parent` of `source`.
     fn inserted(source: &str, parent: &str, place: Place) -> String {
-        let (doc, diagnostics) = crate::syntax::parse(source, &Limits::default());
+        let (doc, diagnostics) = crate::syntax::parse(source, &InputLimits::default());
         assert!(diagnostics.is_empty(), "{diagnostics:?}");
         let id = (0..doc.elements.len())
             .map(|i| ElementId(i as u32))
@@ -242,7 +242,7 @@ mod tests {
     #[test]
     fn placeholders_follow_their_child() {
         let source = "<a>\n  <b/>\n</a>";
-        let (doc, _) = crate::syntax::parse(source, &Limits::default());
+        let (doc, _) = crate::syntax::parse(source, &InputLimits::default());
         let layout = Layout::of(source);
         let children = [
             Child::new("<x/>"),

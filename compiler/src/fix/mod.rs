@@ -20,7 +20,7 @@ use crate::codes::Code;
 use crate::compile::{self, Feasibility, Options};
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::levels::Levels;
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::line_diff;
 use crate::profile::Profile;
 use crate::span::Span;
@@ -249,7 +249,7 @@ fn kind(code: Code) -> Kind {
 }
 
 /// Checks `text` with `profile`, as `tmlc --check` would with the same profile and world.
-fn read(text: &str, profile: &Profile, limits: &Limits, feasibility: Feasibility) -> Reading {
+fn read(text: &str, profile: &Profile, limits: &InputLimits, feasibility: Feasibility) -> Reading {
     let compiled = compile::compile_source_in(
         text,
         profile,
@@ -312,7 +312,7 @@ fn worse(before: &Reading, after: &Reading) -> Option<Worse> {
 pub fn fix(
     source: &str,
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     feasibility: Feasibility<'_>,
 ) -> Fixed {
     fix_with_levels(source, profile, limits, feasibility, &Levels::default())
@@ -323,7 +323,7 @@ pub fn fix(
 pub fn fix_with_levels(
     source: &str,
     profile: &Profile,
-    limits: &Limits,
+    limits: &InputLimits,
     feasibility: Feasibility<'_>,
     levels: &Levels,
 ) -> Fixed {

@@ -24,7 +24,7 @@ mod tests;
 use crate::codes;
 use crate::diagnostic::{self, Diagnostic, Edit};
 use crate::layout::line_ending;
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::span::Span;
 use crate::syntax;
 use print::Printer;
@@ -85,7 +85,7 @@ fn without_blank_edges(text: &str, mut start: usize, mut end: usize) -> Span {
 
 /// The tree of a well-formed text, or the parser's diagnostics.
 fn read(text: &str) -> Result<tree::Tree<'_>, Vec<Diagnostic>> {
-    let (doc, mut diagnostics) = syntax::parse(text, &Limits::DEFAULT);
+    let (doc, mut diagnostics) = syntax::parse(text, &InputLimits::DEFAULT);
     if !doc.well_formed {
         diagnostic::sort(&mut diagnostics);
         return Err(diagnostics);

@@ -57,7 +57,7 @@ fn the_formatter_reads_as_a_mission_what_the_checker_reads_as_one() {
     for text in texts {
         let Ok(tree) = read(&text) else { continue };
         let Some(root) = tree.root else { continue };
-        let checked = check::check_source(&text, &profile, &Limits::DEFAULT);
+        let checked = check::check_source(&text, &profile, &InputLimits::DEFAULT);
         let checker = !checked
             .diagnostics
             .iter()
@@ -130,7 +130,7 @@ fn children_that_name_labels_keep_their_order() {
     let profile = Profile::builtin();
     let machine = |text: &str| {
         let compiled =
-            compile::compile_source(text, &profile, &Limits::DEFAULT, Options::default());
+            compile::compile_source(text, &profile, &InputLimits::DEFAULT, Options::default());
         let codes: Vec<Code> = compiled.diagnostics.iter().map(|d| d.code).collect();
         let module = compiled.module.unwrap_or_else(|| panic!("{codes:?}"));
         crate::ir::text::print(&module, &profile)

@@ -256,7 +256,7 @@ pub(super) mod tests {
     use super::print;
     use crate::compile::{Options, compile_source};
     use crate::ir::{Condition, Module};
-    use crate::limits::Limits;
+    use crate::limits::InputLimits;
     use crate::mission::TaskId;
     use crate::profile::Profile;
 
@@ -327,7 +327,7 @@ pub(super) mod tests {
         let compiled = compile_source(
             SAMPLE,
             profile,
-            &Limits::default(),
+            &InputLimits::default(),
             Options { optimize: false },
         );
         let errors: Vec<_> = compiled

@@ -3,13 +3,13 @@
 
 use crate::interp::{self, Script};
 use crate::ir::{self, Handle, Module, State};
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::profile::Profile;
 
 /// The mission checked and lowered, not optimized; panics on a mission with errors.
 pub fn compile(source: &str) -> (Module, Profile) {
     let profile = Profile::builtin();
-    let checked = crate::check::check_source(source, &profile, &Limits::default());
+    let checked = crate::check::check_source(source, &profile, &InputLimits::default());
     let mission = checked
         .mission
         .unwrap_or_else(|| panic!("the test mission has errors: {:#?}", checked.diagnostics));

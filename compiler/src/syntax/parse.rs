@@ -4,7 +4,7 @@ use super::{Attribute, Document, Element, ElementId, Link};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic, Edit};
 use crate::layout::Layout;
-use crate::limits::Limits;
+use crate::limits::InputLimits;
 use crate::span::Span;
 use quick_xml::errors::{Error as XmlError, SyntaxError};
 use quick_xml::escape::{EscapeError, unescape};
@@ -13,14 +13,14 @@ use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 
 /// Checks the size and the encoding of raw bytes before any parsing.
-pub fn decode<'a>(bytes: &'a [u8], limits: &Limits) -> Result<&'a str, Box<Diagnostic>> {
+pub fn decode<'a>(bytes: &'a [u8], limits: &InputLimits) -> Result<&'a str, Box<Diagnostic>> {
     if bytes.len() > limits.max_file_bytes {
         return Err(Box::new(too_large(bytes.len(), limits)));
     }
     std::str::from_utf8(bytes).map_err(|e| Box::new(invalid_utf8(bytes, e)))
 }
 
-fn too_large(len: usize, limits: &Limits) -> Diagnostic {
+fn too_large(len: usize, limits: &InputLimits) -> Diagnostic {
     Diagnostic::new(
         codes::TOO_LARGE,
         format!(
@@ -58,7 +58,7 @@ fn hex(bytes: &[u8]) -> String {
 }
 
 /// Parses the whole text; never fails, every problem becomes a diagnostic.
-pub fn parse<'a>(source: &'a str, limits: &Limits) -> (Document<'a>, Vec<Diagnostic>) {
+pub fn parse<'a>(source: &'a str, limits: &InputLimits) -> (Document<'a>, Vec<Diagnostic>) {
     let mut parser = Parser {
         source,
         limits,
@@ -109,7 +109,7 @@ struct Open {
 
 struct Parser<'a, 'l> {
     source: &'a str,
-    limits: &'l Limits,
+    limits: &'l InputLimits,
     doc: Document<'a>,
     stack: Vec<Open>,
     diagnostics: Vec<Diagnostic>,

@@ -369,7 +369,7 @@ impl<'a> Tree<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::limits::Limits;
+    use crate::limits::InputLimits;
     use crate::syntax::{ElementId, parse};
 
     #[test]
@@ -416,7 +416,7 @@ mod tests {
                 let Ok(text) = std::fs::read_to_string(&path) else {
                     continue;
                 };
-                let (doc, _) = parse(&text, &Limits::default());
+                let (doc, _) = parse(&text, &InputLimits::default());
                 if !doc.well_formed {
                     continue;
                 }

@@ -203,7 +203,7 @@ mod tests {
         use crate::syntax::{self, Document, ElementId};
         use std::collections::BTreeMap;
         let text = generate(&Profile::builtin());
-        let (doc, diagnostics) = syntax::parse(&text, &crate::limits::Limits::default());
+        let (doc, diagnostics) = syntax::parse(&text, &crate::limits::InputLimits::default());
         assert!(doc.well_formed, "{diagnostics:?}");
         let attr = |el: ElementId, name: &str| {
             doc.attribute(el, name)

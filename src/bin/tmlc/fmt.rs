@@ -13,7 +13,7 @@ use std::io::Read;
 use std::path::Path;
 use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::format;
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::render::SourceFile;
 use tml_compiler::syntax;
 
@@ -99,7 +99,7 @@ impl Run<'_> {
 
     fn stdin(&mut self) -> Result<Outcome, Stop> {
         let mut bytes = Vec::new();
-        let cap = Limits::DEFAULT.max_file_bytes as u64 + 1;
+        let cap = InputLimits::DEFAULT.max_file_bytes as u64 + 1;
         if let Err(e) = std::io::stdin().take(cap).read_to_end(&mut bytes) {
             return Ok(self.failed(&format!("cannot read standard input: {e}")));
         }
@@ -155,7 +155,7 @@ impl Run<'_> {
     /// The text and its formatted form, or `None` once the reasons it cannot be formatted are
     /// reported.
     fn formatted<'b>(&mut self, name: &str, bytes: &'b [u8]) -> Option<(&'b str, String)> {
-        let result = syntax::decode(bytes, &Limits::DEFAULT)
+        let result = syntax::decode(bytes, &InputLimits::DEFAULT)
             .map_err(|d| vec![*d])
             .and_then(|text| format::format(text).map(|out| (text, out)));
         match result {
@@ -184,7 +184,7 @@ impl Run<'_> {
 fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     std::fs::File::open(path)?
-        .take(Limits::DEFAULT.max_file_bytes as u64 + 1)
+        .take(InputLimits::DEFAULT.max_file_bytes as u64 + 1)
         .read_to_end(&mut bytes)?;
     Ok(bytes)
 }

@@ -29,7 +29,7 @@ use tml_compiler::diagnostic::Diagnostic;
 use tml_compiler::feasibility;
 use tml_compiler::ir;
 use tml_compiler::levels::{Levels, Setting};
-use tml_compiler::limits::Limits;
+use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::{self, Profile};
 use tml_compiler::project;
 use tml_compiler::render::SourceFile;
@@ -451,7 +451,7 @@ struct Session<'c> {
     reporter: Reporter,
     /// `-A`, `-W` and `-D`, applied to every mission's diagnostics.
     levels: Levels,
-    limits: Limits,
+    limits: InputLimits,
     profile: Option<Rc<Profile>>,
     world: Option<Rc<World>>,
     /// By project file: its profile and world, or None when it has problems (reported), and
@@ -509,7 +509,7 @@ impl<'c> Session<'c> {
             cli,
             reporter,
             levels,
-            limits: Limits::default(),
+            limits: InputLimits::default(),
             profile,
             world,
             projects: BTreeMap::new(),
@@ -790,7 +790,7 @@ fn stdin_once<S: AsRef<str>>(files: &[S]) -> Result<(), Stop> {
 }
 
 /// Reads the mission, refusing more than the size limit without reading it all.
-fn read_input(file: &str, limits: &Limits) -> Result<(String, Vec<u8>), Stop> {
+fn read_input(file: &str, limits: &InputLimits) -> Result<(String, Vec<u8>), Stop> {
     let cap = limits.max_file_bytes as u64 + 1;
     let mut bytes = Vec::new();
     if file == "-" {

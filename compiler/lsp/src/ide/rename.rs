@@ -247,7 +247,7 @@ mod tests {
     use super::*;
     use crate::ide::references::tests::MISSION;
     use tml_compiler::compile::{self, Feasibility, Options};
-    use tml_compiler::limits::Limits;
+    use tml_compiler::limits::InputLimits;
 
     fn apply(text: &str, edits: &[Edit]) -> String {
         let mut out = text.to_string();
@@ -271,7 +271,7 @@ mod tests {
         let compiled = compile::compile_source_in(
             text,
             &Profile::builtin(),
-            &Limits::default(),
+            &InputLimits::default(),
             Options { optimize: false },
             Feasibility::WithoutWorld,
         );
