@@ -3,6 +3,7 @@
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use tml_vehicle::spec;
 use toml::Spanned;
 
 #[derive(Deserialize)]
@@ -223,26 +224,67 @@ pub enum ParamType {
     Task,
 }
 
-/// `[vehicle]`: every key optional, each defaulting to the built-in vehicle's
-/// ([`super::Vehicle`] documents units and meaning). Values keep their spans for range errors.
-#[derive(Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// `[vehicle]`: the keys of `tml_vehicle::spec` a profile may give, every one optional (the
+/// table's default when left out). Values keep their spans for range errors.
+#[derive(Default)]
 pub struct VehicleDef {
-    pub max_speed: Option<Spanned<f64>>,
-    pub max_acceleration: Option<Spanned<f64>>,
-    pub max_climb_rate: Option<Spanned<f64>>,
-    pub max_descent_rate: Option<Spanned<f64>>,
-    pub radius: Option<Spanned<f64>>,
-    pub clearance: Option<Spanned<f64>>,
-    pub takeoff_altitude: Option<Spanned<f64>>,
-    pub drain_per_metre: Option<Spanned<f64>>,
-    pub drain_per_second: Option<Spanned<f64>>,
-    pub drain_per_skill_second: Option<Spanned<f64>>,
-    pub drain_per_item_second: Option<Spanned<f64>>,
-    pub reserve: Option<Spanned<f64>>,
-    pub max_altitude: Option<Spanned<f64>>,
+    /// The numbers given, by key name.
+    pub numbers: BTreeMap<&'static str, Spanned<f64>>,
     pub geofence: Option<GeofenceDef>,
-    pub action_timeout: Option<Spanned<f64>>,
+}
+
+impl<'de> Deserialize<'de> for VehicleDef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(VehicleVisitor)
+    }
+}
+
+struct VehicleVisitor;
+
+impl<'de> serde::de::Visitor<'de> for VehicleVisitor {
+    type Value = VehicleDef;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a table of the vehicle's limits")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<VehicleDef, A::Error> {
+        let mut def = VehicleDef::default();
+        while let Some(VehicleKey(key)) = map.next_key()? {
+            match key.value {
+                spec::Value::Number(_) => {
+                    def.numbers.insert(key.name, map.next_value()?);
+                }
+                spec::Value::Fence => def.geofence = Some(map.next_value()?),
+            }
+        }
+        Ok(def)
+    }
+}
+
+/// A key a profile may give, or serde's unknown-field error listing them all.
+struct VehicleKey(&'static spec::Key);
+
+impl<'de> Deserialize<'de> for VehicleKey {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_identifier(VehicleKeyVisitor)
+    }
+}
+
+struct VehicleKeyVisitor;
+
+impl serde::de::Visitor<'_> for VehicleKeyVisitor {
+    type Value = VehicleKey;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a key of `[vehicle]`")
+    }
+
+    fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<VehicleKey, E> {
+        spec::profile_key(name)
+            .map(VehicleKey)
+            .ok_or_else(|| E::unknown_field(name, spec::profile_names()))
+    }
 }
 
 /// `geofence = { x = [min, max], y = [min, max] }`, in metres.

@@ -4,9 +4,9 @@
 //!
 //! They live in the profile because they describe the vehicle, as its vocabulary does; the world
 //! file describes the room. Each defaults to the built-in AR.Drone 2.0's value, which is also the
-//! simulator's default (`sim/src/world/defaults.rs`; `tests/vehicle_defaults.rs` holds them
-//! equal), so that a mission checked with the built-in profile and flown in the default world
-//! agree.
+//! simulator's default: both come from `tml_vehicle::spec`'s one table of keys, so that a
+//! mission checked with the built-in profile and flown in the default world agree
+//! (`tests/vehicle_defaults.rs` holds the built-in profile and the docs to the table).
 
 /// The profile's `[vehicle]` is read straight into the checker's parameters, so that the two
 /// cannot drift apart: [`Vehicle`] is `tml_vehicle::feasibility::Limits`, whose fields document

@@ -1,141 +1,31 @@
 //! Reading `[vehicle]`: a key left out takes the built-in vehicle's value, and a key given is
 //! range-checked, since a zero top speed or a reserve of 120 % would make every feasibility
 //! check meaningless. Each value out of range is TML0702 on the value, with the built-in
-//! vehicle's value as help.
+//! vehicle's value as help. The keys, their rules and defaults are `tml_vehicle::spec`'s, which
+//! a world's `[vehicle]` and `[battery]` read too: a key both may give is checked alike.
 
 use super::file::{GeofenceDef, Pair, VehicleDef};
 use super::load::span_of;
 use super::{Geofence, Vehicle};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic};
+use tml_vehicle::spec::{self, Number};
 use toml::Spanned;
-
-/// What a key's value must be.
-#[derive(Clone, Copy)]
-enum Rule {
-    Positive,
-    NonNegative,
-    /// A percentage that leaves something to fly on: at least 0, below 100.
-    Reserve,
-}
-
-impl Rule {
-    fn holds(self, v: f64) -> bool {
-        v.is_finite()
-            && match self {
-                Rule::Positive => v > 0.0,
-                Rule::NonNegative => v >= 0.0,
-                Rule::Reserve => (0.0..100.0).contains(&v),
-            }
-    }
-
-    fn wants(self) -> &'static str {
-        match self {
-            Rule::Positive => "greater than 0",
-            Rule::NonNegative => "0 or more",
-            Rule::Reserve => "at least 0 and less than 100",
-        }
-    }
-}
 
 /// The vehicle a profile describes; diagnostics for its values go to `out`.
 pub(super) fn vehicle(def: Option<VehicleDef>, out: &mut Vec<Diagnostic>) -> Vehicle {
     let def = def.unwrap_or_default();
     let before = out.len();
-    let d = Vehicle::default();
-    let fence = def.geofence.as_ref().and_then(|g| geofence(out, g));
-    let mut read = |key: &str, given: &Option<Spanned<f64>>, rule: Rule, unit: &str, default| {
-        number(out, key, given, rule, unit, default)
-    };
-    let vehicle = Vehicle {
-        max_speed: read(
-            "max_speed",
-            &def.max_speed,
-            Rule::Positive,
-            "m/s",
-            d.max_speed,
-        ),
-        max_acceleration: read(
-            "max_acceleration",
-            &def.max_acceleration,
-            Rule::Positive,
-            "m/s^2",
-            d.max_acceleration,
-        ),
-        climb_rate: read(
-            "max_climb_rate",
-            &def.max_climb_rate,
-            Rule::Positive,
-            "m/s",
-            d.climb_rate,
-        ),
-        descent_rate: read(
-            "max_descent_rate",
-            &def.max_descent_rate,
-            Rule::Positive,
-            "m/s",
-            d.descent_rate,
-        ),
-        radius: read("radius", &def.radius, Rule::Positive, "m", d.radius),
-        clearance: read(
-            "clearance",
-            &def.clearance,
-            Rule::NonNegative,
-            "m",
-            d.clearance,
-        ),
-        takeoff_altitude: read(
-            "takeoff_altitude",
-            &def.takeoff_altitude,
-            Rule::Positive,
-            "m",
-            d.takeoff_altitude,
-        ),
-        drain_per_metre: read(
-            "drain_per_metre",
-            &def.drain_per_metre,
-            Rule::NonNegative,
-            "%/m",
-            d.drain_per_metre,
-        ),
-        drain_per_second: read(
-            "drain_per_second",
-            &def.drain_per_second,
-            Rule::NonNegative,
-            "%/s",
-            d.drain_per_second,
-        ),
-        drain_per_skill_second: read(
-            "drain_per_skill_second",
-            &def.drain_per_skill_second,
-            Rule::NonNegative,
-            "%/s",
-            d.drain_per_skill_second,
-        ),
-        drain_per_item_second: read(
-            "drain_per_item_second",
-            &def.drain_per_item_second,
-            Rule::NonNegative,
-            "%/s",
-            d.drain_per_item_second,
-        ),
-        reserve: read("reserve", &def.reserve, Rule::Reserve, "%", d.reserve),
-        max_altitude: read(
-            "max_altitude",
-            &def.max_altitude,
-            Rule::Positive,
-            "m",
-            d.max_altitude,
-        ),
-        geofence: fence,
-        action_timeout: read(
-            "action_timeout",
-            &def.action_timeout,
-            Rule::Positive,
-            "s",
-            d.action_timeout,
-        ),
-    };
+    let mut vehicle = Vehicle::default();
+    for (key, n) in spec::numbers() {
+        let (Some(field), Some(given)) = (n.place.limits(), def.numbers.get(key.name)) else {
+            continue;
+        };
+        if let Some(v) = number(out, key, n, given) {
+            *field(&mut vehicle) = v;
+        }
+    }
+    vehicle.geofence = def.geofence.as_ref().and_then(|g| geofence(out, g));
     // A value out of range was replaced by the default: comparing it with others would mislead.
     if out.len() == before {
         ceiling(out, &def, &vehicle);
@@ -143,38 +33,37 @@ pub(super) fn vehicle(def: Option<VehicleDef>, out: &mut Vec<Diagnostic>) -> Veh
     vehicle
 }
 
-/// One key's value: the default when absent or out of range (and then a diagnostic).
+/// One key's value if it is in range; otherwise a diagnostic, and the default stays.
 fn number(
     out: &mut Vec<Diagnostic>,
-    key: &str,
-    given: &Option<Spanned<f64>>,
-    rule: Rule,
-    unit: &str,
-    default: f64,
-) -> f64 {
-    let Some(given) = given else {
-        return default;
-    };
+    key: &spec::Key,
+    n: &Number,
+    given: &Spanned<f64>,
+) -> Option<f64> {
     let v = *given.get_ref();
-    if rule.holds(v) {
-        return v;
+    if n.rule.holds(v) {
+        return Some(v);
     }
     let finite = if v.is_finite() {
         ""
     } else {
         "a finite number "
     };
+    let (name, default, unit) = (key.name, n.default, key.unit);
     out.push(
         Diagnostic::new(
             codes::PROFILE_INVALID,
-            format!("vehicle `{key}` ({v}) must be {finite}{}", rule.wants()),
+            format!(
+                "vehicle `{name}` ({v}) must be {finite}{}",
+                n.rule.describe()
+            ),
             span_of(given),
         )
         .with_help(format!(
-            "the built-in vehicle has `{key} = {default:?}` ({unit})"
+            "the built-in vehicle has `{name} = {default:?}` ({unit})"
         )),
     );
-    default
+    None
 }
 
 /// The fence, if both of its ranges run from a minimum to a greater maximum.
@@ -218,13 +107,13 @@ fn ceiling(out: &mut Vec<Diagnostic>, def: &VehicleDef, v: &Vehicle) {
     }
     // The defaults agree, so at least one of the three was given: point at the ceiling first.
     let given = [
-        (&def.max_altitude, "the ceiling"),
-        (&def.takeoff_altitude, "the take-off altitude"),
-        (&def.radius, "the radius"),
+        ("max_altitude", "the ceiling"),
+        ("takeoff_altitude", "the take-off altitude"),
+        ("radius", "the radius"),
     ];
     let mut spans = given
         .iter()
-        .filter_map(|(s, what)| s.as_ref().map(|s| (span_of(s), *what)));
+        .filter_map(|(key, what)| def.numbers.get(key).map(|s| (span_of(s), *what)));
     let Some((primary, _)) = spans.next() else {
         return;
     };
@@ -304,32 +193,6 @@ mod tests {
     }
 
     #[test]
-    fn the_default_is_the_ar_drone() {
-        let v = Vehicle::default();
-        let numbers = [
-            v.max_speed,
-            v.max_acceleration,
-            v.climb_rate,
-            v.descent_rate,
-            v.radius,
-            v.clearance,
-            v.takeoff_altitude,
-            v.drain_per_metre,
-            v.drain_per_second,
-            v.drain_per_skill_second,
-            v.drain_per_item_second,
-            v.reserve,
-            v.max_altitude,
-            v.action_timeout,
-        ];
-        let expected = [
-            1.0, 1.0, 0.5, 0.5, 0.3, 0.2, 0.7, 0.05, 0.03, 0.005, 0.01, 10.0, 3.0, 120.0,
-        ];
-        assert_eq!(numbers, expected);
-        assert_eq!(v.geofence, None);
-    }
-
-    #[test]
     fn every_key_is_read() {
         let all: String = KEYS
             .iter()
@@ -363,6 +226,12 @@ mod tests {
             let one = loaded(&format!("{key} = {value}"));
             assert_ne!(one, Vehicle::default(), "{key} = {value} is not read");
         }
+        let numbers: Vec<&str> = spec::numbers()
+            .filter(|(_, n)| n.place.limits().is_some())
+            .map(|(k, _)| k.name)
+            .collect();
+        let listed: Vec<&str> = KEYS.iter().map(|(k, _, _)| *k).collect();
+        assert_eq!(numbers, listed, "KEYS lists every number a profile gives");
     }
 
     #[test]

@@ -6,7 +6,8 @@ use crate::physics::ARRIVE_DIST;
 use crate::world::World;
 
 /// The parameters k_i: the vehicle's physical limits, as the vehicle profile's optional
-/// `[vehicle]` table gives them (the compiler reads it into this type).
+/// `[vehicle]` table gives them (the compiler reads it into this type). `Default` is
+/// `crate::spec`'s defaults.
 ///
 /// There is no battery capacity: the charge is a percentage of a full battery, so the capacity
 /// is 100 % by definition, and a bigger battery shows as smaller drains.
@@ -57,30 +58,6 @@ impl Geofence {
     /// Whether the point (`x`, `y`) is inside the fence, its edges included.
     pub fn contains(&self, x: f64, y: f64) -> bool {
         (self.x[0]..=self.x[1]).contains(&x) && (self.y[0]..=self.y[1]).contains(&y)
-    }
-}
-
-impl Default for Limits {
-    /// A Parrot AR.Drone 2.0 indoors, as the simulator's default world flies it; the ceiling is
-    /// the default room's.
-    fn default() -> Self {
-        Limits {
-            max_speed: 1.0,
-            max_acceleration: 1.0,
-            climb_rate: 0.5,
-            descent_rate: 0.5,
-            radius: 0.3,
-            clearance: 0.2,
-            takeoff_altitude: 0.7,
-            drain_per_metre: 0.05,
-            drain_per_second: 0.03,
-            drain_per_skill_second: 0.005,
-            drain_per_item_second: 0.01,
-            reserve: 10.0,
-            max_altitude: 3.0,
-            geofence: None,
-            action_timeout: 120.0,
-        }
     }
 }
 

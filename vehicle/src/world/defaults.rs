@@ -1,39 +1,8 @@
-//! What a world file's optional `[vehicle]`, `[battery]` and `[sensors]` keys default to: an
-//! AR.Drone 2.0 indoors, as Aerostack's own simulator modelled it (docs/world.md lists each).
+//! What a world file's optional `[sensors]` keys default to: an AR.Drone 2.0's camera indoors
+//! (docs/world.md lists each). `[vehicle]` and `[battery]` default to `crate::spec`'s table,
+//! which a profile's `[vehicle]` shares.
 
-use super::model::{BatterySpec, SensorSpec, VehicleSpec};
-
-impl Default for VehicleSpec {
-    fn default() -> Self {
-        VehicleSpec {
-            max_speed: 1.0,
-            max_climb_rate: 0.5,
-            max_descent_rate: 0.5,
-            max_acceleration: 1.0,
-            max_yaw_rate_deg: 90.0,
-            takeoff_altitude: 0.7,
-            takeoff_time: 3.0,
-            landing_speed: 0.5,
-            radius: 0.3,
-            clearance: 0.2,
-            grid_cell: 0.1,
-            action_timeout: 120.0,
-        }
-    }
-}
-
-impl Default for BatterySpec {
-    /// About 2 % a minute hovering with two skills on: the paper's missions use a few percent.
-    fn default() -> Self {
-        BatterySpec {
-            initial: 100.0,
-            per_second_airborne: 0.03,
-            per_metre: 0.05,
-            per_second_per_skill: 0.005,
-            per_second_per_item: 0.01,
-        }
-    }
-}
+use super::model::SensorSpec;
 
 impl Default for SensorSpec {
     fn default() -> Self {

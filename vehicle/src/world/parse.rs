@@ -218,6 +218,49 @@ mod tests {
         );
     }
 
+    /// Each key into its own field, written out here apart from `crate::spec`'s table.
+    #[test]
+    fn every_vehicle_and_battery_key_is_read() {
+        let text = format!(
+            "{MINIMAL}[vehicle]\nmax_speed = 1.5\nmax_climb_rate = 0.6\nmax_descent_rate = 0.4\n\
+             max_acceleration = 2.0\nmax_yaw_rate = 45\ntakeoff_altitude = 1.0\ntakeoff_time = 2\n\
+             landing_speed = 0.3\nradius = 0.25\nclearance = 0\ngrid_cell = 0.2\n\
+             action_timeout = 60\n[battery]\ninitial = 80\ndrain_per_second = 0.02\n\
+             drain_per_metre = 0.1\ndrain_per_skill_second = 0.001\ndrain_per_item_second = 0.5\n"
+        );
+        let w = parse(&text).unwrap();
+        let vehicle = VehicleSpec {
+            max_speed: 1.5,
+            max_climb_rate: 0.6,
+            max_descent_rate: 0.4,
+            max_acceleration: 2.0,
+            max_yaw_rate_deg: 45.0,
+            takeoff_altitude: 1.0,
+            takeoff_time: 2.0,
+            landing_speed: 0.3,
+            radius: 0.25,
+            clearance: 0.0,
+            grid_cell: 0.2,
+            action_timeout: 60.0,
+        };
+        let battery = BatterySpec {
+            initial: 80.0,
+            per_second_airborne: 0.02,
+            per_metre: 0.1,
+            per_second_per_skill: 0.001,
+            per_second_per_item: 0.5,
+        };
+        assert_eq!((w.vehicle, w.battery), (vehicle, battery));
+        let wrong = format!("{MINIMAL}[vehicle]\nreserve = 10\n[battery]\nmax_speed = 1\n");
+        assert_eq!(
+            errors(&wrong),
+            [
+                (codes::UNKNOWN_KEY, "reserve".to_string()),
+                (codes::UNKNOWN_KEY, "max_speed".to_string()),
+            ]
+        );
+    }
+
     #[test]
     fn every_error_is_reported_not_just_the_first() {
         let text = "[bounds]\nx = [0, 9]\ny = [-1, 13]\nceiling = -3\n\n[start]\nposition = [4, 4]\n\

@@ -1,43 +1,9 @@
-//! What a number in a world file may be: each rule a `TML0904` at the number when broken.
+//! What a number in a world file may be: each rule a `TML0904` at the number when broken. The
+//! rules and their wording are `crate::spec`'s, which a profile's `[vehicle]` words alike.
 
 use super::error::{WorldError, codes};
 use super::read::{At, Report, Section, Span};
-
-#[derive(Debug, Clone, Copy)]
-pub(super) enum Rule {
-    /// Above zero.
-    Positive,
-    /// Zero or above.
-    NonNegative,
-    /// Strictly between the two.
-    Between(f64, f64),
-    /// Above zero, at most this.
-    UpTo(f64),
-    /// From the first to the second, both included.
-    Within(f64, f64),
-}
-
-impl Rule {
-    fn holds(self, n: f64) -> bool {
-        match self {
-            Rule::Positive => n > 0.0,
-            Rule::NonNegative => n >= 0.0,
-            Rule::Between(lo, hi) => lo < n && n < hi,
-            Rule::UpTo(hi) => 0.0 < n && n <= hi,
-            Rule::Within(lo, hi) => lo <= n && n <= hi,
-        }
-    }
-
-    fn describe(self) -> String {
-        match self {
-            Rule::Positive => "above 0".to_string(),
-            Rule::NonNegative => "0 or above".to_string(),
-            Rule::Between(lo, hi) => format!("between {lo} and {hi} (exclusive)"),
-            Rule::UpTo(hi) => format!("above 0 and at most {hi}"),
-            Rule::Within(lo, hi) => format!("from {lo} to {hi}"),
-        }
-    }
-}
+pub(super) use crate::spec::Rule;
 
 /// Whether `n` obeys `rule`, reporting it at `span` when not.
 pub(super) fn check(report: &mut Report, key: &str, n: f64, span: &Span, rule: Rule) -> bool {

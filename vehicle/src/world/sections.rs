@@ -1,11 +1,13 @@
 //! The world file's single sections: `[world]`, `[bounds]`, `[start]`, and the optional
-//! `[vehicle]`, `[battery]` and `[sensors]` whose keys each default (super::defaults).
+//! `[vehicle]`, `[battery]` and `[sensors]` whose keys each default: the first two by
+//! `crate::spec`'s table, which a profile's `[vehicle]` shares, the sensors by super::defaults.
 
 use super::draft::Draft;
 use super::error::{WorldError, codes};
 use super::model::{BatterySpec, Bounds, Pose, SensorSpec, VehicleSpec};
 use super::range::{self, Rule};
 use super::read::{At, Report, Section};
+use crate::spec::{self, WorldField};
 use nalgebra::{Point2, Point3};
 
 /// Bounds wider than this are refused: the planning grid covers them.
@@ -111,37 +113,15 @@ pub(super) fn point3(v: &[f64]) -> Point3<f64> {
     Point3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0))
 }
 
-const VEHICLE_KEYS: [&str; 12] = [
-    "max_speed",
-    "max_climb_rate",
-    "max_descent_rate",
-    "max_acceleration",
-    "max_yaw_rate",
-    "takeoff_altitude",
-    "takeoff_time",
-    "landing_speed",
-    "radius",
-    "clearance",
-    "grid_cell",
-    "action_timeout",
-];
-
+/// `[vehicle]` and `[battery]`: their keys, rules and defaults are `crate::spec`'s.
 pub(super) fn vehicle(report: &mut Report, root: &Section, draft: &mut Draft) {
     let mut v = VehicleSpec::default();
-    if let Some(s) = root.table(report, "vehicle", "[vehicle]", &VEHICLE_KEYS) {
-        let p = Rule::Positive;
-        range::set(&s, report, "max_speed", p, &mut v.max_speed);
-        range::set(&s, report, "max_climb_rate", p, &mut v.max_climb_rate);
-        range::set(&s, report, "max_descent_rate", p, &mut v.max_descent_rate);
-        range::set(&s, report, "max_acceleration", p, &mut v.max_acceleration);
-        range::set(&s, report, "max_yaw_rate", p, &mut v.max_yaw_rate_deg);
-        range::set(&s, report, "takeoff_altitude", p, &mut v.takeoff_altitude);
-        range::set(&s, report, "takeoff_time", p, &mut v.takeoff_time);
-        range::set(&s, report, "landing_speed", p, &mut v.landing_speed);
-        range::set(&s, report, "radius", p, &mut v.radius);
-        range::set(&s, report, "clearance", Rule::NonNegative, &mut v.clearance);
-        range::set(&s, report, "grid_cell", Rule::UpTo(10.0), &mut v.grid_cell);
-        range::set(&s, report, "action_timeout", p, &mut v.action_timeout);
+    if let Some(s) = spec_table(report, root, spec::Section::Vehicle) {
+        for (key, n) in spec::numbers() {
+            if let Some(WorldField::Vehicle(field)) = n.place.world() {
+                range::set(&s, report, key.name, n.rule, field(&mut v));
+            }
+        }
         draft.takeoff_altitude = s
             .has("takeoff_altitude")
             .then(|| s.span_of("takeoff_altitude"));
@@ -152,41 +132,25 @@ pub(super) fn vehicle(report: &mut Report, root: &Section, draft: &mut Draft) {
 }
 
 pub(super) fn battery(report: &mut Report, root: &Section, draft: &mut Draft) {
-    let keys = [
-        "initial",
-        "drain_per_second",
-        "drain_per_metre",
-        "drain_per_skill_second",
-        "drain_per_item_second",
-    ];
     let mut b = BatterySpec::default();
-    if let Some(s) = root.table(report, "battery", "[battery]", &keys) {
-        let n = Rule::NonNegative;
-        range::set(&s, report, "initial", Rule::UpTo(100.0), &mut b.initial);
-        range::set(
-            &s,
-            report,
-            "drain_per_second",
-            n,
-            &mut b.per_second_airborne,
-        );
-        range::set(&s, report, "drain_per_metre", n, &mut b.per_metre);
-        range::set(
-            &s,
-            report,
-            "drain_per_skill_second",
-            n,
-            &mut b.per_second_per_skill,
-        );
-        range::set(
-            &s,
-            report,
-            "drain_per_item_second",
-            n,
-            &mut b.per_second_per_item,
-        );
+    if let Some(s) = spec_table(report, root, spec::Section::Battery) {
+        for (key, n) in spec::numbers() {
+            if let Some(WorldField::Battery(field)) = n.place.world() {
+                range::set(&s, report, key.name, n.rule, field(&mut b));
+            }
+        }
     }
     draft.battery = b;
+}
+
+/// A world's `section`, with `crate::spec`'s keys for it.
+fn spec_table<'a, 'i>(
+    report: &mut Report,
+    root: &Section<'a, 'i>,
+    section: spec::Section,
+) -> Option<Section<'a, 'i>> {
+    let known = spec::world_names(section);
+    root.table(report, section.name(), section.header(), &known)
 }
 
 pub(super) fn sensors(report: &mut Report, root: &Section, draft: &mut Draft) {
