@@ -1,7 +1,9 @@
 //! The world's scripted faults, due at their ticks: one-off changes (a battery drop, a faster
 //! drain, an armed action failure) and effects that last a while (a wind gust, a localisation
-//! drift, a marker dropout). Obstacles that appear are handled with the obstacles.
+//! drift, a marker dropout). Obstacles that appear are `surroundings`'.
 
+use crate::binding;
+use crate::clock::ticks;
 use tml_runtime::Program;
 use tml_vehicle::geometry::V2;
 use tml_vehicle::world::{FaultKind, World};
@@ -42,10 +44,10 @@ struct Due {
 pub(crate) struct Faults {
     due: Vec<Due>,
     next: usize,
-    pub armed: Vec<Armed>,
+    armed: Vec<Armed>,
     /// Each effect and the tick it ends at.
-    pub effects: Vec<(u64, Effect)>,
-    pub drain_factor: f64,
+    effects: Vec<(u64, Effect)>,
+    drain_factor: f64,
 }
 
 /// What one due fault does at once to the rest of the simulator.
@@ -53,10 +55,6 @@ pub(crate) struct Faults {
 pub(crate) enum Applied {
     BatteryDrop(f64),
     Other,
-}
-
-pub(crate) fn ticks(seconds: f64) -> u64 {
-    (seconds * crate::Sim::HZ as f64).round().max(0.0) as u64
 }
 
 impl Faults {
@@ -73,7 +71,7 @@ impl Faults {
                             None => Target::Any,
                             Some(name) => v.action(name).map_or(Target::Never, Target::Action),
                         },
-                        reason: crate::binding::reason(program, reason),
+                        reason: binding::reason(program, reason),
                         text: format!(
                             "{} fails ({reason})",
                             action.as_deref().unwrap_or("any action")
@@ -162,6 +160,11 @@ impl Faults {
             .iter()
             .position(|a| a.target == Target::Any || a.target == Target::Action(action))?;
         Some(self.armed.remove(i))
+    }
+
+    /// The factor on the battery's drain, 1 unless a fault changed it.
+    pub(crate) fn drain_factor(&self) -> f64 {
+        self.drain_factor
     }
 
     pub(crate) fn wind(&self) -> V2 {

@@ -1,14 +1,14 @@
-//! The feasibility checks in flight: before a motion action starts, the
-//! simulator's vehicle asks the same checker as the compiler (`feasibility::check`) with the
-//! state it is in now and the obstacles present now, so that an obstacle that appeared makes a
-//! straight leg through it infeasible. A refused action does not start: it fails with the
-//! reason `infeasible` and a note naming the constraint and its numbers.
+//! The feasibility checks in flight: before a motion action starts, the vehicle asks the same
+//! checker as the compiler (`feasibility::check`) with the state it is in now and the obstacles
+//! present now, so that an obstacle that appeared makes a straight leg through it infeasible. A
+//! refused action does not start: it fails with the reason `infeasible` and a note naming the
+//! constraint and its numbers.
 //!
 //! The limits are the simulator's own vehicle (`Limits::of_world`); a real vehicle would use the
 //! program's profile limits.
 
-use crate::sim::Sim;
-use tml_vehicle::feasibility::{self, Constraint, Motion, State};
+use tml_vehicle::feasibility::{self, Constraint, Limits, Motion, State};
+use tml_vehicle::world::World;
 
 /// One motion to check and whether a translation among them is planned (AVOID_OBSTACLES).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,52 +17,24 @@ pub(crate) struct Step {
     pub planned: bool,
 }
 
-impl Sim {
-    /// Whether requests are checked before they start (on unless switched off).
-    pub fn flight_checks(&self) -> bool {
-        self.flight_checks
-    }
-
-    /// Switches the checks in flight on or off (`tmlrt --sim --no-flight-checks`).
-    pub fn set_flight_checks(&mut self, on: bool) {
-        self.flight_checks = on;
-    }
-
-    /// Why `steps`, flown in turn from the state now, cannot be flown: every violation of the
-    /// first infeasible step, or `None` when all are feasible or the checks are off.
-    pub(crate) fn refusal(&self, steps: &[Step]) -> Option<String> {
-        if !self.flight_checks {
-            return None;
-        }
-        let mut state = self.check_state();
-        for step in steps {
-            state.avoid_obstacles = step.planned;
-            match feasibility::check(
-                &self.world,
-                &self.present,
-                &self.limits,
-                &state,
-                &step.motion,
-            ) {
-                Ok(p) => state = p.end,
-                Err(violations) => return Some(describe(&violations)),
-            }
-        }
-        None
-    }
-
-    /// The variables x_i as the vehicle knows them now: where it believes it is.
-    fn check_state(&self) -> State {
-        State {
-            position: self.estimate().into(),
-            battery: self.battery,
-            airborne: self.mode.airborne(),
-            time: self.time(),
-            avoid_obstacles: self.skill_on(self.names.skills.avoid),
-            active_skills: self.skills.iter().filter(|&&s| s).count() as u32,
-            carrying: self.carrying.is_some(),
+/// Why `steps`, flown in turn from `from` among the obstacles `present`, cannot be flown: every
+/// violation of the first infeasible step, or `None` when all are feasible.
+pub(crate) fn refusal(
+    world: &World,
+    present: &[bool],
+    limits: &Limits,
+    from: State,
+    steps: &[Step],
+) -> Option<String> {
+    let mut state = from;
+    for step in steps {
+        state.avoid_obstacles = step.planned;
+        match feasibility::check(world, present, limits, &state, &step.motion) {
+            Ok(p) => state = p.end,
+            Err(violations) => return Some(describe(&violations)),
         }
     }
+    None
 }
 
 /// `infeasible: ` and each violation: the constraint, then its sentence with the numbers.
@@ -79,7 +51,7 @@ fn numbers(v: &feasibility::Violation) -> String {
 }
 
 /// The constraint's name in notes (docs/feasibility.md).
-pub(crate) fn name(c: Constraint) -> &'static str {
+fn name(c: Constraint) -> &'static str {
     match c {
         Constraint::Clearance => "c1 clearance",
         Constraint::PathClearance => "c1 path clearance",

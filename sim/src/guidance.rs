@@ -30,9 +30,9 @@ pub(crate) struct Guide {
     /// The start of the current segment.
     from: V3,
     /// The point held once the path is flown (its last waypoint).
-    pub hold: V3,
+    hold: V3,
     /// The heading wanted, degrees (not wrapped: a relative turn of 360 is a full turn).
-    pub yaw: f64,
+    yaw: f64,
     /// Turn to face each segment.
     face: bool,
     /// By waypoint: the speed to pass it at (0 at the last).
@@ -50,6 +50,20 @@ impl Guide {
             face: false,
             corners: Vec::new(),
         }
+    }
+
+    /// The heading wanted, degrees.
+    pub(crate) fn yaw(&self) -> f64 {
+        self.yaw
+    }
+
+    pub(crate) fn set_yaw(&mut self, yaw: f64) {
+        self.yaw = yaw;
+    }
+
+    /// Holds its point at altitude `z`.
+    pub(crate) fn hold_altitude(&mut self, z: f64) {
+        self.hold.z = z;
     }
 
     /// Holds where the vehicle can stop from `vel`, at its current heading.

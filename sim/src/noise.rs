@@ -56,7 +56,7 @@ pub(crate) struct Noise {
     markers: Option<Stream>,
     footprint: Option<Stream>,
     /// The estimate's error this tick (x and y; z is 0).
-    pub jitter: V3,
+    jitter: V3,
     /// By world marker, item and bucket: missed this tick.
     marker_missed: Vec<bool>,
     item_missed: Vec<bool>,
@@ -87,6 +87,11 @@ impl Noise {
     /// Whether the estimate carries a jitter (else it is left untouched, to the bit).
     pub fn jitters(&self) -> bool {
         self.position.is_some()
+    }
+
+    /// The estimate's error this tick, if it has one.
+    pub fn jitter(&self) -> Option<V3> {
+        self.jitters().then_some(self.jitter)
     }
 
     /// Draws this tick's noise. Per tick: position 24 words (x then y); markers one word per

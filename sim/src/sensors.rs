@@ -82,6 +82,27 @@ pub(crate) fn frame_seen(world: &World, present: &[bool], cam: Camera, f: &Frame
         .then_some(range)
 }
 
+/// The nearest frame the camera sees among those `wanted` (by index).
+pub(crate) fn nearest_frame(
+    world: &World,
+    present: &[bool],
+    cam: Camera,
+    wanted: impl Fn(usize) -> bool,
+) -> Option<usize> {
+    let mut best: Option<(f64, usize)> = None;
+    for (i, f) in world.frames.iter().enumerate() {
+        if !wanted(i) {
+            continue;
+        }
+        if let Some(d) = frame_seen(world, present, cam, f)
+            && best.is_none_or(|(b, _)| d < b)
+        {
+            best = Some((d, i));
+        }
+    }
+    best.map(|(_, i)| i)
+}
+
 /// Whether a point on the ground lies in the downward footprint, `extra` m widened.
 pub(crate) fn below(world: &World, pos: V3, target: V3, extra: f64) -> bool {
     target.z < pos.z && (target.xy() - pos.xy()).norm() <= world.sensors.footprint_radius + extra

@@ -1,125 +1,77 @@
-//! The simulator: the world, the vehicle's state in it and the fixed-step loop. A tick applies the
-//! faults due, moves the vehicle (a point mass tracking the velocity its guidance commands, under
-//! the acceleration, speed, climb and yaw-rate limits), drains the battery, checks collisions,
-//! updates the sensors and advances the running action (`actions`). The tick's sensor noise
-//! (`noise`) is drawn before anything else.
+//! The simulator: `Sim` composes the parts, each kept by its own module (the body, the world now,
+//! the battery, the skills, what was sensed, the faults, the noise, the action running), and
+//! orchestrates the 100 Hz tick: the tick's sensor noise is drawn, the faults due apply, the body
+//! flies, the battery drains, a collision ends the flight, the sensors update and the running
+//! action advances.
 
-use crate::actions::Running;
-use crate::binding::Names;
-use crate::faults::{Applied, Faults, ticks};
-use crate::guidance::Guide;
+use crate::actions::{Actions, Parts};
+use crate::battery::{Battery, Load};
+use crate::binding::{Feed, Names};
+use crate::body::Body;
+use crate::clock;
+use crate::faults::{Applied, Faults};
 use crate::noise::Noise;
-use crate::sensors::{self, Camera};
+use crate::notes::Notes;
+use crate::sensed::{Sensed, Watching};
+use crate::skills::Switches;
 use crate::state::{FlightMode, ItemState, Note, Sample, SimFault, SimFaultKind};
+use crate::surroundings::{Hit, Surroundings};
 use tml_runtime::Program;
-use tml_runtime::vm::Status;
+use tml_runtime::vm::{CallRef, ParamRef, Status};
 use tml_vehicle::feasibility::Limits;
-use tml_vehicle::geometry::{V3, solid_distance, wrap_deg};
+use tml_vehicle::geometry::wrap_deg;
 use tml_vehicle::world::World;
 
 pub struct Sim {
-    pub(crate) world: World,
-    pub(crate) names: Names,
-    pub(crate) tick: u64,
-    pub(crate) mode: FlightMode,
-    /// True position; the vehicle believes it is at `pos + offset`.
-    pub(crate) pos: V3,
-    pub(crate) offset: V3,
-    /// The velocity the vehicle flies relative to the air (wind comes on top).
-    pub(crate) vel: V3,
-    pub(crate) wind: V3,
-    /// Degrees, not wrapped.
-    pub(crate) yaw: f64,
-    pub(crate) battery: f64,
-    /// By vocabulary skill.
-    pub(crate) skills: Vec<bool>,
-    /// By world obstacle: whether it exists now.
-    pub(crate) present: Vec<bool>,
-    appear: Vec<Option<u64>>,
-    pub(crate) items: Vec<ItemState>,
-    pub(crate) carrying: Option<usize>,
-    pub(crate) sensed: Sensed,
-    pub(crate) faults: Faults,
-    pub(crate) guide: Guide,
-    pub(crate) action: Option<Running>,
-    /// What `status` says when nothing runs.
-    pub(crate) last: Status,
-    pub(crate) fault: Option<SimFault>,
-    pub(crate) notes: Vec<Note>,
+    names: Names,
+    tick: u64,
+    around: Surroundings,
+    body: Body,
+    battery: Battery,
+    skills: Switches,
+    sensed: Sensed,
+    faults: Faults,
     /// Seeded from the run's seed, a stream per noise source.
     noise: Noise,
-    /// Whether requests are checked for feasibility before they start (`flight_checks`).
-    pub(crate) flight_checks: bool,
-    /// The checks' parameters: this world's vehicle.
-    pub(crate) limits: Limits,
+    actions: Actions,
+    /// Whether requests are checked for feasibility before they start (`flight_checks`), and
+    /// the checks' parameters: this world's vehicle.
+    flight_checks: bool,
+    limits: Limits,
+    notes: Notes,
+    fault: Option<SimFault>,
 }
 
-/// The sensed values the parameters read, kept between ticks.
-#[derive(Debug, Clone)]
-pub(crate) struct Sensed {
-    /// The ids of the ArUco markers in view: sorted, no duplicates.
-    pub aruco: Vec<f64>,
-    pub visual: Option<f64>,
-    pub items: Vec<bool>,
-    pub buckets: Vec<bool>,
-    /// The `observed_color` word of the nearest frame in view.
-    pub color: Option<u32>,
-    /// By marker: whether it has been recognised yet (for notes).
-    seen: Vec<bool>,
+/// The parts an action works on, lent field by field so that the others stay free.
+macro_rules! parts {
+    ($sim:ident) => {
+        Parts {
+            tick: $sim.tick,
+            names: &$sim.names,
+            body: &mut $sim.body,
+            around: &mut $sim.around,
+            notes: &mut $sim.notes,
+            checks: $sim.flight_checks.then_some(&$sim.limits),
+            battery: $sim.battery.charge(),
+            skills: &$sim.skills,
+        }
+    };
 }
 
 impl Sim {
-    pub const HZ: u64 = 100;
-    pub(crate) const DT: f64 = 1.0 / Sim::HZ as f64;
+    pub const HZ: u64 = clock::HZ;
 
     pub fn new(world: &World, program: &Program, seed: u64) -> Sim {
         let start = world.start;
+        let names = Names::bind(world, program);
         let mut sim = Sim {
-            names: Names::bind(world, program),
             tick: 0,
-            mode: FlightMode::Landed,
-            pos: start.position.coords,
-            offset: V3::zeros(),
-            vel: V3::zeros(),
-            wind: V3::zeros(),
-            yaw: start.yaw_deg,
-            battery: world.battery.initial,
-            skills: vec![false; program.vocabulary.skills.len()],
-            present: world
-                .obstacles
-                .iter()
-                .map(|o| o.appears_at.is_none_or(|t| ticks(t) == 0))
-                .collect(),
-            appear: world
-                .obstacles
-                .iter()
-                .map(|o| o.appears_at.map(ticks).filter(|&t| t > 0))
-                .collect(),
-            items: world
-                .items
-                .iter()
-                .map(|i| ItemState {
-                    name: i.name.clone(),
-                    position: i.position.coords.into(),
-                    carried: false,
-                    delivered: false,
-                })
-                .collect(),
-            carrying: None,
-            sensed: Sensed {
-                aruco: Vec::with_capacity(world.markers.len()),
-                visual: None,
-                items: vec![false; world.items.len()],
-                buckets: vec![false; world.buckets.len()],
-                color: None,
-                seen: vec![false; world.markers.len()],
-            },
+            around: Surroundings::new(world),
+            body: Body::new(world.vehicle, start.position.coords, start.yaw_deg),
+            battery: Battery::new(world.battery),
+            skills: Switches::new(program.vocabulary.skills.len()),
+            sensed: Sensed::new(world, names.color_words.clone()),
             faults: Faults::new(world, program),
-            guide: Guide::holding(start.position.coords, start.yaw_deg),
-            action: None,
-            last: Status::Done,
-            fault: None,
-            notes: Vec::new(),
             noise: Noise::new(
                 seed,
                 &world.sensors,
@@ -127,11 +79,14 @@ impl Sim {
                 world.items.len(),
                 world.buckets.len(),
             ),
+            actions: Actions::new(),
             flight_checks: true,
             limits: Limits::of_world(world),
-            world: world.clone(),
+            notes: Notes::default(),
+            fault: None,
+            names,
         };
-        sim.noise.draw();
+        sim.draw_noise();
         sim.apply_faults();
         sim
     }
@@ -142,19 +97,17 @@ impl Sim {
         if self.fault.is_some() {
             return;
         }
-        self.noise.draw();
+        self.draw_noise();
         self.apply_faults();
-        let moved = self.fly();
+        let moved = self.body.fly(self.faults.drift());
         self.drain(moved);
         self.check_collisions();
         if self.fault.is_some() {
             return;
         }
-        if let Some(i) = self.carrying {
-            self.items[i].position = self.pos.into();
-        }
+        self.around.carry_along(self.body.position());
         self.sense();
-        self.advance_action();
+        self.actions.advance(parts!(self));
     }
 
     pub fn ticks(&self) -> u64 {
@@ -162,19 +115,20 @@ impl Sim {
     }
 
     pub fn time(&self) -> f64 {
-        self.tick as f64 / Sim::HZ as f64
+        clock::seconds(self.tick)
     }
 
     pub fn state(&self) -> Sample {
+        let body = &self.body;
         Sample {
             t: self.time(),
-            pos: self.pos.into(),
-            vel: (self.vel + self.wind).into(),
-            yaw_deg: wrap_deg(self.yaw),
-            mode: self.mode,
-            battery: self.battery,
-            carrying: self.carrying,
-            estimate: self.estimate().into(),
+            pos: body.position().into(),
+            vel: body.velocity().into(),
+            yaw_deg: wrap_deg(body.yaw()),
+            mode: body.mode(),
+            battery: self.battery.charge(),
+            carrying: self.around.carrying(),
+            estimate: body.estimate().into(),
         }
     }
 
@@ -184,37 +138,83 @@ impl Sim {
 
     /// What happened since the last call, oldest first.
     pub fn take_notes(&mut self) -> impl Iterator<Item = Note> {
-        self.notes.drain(..)
+        self.notes.take()
     }
 
     pub fn items(&self) -> &[ItemState] {
-        &self.items
+        self.around.items()
     }
 
     pub fn world(&self) -> &World {
-        &self.world
+        self.around.world()
     }
 
-    /// Where the vehicle believes it is: the true position, a localisation loss's drift and
-    /// this tick's position noise.
-    pub(crate) fn estimate(&self) -> V3 {
-        let believed = self.pos + self.offset;
-        if self.noise.jitters() {
-            believed + self.noise.jitter
-        } else {
-            believed
+    /// Whether requests are checked before they start (on unless switched off).
+    pub fn flight_checks(&self) -> bool {
+        self.flight_checks
+    }
+
+    /// Switches the checks in flight on or off (`tmlrt --sim --no-flight-checks`).
+    pub fn set_flight_checks(&mut self, on: bool) {
+        self.flight_checks = on;
+    }
+
+    pub(crate) fn start_action(&mut self, call: CallRef<'_>) {
+        let down = self.fault.is_some();
+        let faults = &mut self.faults;
+        self.actions.request(call, down, faults, parts!(self));
+    }
+
+    pub(crate) fn cancel_action(&mut self) {
+        self.actions.cancel(&mut self.body);
+    }
+
+    pub(crate) fn action_status(&mut self) -> Status {
+        self.actions.status()
+    }
+
+    pub(crate) fn switch_skill(&mut self, skill: u32, on: bool) {
+        self.skills.set(skill, on);
+        if on && self.fault.is_none() {
+            self.sense();
         }
     }
 
-    pub(crate) fn note(&mut self, text: String) {
-        self.notes.push(Note {
-            t: self.time(),
-            text,
-        });
+    /// What a vocabulary parameter reads now.
+    pub(crate) fn reading(&self, parameter: u32) -> Option<ParamRef<'_>> {
+        let s = &self.sensed;
+        match *self.names.feeds.get(parameter as usize)? {
+            Feed::Unknown => None,
+            Feed::Battery => Some(ParamRef::Number(self.battery.charge())),
+            Feed::Aruco => Some(ParamRef::Set(s.aruco())),
+            Feed::Visual => s.visual().map(ParamRef::Number),
+            Feed::Item(i) => Some(ParamRef::Bool(s.item(i))),
+            Feed::Bucket(i) => Some(ParamRef::Bool(s.bucket(i))),
+            Feed::Color => s.color().map(ParamRef::Enum),
+        }
     }
 
-    pub(crate) fn skill_on(&self, skill: Option<u32>) -> bool {
-        skill.is_some_and(|s| self.skills.get(s as usize).copied().unwrap_or(false))
+    /// Where the vehicle believes it is.
+    pub(crate) fn estimate(&self) -> [f64; 3] {
+        self.body.estimate().into()
+    }
+
+    /// Where it truly is.
+    pub(crate) fn true_position(&self) -> [f64; 3] {
+        self.body.position().into()
+    }
+
+    pub(crate) fn charge(&self) -> f64 {
+        self.battery.charge()
+    }
+
+    fn note(&mut self, text: String) {
+        self.notes.add(self.tick, text);
+    }
+
+    fn draw_noise(&mut self) {
+        self.noise.draw();
+        self.body.set_jitter(self.noise.jitter());
     }
 
     fn apply_faults(&mut self) {
@@ -227,81 +227,31 @@ impl Sim {
             }
             texts.push(text);
         });
-        self.battery -= drops;
+        self.battery.lose(drops);
         for text in texts {
             self.note(text);
         }
-        for i in 0..self.appear.len() {
-            if self.appear[i] == Some(tick) {
-                self.present[i] = true;
-                let name = self.world.obstacles[i].name.clone();
-                self.note(format!("obstacle {name} appears"));
-                self.replan(&name);
-            }
+        let mut from = 0;
+        while let Some(i) = self.around.reveal(tick, from) {
+            let name = self.around.world().obstacles[i].name.clone();
+            self.note(format!("obstacle {name} appears"));
+            self.actions.replan(&name, parts!(self));
+            from = i + 1;
         }
-        let w = self.faults.wind();
-        self.wind = V3::new(w.x, w.y, 0.0);
-    }
-
-    /// Integrates one tick; returns the distance moved.
-    fn fly(&mut self) -> f64 {
-        if !self.mode.airborne() {
-            self.vel = V3::zeros();
-            return 0.0;
-        }
-        let spec = self.world.vehicle;
-        let dt = Sim::DT;
-        let est = self.estimate();
-        let want = self.guide.command(est, &spec);
-        let forced = match self.mode {
-            FlightMode::TakingOff => Some(spec.takeoff_altitude / spec.takeoff_time),
-            FlightMode::Landing => Some(-spec.landing_speed),
-            FlightMode::Landed | FlightMode::Flying | FlightMode::Crashed => None,
-        };
-        let mut dv = want - self.vel;
-        if forced.is_some() {
-            dv.z = 0.0;
-        }
-        let most = spec.max_acceleration * dt;
-        if dv.norm() > most {
-            dv *= most / dv.norm();
-        }
-        self.vel += dv;
-        if let Some(z) = forced {
-            self.vel.z = z;
-        }
-        let step = (self.vel + self.wind) * dt;
-        self.pos += step;
-        let drift = self.faults.drift();
-        self.offset += V3::new(drift.x, drift.y, 0.0) * dt;
-        let turn = spec.max_yaw_rate_deg * dt;
-        self.yaw += (self.guide.yaw - self.yaw).clamp(-turn, turn);
-        if self.mode == FlightMode::Landing && self.pos.z <= 0.0 {
-            self.pos.z = 0.0;
-            self.vel = V3::zeros();
-            self.mode = FlightMode::Landed;
-        }
-        step.norm()
+        self.body.set_wind(self.faults.wind());
     }
 
     fn drain(&mut self, moved: f64) {
-        let b = self.world.battery;
-        let skills = self.skills.iter().filter(|&&s| s).count() as f64;
-        let mut rate = skills * b.per_second_per_skill;
-        if self.mode.airborne() {
-            rate += b.per_second_airborne;
-        }
-        if self.carrying.is_some() {
-            rate += b.per_second_per_item;
-        }
-        self.battery -= self.faults.drain_factor * (rate * Sim::DT + b.per_metre * moved);
-        if self.battery <= 0.0 {
-            self.battery = 0.0;
-            let falls = if self.mode.airborne() {
-                "; the vehicle falls"
-            } else {
-                ""
-            };
+        let airborne = self.body.airborne();
+        let load = Load {
+            skills: self.skills.count(),
+            airborne,
+            carrying: self.around.carrying().is_some(),
+            moved,
+            factor: self.faults.drain_factor(),
+        };
+        if self.battery.drain(load) {
+            let falls = if airborne { "; the vehicle falls" } else { "" };
             self.stop(
                 SimFaultKind::BatteryEmpty,
                 format!("the battery is empty{falls}"),
@@ -310,169 +260,70 @@ impl Sim {
     }
 
     fn check_collisions(&mut self) {
-        if self.fault.is_some() || !self.mode.airborne() {
+        if self.fault.is_some() || !self.body.airborne() {
             return;
         }
-        let r = self.world.vehicle.radius;
-        let p = self.pos;
-        let hit = self
-            .world
-            .obstacles
-            .iter()
-            .zip(&self.present)
-            .find(|(o, present)| **present && solid_distance(o, p) < r);
-        if let Some((o, _)) = hit {
-            let name = o.name.clone();
-            let message = format!("collision with obstacle {name}");
-            self.stop(
+        let p = self.body.position();
+        let (kind, message) = match self.around.hit(p, self.world().vehicle.radius) {
+            Some(Hit::Obstacle(name)) => (
                 SimFaultKind::Collision {
-                    obstacle: Some(name),
+                    obstacle: Some(name.to_string()),
                 },
-                message,
-            );
-            return;
-        }
-        let b = self.world.bounds;
-        let surface =
-            if p.x - r < b.min.x || p.x + r > b.max.x || p.y - r < b.min.y || p.y + r > b.max.y {
-                Some("a wall")
-            } else if p.z + r > b.ceiling {
-                Some("the ceiling")
-            } else if self.mode == FlightMode::Flying && p.z <= 0.0 {
-                Some("the ground")
-            } else {
-                None
-            };
-        if let Some(s) = surface {
-            self.stop(
+                format!("collision with obstacle {name}"),
+            ),
+            Some(Hit::Surface(s)) => (
                 SimFaultKind::Collision { obstacle: None },
                 format!("collision with {s}"),
-            );
-        }
+            ),
+            None if self.body.mode() == FlightMode::Flying && p.z <= 0.0 => (
+                SimFaultKind::Collision { obstacle: None },
+                "collision with the ground".to_string(),
+            ),
+            None => return,
+        };
+        self.stop(kind, message);
     }
 
     /// Ends the flight with a fault.
     fn stop(&mut self, kind: SimFaultKind, message: String) {
-        if self.mode.airborne() {
-            self.mode = FlightMode::Crashed;
-        }
-        self.vel = V3::zeros();
-        self.wind = V3::zeros();
-        let general = self.names.general;
-        if let Some(run) = &mut self.action {
-            run.outcome.get_or_insert(Status::Failed(general));
-        }
-        let [x, y, z]: [f64; 3] = self.pos.into();
+        self.body.crash();
+        self.actions.interrupt(self.names.general);
+        let pos = self.body.position();
+        let [x, y, z]: [f64; 3] = pos.into();
         self.note(format!("{message} at ({x:.2}, {y:.2}, {z:.2})"));
         self.fault = Some(SimFault {
             t: self.time(),
-            pos: self.pos.into(),
+            pos: pos.into(),
             kind,
             message,
         });
     }
 
     /// Updates what the sensors feed, for the skills that are on.
-    pub(crate) fn sense(&mut self) {
-        let sk = self.names.skills;
-        let (aruco, visual) = (self.skill_on(sk.aruco), self.skill_on(sk.visual));
-        let locate = sk.self_locate.iter().any(|&s| self.skill_on(s));
-        let cam = Camera {
-            pos: self.pos,
-            yaw_deg: self.yaw,
+    fn sense(&mut self) {
+        let (sk, on) = (self.names.skills, &self.skills);
+        let watching = Watching {
+            aruco: on.is_on(sk.aruco),
+            visual: on.is_on(sk.visual),
+            locate: sk.self_locate.iter().any(|&s| on.is_on(s)),
+            items: on.is_on(sk.items),
+            buckets: on.is_on(sk.buckets),
         };
-        if aruco || visual || locate {
-            self.sense_markers(cam, aruco, visual, locate);
-        }
-        let airborne = self.mode.airborne();
-        if self.skill_on(sk.items) {
-            for i in 0..self.items.len() {
-                let at = V3::from(self.items[i].position);
-                self.sensed.items[i] = airborne
-                    && self.carrying != Some(i)
-                    && !self.noise.item_missed(i)
-                    && sensors::below(&self.world, self.pos, at, 0.0);
-            }
-        }
-        if self.skill_on(sk.buckets) {
-            for (i, b) in self.world.buckets.iter().enumerate() {
-                self.sensed.buckets[i] = airborne
-                    && !self.noise.bucket_missed(i)
-                    && sensors::below(&self.world, self.pos, b.position.coords, b.radius);
-            }
-        }
-        if !self.world.frames.is_empty() {
-            let nearest = self.nearest_frame(cam, |_| true);
-            self.sensed.color = nearest.and_then(|f| self.names.color_words[f]);
-        }
-    }
-
-    fn sense_markers(&mut self, cam: Camera, aruco: bool, visual: bool, locate: bool) {
-        if aruco {
-            self.sensed.aruco.clear();
-        }
-        let mut nearest: Option<(f64, u32)> = None;
-        let mut first = Vec::new();
-        for (i, m) in self.world.markers.iter().enumerate() {
-            if self.faults.dropped(m.id)
-                || self.noise.marker_missed(i)
-                || !sensors::marker_visible(&self.world, &self.present, cam, m)
-            {
-                continue;
-            }
-            if aruco {
-                self.sensed.aruco.push(m.id as f64);
-            }
-            let d = (m.position.coords - cam.pos).norm();
-            if nearest.is_none_or(|(best, _)| d < best) {
-                nearest = Some((d, m.id));
-            }
-            if (aruco || visual) && !self.sensed.seen[i] {
-                self.sensed.seen[i] = true;
-                first.push(m.id);
-            }
-        }
-        if aruco {
-            self.sensed.aruco.sort_unstable_by(f64::total_cmp);
-            self.sensed.aruco.dedup();
-        }
-        if visual {
-            self.sensed.visual = nearest.map(|(_, id)| id as f64);
-        }
-        for id in first {
+        let sighting = self.sensed.update(
+            &self.around,
+            self.body.camera(),
+            self.body.airborne(),
+            watching,
+            &self.noise,
+            &self.faults,
+        );
+        for id in sighting.first {
             self.note(format!("marker {id} seen"));
         }
-        if locate && nearest.is_some() && self.offset != V3::zeros() {
-            let e = self.offset.norm();
-            self.offset = V3::zeros();
+        if sighting.located
+            && let Some(e) = self.body.relocate()
+        {
             self.note(format!("position corrected by a marker (error {e:.2} m)"));
-        }
-    }
-
-    /// The nearest frame in view among those `wanted` (by index).
-    pub(crate) fn nearest_frame(
-        &self,
-        cam: Camera,
-        wanted: impl Fn(usize) -> bool,
-    ) -> Option<usize> {
-        let mut best: Option<(f64, usize)> = None;
-        for (i, f) in self.world.frames.iter().enumerate() {
-            if !wanted(i) {
-                continue;
-            }
-            if let Some(d) = sensors::frame_seen(&self.world, &self.present, cam, f)
-                && best.is_none_or(|(b, _)| d < b)
-            {
-                best = Some((d, i));
-            }
-        }
-        best.map(|(_, i)| i)
-    }
-
-    pub(crate) fn camera(&self) -> Camera {
-        Camera {
-            pos: self.pos,
-            yaw_deg: self.yaw,
         }
     }
 }

@@ -2,7 +2,6 @@
 //! read what the sensors last fed (a parameter whose skill is off keeps its last value). A tick is
 //! a flight's step.
 
-use crate::binding::Feed;
 use crate::sim::Sim;
 use crate::state::SimFaultKind;
 use tml_runtime::behavior::Behavior;
@@ -19,36 +18,22 @@ impl Vehicle for Sim {
     }
 
     fn status(&mut self) -> Status {
-        self.status_now()
+        self.action_status()
     }
 
     fn set_skill(&mut self, skill: u32, on: bool) {
-        if let Some(s) = self.skills.get_mut(skill as usize) {
-            *s = on;
-        }
-        if on && self.fault.is_none() {
-            self.sense();
-        }
+        self.switch_skill(skill, on);
     }
 
     fn parameter(&self, parameter: u32) -> Option<ParamRef<'_>> {
-        let s = &self.sensed;
-        match *self.names.feeds.get(parameter as usize)? {
-            Feed::Unknown => None,
-            Feed::Battery => Some(ParamRef::Number(self.battery)),
-            Feed::Aruco => Some(ParamRef::Set(&s.aruco)),
-            Feed::Visual => s.visual.map(ParamRef::Number),
-            Feed::Item(i) => Some(ParamRef::Bool(s.items[i])),
-            Feed::Bucket(i) => Some(ParamRef::Bool(s.buckets[i])),
-            Feed::Color => s.color.map(ParamRef::Enum),
-        }
+        self.reading(parameter)
     }
 
     fn position(&mut self) -> [f64; 3] {
-        self.estimate().into()
+        self.estimate()
     }
 
-    /// All of them: `actions.rs` binds each behaviour to a task of its own.
+    /// All of them: `actions` binds each behaviour to a task of its own.
     fn behaviors(&self) -> &[Behavior] {
         &Behavior::ALL
     }
@@ -68,15 +53,15 @@ impl Stepped for Sim {
     }
 
     fn here(&self) -> [f64; 3] {
-        self.pos.into()
+        self.true_position()
     }
 
     fn battery(&self) -> Option<f64> {
-        Some(self.battery)
+        Some(self.charge())
     }
 
     fn fault(&self) -> Option<Stop<'_>> {
-        let f = self.fault.as_ref()?;
+        let f = Sim::fault(self)?;
         let fault = match f.kind {
             SimFaultKind::Collision { .. } => VehicleFault::Collision,
             SimFaultKind::BatteryEmpty => VehicleFault::BatteryEmpty,
