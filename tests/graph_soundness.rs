@@ -18,11 +18,11 @@
 use proptest::prelude::*;
 use std::fmt::Write;
 use tml_compiler::compile::{self, Options};
-use tml_compiler::interp::{self, ParamValue, Script, Status, Trace, script::Step};
+use tml_compiler::interp::{self, ParamValue, Status, Timeline, Trace, timeline::Step};
 use tml_compiler::interp::{By, End, Entry};
 use tml_compiler::ir::{Handle, Module, Outcome, Termination};
 use tml_compiler::limits::InputLimits;
-use tml_compiler::profile::{Flight, ParameterId, Profile};
+use tml_compiler::profile::{FlightClass, ParameterId, Profile};
 use tml_compiler::{Diagnostic, Level, Span, codes};
 
 /// A small deterministic generator (xorshift), so that a case is its seed.
@@ -228,7 +228,7 @@ fn parameter(profile: &Profile, name: &str) -> ParameterId {
     ParameterId(i as u32)
 }
 
-fn script(profile: &Profile, seed: u64) -> Script {
+fn script(profile: &Profile, seed: u64) -> Timeline {
     let mut r = Rng(seed.rotate_left(17) | 1);
     let battery = parameter(profile, "BATTERY_CHARGE_PERCENTAGE");
     let color = parameter(profile, "observed_color");
@@ -266,7 +266,7 @@ fn script(profile: &Profile, seed: u64) -> Script {
             }
         })
         .collect();
-    Script { steps }
+    Timeline { steps }
 }
 
 /// The state whose guard holds the condition at `span`, for TML0800.
@@ -446,13 +446,13 @@ fn silence_holds(
             Entry::Request { step, action, .. } => {
                 let def = profile.action(*action);
                 prop_assert!(
-                    air || def.flight != Flight::Airborne || reported(codes::GROUNDED_MOVE),
+                    air || def.flight != FlightClass::Airborne || reported(codes::GROUNDED_MOVE),
                     "no TML0804, but {} was requested on the ground at step {}:\n{}",
                     def.name,
                     step,
                     shown()
                 );
-                air |= def.flight == Flight::TakeOff;
+                air |= def.flight == FlightClass::TakeOff;
                 if def.displaces() {
                     moved.iter_mut().for_each(|m| m.1 = true);
                 }
@@ -461,7 +461,7 @@ fn silence_holds(
                 action,
                 failed: None,
                 ..
-            } if profile.action(*action).flight == Flight::Land => air = false,
+            } if profile.action(*action).flight == FlightClass::Land => air = false,
             Entry::Fire { step, event } if loops.contains(&event.as_str()) => {
                 match moved.iter_mut().find(|m| m.0 == event) {
                     Some(m) => {

@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
 use std::cell::Cell;
 use tml_compiler::check;
-use tml_compiler::interp::{self, End, Script};
+use tml_compiler::interp::{self, End, Timeline};
 use tml_compiler::ir::{self, Module};
 use tml_compiler::limits::InputLimits;
 use tml_compiler::opt::{self, PASSES};
@@ -53,7 +53,7 @@ fn same_traces(
     before: &Module,
     after: &Module,
     profile: &Profile,
-    scripts: &[Script],
+    scripts: &[Timeline],
     tally: &Tally,
 ) -> Result<(), TestCaseError> {
     for script in scripts {
@@ -101,7 +101,7 @@ fn valid(module: &Module, profile: &Profile, what: &str, xml: &str) -> Result<()
 
 fn one_case(
     spec: &MissionSpec,
-    scripts: &[Script],
+    scripts: &[Timeline],
     profile: &Profile,
     tally: &Tally,
 ) -> Result<(), TestCaseError> {

@@ -10,7 +10,7 @@ use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::interp::{self, Script};
+use tml_compiler::interp::{self, Timeline};
 use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{SourceFile, render_human};
@@ -69,7 +69,7 @@ fn run(path: &Path, case: &Case, options: Options) -> Result<String, String> {
             render_human(&file, &compiled.diagnostics)
         ));
     };
-    let script = Script::parse(&case.script, &profile).map_err(|e| {
+    let script = Timeline::parse(&case.script, &profile).map_err(|e| {
         format!(
             "the script is invalid at bytes {}..{}: {e}",
             e.span.start, e.span.end

@@ -49,7 +49,7 @@ fn compile_text(dir: &Path, name: &str, xml: &str) -> String {
 }
 
 /// One flight: its exit code, its standard output and its trace.
-struct Flight {
+struct Flown {
     code: i32,
     stdout: String,
     lines: Vec<Value>,
@@ -57,7 +57,7 @@ struct Flight {
     plot: Vec<u8>,
 }
 
-impl Flight {
+impl Flown {
     fn kinds(&self, kind: &str) -> Vec<&Value> {
         self.lines.iter().filter(|l| l["kind"] == kind).collect()
     }
@@ -112,7 +112,7 @@ fn horizontal(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Flies `bin` in `world` (the default one when None) with a trace and a plot.
-fn fly(dir: &Path, bin: &str, world: Option<&str>, extra: &[&str]) -> Flight {
+fn fly(dir: &Path, bin: &str, world: Option<&str>, extra: &[&str]) -> Flown {
     let name = format!(
         "{}-{}",
         Path::new(bin).file_stem().unwrap().to_string_lossy(),
@@ -148,7 +148,7 @@ fn fly(dir: &Path, bin: &str, world: Option<&str>, extra: &[&str]) -> Flight {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
         .collect();
-    let flight = Flight {
+    let flight = Flown {
         code,
         stdout: text(&o.stdout),
         lines,
@@ -167,7 +167,7 @@ fn fly(dir: &Path, bin: &str, world: Option<&str>, extra: &[&str]) -> Flight {
 
 /// Every line has `t`, `kind`, `task`, `pos` and `battery`; time never goes back; one
 /// `mission_start` first, one `mission_end` last; a sample every `every` ticks.
-fn well_formed(f: &Flight, every: u64) {
+fn well_formed(f: &Flown, every: u64) {
     let mut t = 0.0;
     for line in &f.lines {
         let now = line["t"].as_f64().expect("`t`");

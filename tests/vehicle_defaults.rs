@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use tml_compiler::profile::{BUILTIN_SOURCE, Profile, Vehicle};
+use tml_compiler::profile::{BUILTIN_SOURCE, Limits, Profile};
 use tml_vehicle::spec::{self, Key, Rule, Section, Value};
 use tml_vehicle::world::{BatterySpec, DEFAULT_WORLD, VehicleSpec, default_world};
 
@@ -89,7 +89,7 @@ fn the_built_in_profile_writes_every_default() {
         failures.push(format!("{what}: no `# geofence = {{ ... }}` example"));
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
-    assert_eq!(Profile::builtin().vehicle, Vehicle::default());
+    assert_eq!(Profile::builtin().vehicle, Limits::default());
 }
 
 #[test]
@@ -216,7 +216,7 @@ fn the_docs_write_every_key_with_its_default() {
 fn the_default_rooms_ceiling_is_the_profiles() {
     assert_eq!(
         default_world().bounds.ceiling,
-        Vehicle::default().max_altitude
+        Limits::default().max_altitude
     );
     // The profile has no capacity: its percentages are of a full battery, where a world starts.
     assert_eq!(BatterySpec::default().initial, 100.0);

@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use tml_compiler::back::{self, DebugInput};
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::interp::{self, Entry, Environment, ParamValue, Script, Trace};
+use tml_compiler::interp::{self, Entry, Environment, ParamValue, Timeline, Trace};
 use tml_compiler::ir::{self, Handle, Module};
 use tml_compiler::limits::InputLimits;
 use tml_compiler::mission::{ArgValue, LabelId, TaskId};
@@ -111,7 +111,7 @@ impl Names {
 /// The interpreter's scripted environment as a vehicle: each step's observation, with the
 /// parameters and words translated into the program's indices.
 struct ScriptVehicle<'a> {
-    env: interp::script::Scripted<'a>,
+    env: interp::timeline::Scripted<'a>,
     program: &'a Program,
     profile: &'a Profile,
     names: &'a Names,
@@ -312,7 +312,7 @@ fn vm_trace(
     verified: &Verified,
     module: &Module,
     profile: &Profile,
-    script: &Script,
+    script: &Timeline,
     max_steps: u64,
 ) -> Trace {
     let program = verified.program();
@@ -373,7 +373,7 @@ fn agree(
     verified: &Verified,
     module: &Module,
     profile: &Profile,
-    script: &Script,
+    script: &Timeline,
     max_steps: u64,
 ) -> Result<Trace, String> {
     let want = interp::run_detailed(module, profile, script, max_steps);
@@ -449,7 +449,7 @@ fn xml_files(dir: &Path, found: &mut Vec<PathBuf>) {
 
 /// Scripts for real missions: all done, slow actions, a draining battery, markers and items
 /// seen, failures of both reasons; then generated ones (deterministic).
-fn mission_scripts(profile: &Profile) -> Vec<Script> {
+fn mission_scripts(profile: &Profile) -> Vec<Timeline> {
     let texts = [
         "",
         "[[step]]\nset = { BATTERY_CHARGE_PERCENTAGE = 90 }\n[[step]]\naction = \"running\"\nrepeat = 3\n",
@@ -462,9 +462,9 @@ fn mission_scripts(profile: &Profile) -> Vec<Script> {
         "[[step]]\n[[step]]\naction = \"failed\"\nreason = \"timeout\"\n[[step]]\naction = \"failed\"\n[[step]]\n\
          action = \"failed\"\nreason = \"battery\"\n[[step]]\naction = \"running\"\n",
     ];
-    let mut scripts: Vec<Script> = texts
+    let mut scripts: Vec<Timeline> = texts
         .iter()
-        .map(|t| Script::parse(t, profile).unwrap_or_else(|e| panic!("{t}: {e}")))
+        .map(|t| Timeline::parse(t, profile).unwrap_or_else(|e| panic!("{t}: {e}")))
         .collect();
     let mut runner = TestRunner::deterministic();
     let strategy = script();
@@ -548,7 +548,7 @@ fn every_semantics_case_runs_the_same_on_the_vm() {
     for path in &paths {
         let text = std::fs::read_to_string(path).expect("a case");
         let case: Case = toml::from_str(&text).expect("a case");
-        let script = Script::parse(&case.script, &profile).expect("a script");
+        let script = Timeline::parse(&case.script, &profile).expect("a script");
         for optimize in [false, true] {
             let compiled = compile_source(
                 &case.mission,

@@ -2,7 +2,7 @@
 //! `cargo run -p tml-compiler --example trace -- MISSION.xml [SCRIPT.toml]`.
 
 use tml_compiler::compile::{Options, compile_source};
-use tml_compiler::interp::{self, Script};
+use tml_compiler::interp::{self, Timeline};
 use tml_compiler::limits::InputLimits;
 use tml_compiler::profile::Profile;
 
@@ -21,12 +21,12 @@ fn main() {
         std::process::exit(1);
     };
     let script = match args.get(1) {
-        Some(path) => Script::parse(
+        Some(path) => Timeline::parse(
             &std::fs::read_to_string(path).expect("readable script"),
             &profile,
         )
         .unwrap_or_else(|e| panic!("{e}")),
-        None => Script::default(),
+        None => Timeline::default(),
     };
     let trace = interp::run(&module, &profile, &script, interp::DEFAULT_MAX_STEPS);
     print!("{}", trace.render(&module, &profile));

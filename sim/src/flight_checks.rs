@@ -12,7 +12,7 @@ use tml_vehicle::world::World;
 
 /// One motion to check and whether a translation among them is planned (AVOID_OBSTACLES).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Step {
+pub(crate) struct MotionCheck {
     pub motion: Motion,
     pub planned: bool,
 }
@@ -24,7 +24,7 @@ pub(crate) fn refusal(
     present: &[bool],
     limits: &Limits,
     from: State,
-    steps: &[Step],
+    steps: &[MotionCheck],
 ) -> Option<String> {
     let mut state = from;
     for step in steps {

@@ -6,7 +6,7 @@
 
 use tml_compiler::check::Checked;
 use tml_compiler::codes;
-use tml_compiler::interp::{self, Script};
+use tml_compiler::interp::{self, Timeline};
 use tml_compiler::profile::Profile;
 use tml_compiler::render::{self, SourceFile};
 use tml_compiler::span::Span;
@@ -125,7 +125,7 @@ pub fn middle_violation(
     if let Err(e) = ir::validate(&optimized, profile) {
         return Some(format!("after optimizing: {e}"));
     }
-    let script = Script::default();
+    let script = Timeline::default();
     let before = interp::run(&module, profile, &script, 10_000);
     let after = interp::run(&optimized, profile, &script, 10_000);
     if before.end().is_none() {

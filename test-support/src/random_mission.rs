@@ -16,8 +16,8 @@
 use proptest::prelude::*;
 use proptest::sample::Index;
 use std::fmt::Write;
-use tml_compiler::interp::script::Step;
-use tml_compiler::interp::{ParamValue, Script, Status};
+use tml_compiler::interp::timeline::Step;
+use tml_compiler::interp::{ParamValue, Status, Timeline};
 use tml_compiler::profile::{ParameterId, Profile};
 
 const LABELS: [&str; 3] = ["a", "b", "c"];
@@ -631,7 +631,7 @@ fn status() -> impl Strategy<Value = Status> {
 }
 
 /// A random script over the built-in profile's vehicle parameters.
-pub fn script() -> impl Strategy<Value = Script> {
+pub fn script() -> impl Strategy<Value = Timeline> {
     let profile = Profile::builtin();
     let ids: Vec<ParameterId> = PARAMETERS
         .iter()
@@ -649,7 +649,7 @@ pub fn script() -> impl Strategy<Value = Script> {
         prop_oneof![4 => Just(1u32), 1 => 2u32..4],
         prop::collection::vec(setting(), 0..=2),
     );
-    prop::collection::vec(step, 0..=16).prop_map(move |steps| Script {
+    prop::collection::vec(step, 0..=16).prop_map(move |steps| Timeline {
         steps: steps
             .into_iter()
             .map(|(status, repeat, settings)| Step {
@@ -683,7 +683,7 @@ pub fn script() -> impl Strategy<Value = Script> {
 }
 
 /// The script as TOML, to replay a failure with `examples/trace.rs`.
-pub fn script_toml(script: &Script, profile: &Profile) -> String {
+pub fn script_toml(script: &Timeline, profile: &Profile) -> String {
     let mut out = String::new();
     for step in &script.steps {
         out.push_str("[[step]]\n");

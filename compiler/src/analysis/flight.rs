@@ -17,7 +17,7 @@ use super::tree::{NONE, Tree};
 use crate::codes;
 use crate::diagnostic::Diagnostic;
 use crate::ir::{ActionCall, Handle, Module, Outcome, StateKind, Termination};
-use crate::profile::{Flight, Profile};
+use crate::profile::{FlightClass, Profile};
 use petgraph::visit::EdgeRef;
 use std::collections::VecDeque;
 
@@ -63,33 +63,33 @@ impl State {
     }
 
     /// The action requested (while it runs).
-    fn request(self, flight: Flight, a: Handle<ActionCall>) -> State {
+    fn request(self, flight: FlightClass, a: Handle<ActionCall>) -> State {
         if self.bits == 0 {
             return self;
         }
         match flight {
-            Flight::TakeOff => State {
+            FlightClass::TakeOff => State {
                 bits: AIR,
                 took_off: a.index() as u32,
                 landed: NONE,
             },
-            Flight::Airborne if self.bits & ON_GROUND != 0 => State {
+            FlightClass::Airborne if self.bits & ON_GROUND != 0 => State {
                 bits: (self.bits & !ON_GROUND) | RECOVERED,
                 ..self
             },
-            Flight::Airborne | Flight::Land | Flight::Any => self,
+            FlightClass::Airborne | FlightClass::Land | FlightClass::Any => self,
         }
     }
 
     /// The action done.
-    fn done(self, flight: Flight, a: Handle<ActionCall>) -> State {
+    fn done(self, flight: FlightClass, a: Handle<ActionCall>) -> State {
         match flight {
-            Flight::Land if self.bits != 0 => State {
+            FlightClass::Land if self.bits != 0 => State {
                 bits: LANDED,
                 took_off: NONE,
                 landed: a.index() as u32,
             },
-            Flight::Land | Flight::TakeOff | Flight::Airborne | Flight::Any => {
+            FlightClass::Land | FlightClass::TakeOff | FlightClass::Airborne | FlightClass::Any => {
                 self.request(flight, a)
             }
         }
@@ -103,11 +103,11 @@ struct Flow<'a> {
 }
 
 impl Flow<'_> {
-    fn flight(&self, a: Handle<ActionCall>) -> Flight {
+    fn flight(&self, a: Handle<ActionCall>) -> FlightClass {
         self.profile
             .actions
             .get(self.module.actions[a].action.0 as usize)
-            .map_or(Flight::Any, |def| def.flight)
+            .map_or(FlightClass::Any, |def| def.flight)
     }
 
     fn leaf_action(&self, s: Handle<crate::ir::State>) -> Option<Handle<ActionCall>> {
@@ -201,7 +201,8 @@ pub fn report(
             continue;
         };
         let f = states[tree.entry(leaf) as usize];
-        if !cfg.is_dead(leaf) && flow.flight(a) == Flight::Airborne && f.bits & ON_GROUND != 0 {
+        if !cfg.is_dead(leaf) && flow.flight(a) == FlightClass::Airborne && f.bits & ON_GROUND != 0
+        {
             out.push(grounded(module, profile, a, f, None));
         }
     }
@@ -220,7 +221,7 @@ pub fn report(
         }
         for &a in &module.bodies[event.body].actions {
             let flight = flow.flight(a);
-            if flight == Flight::Airborne && f.bits & ON_GROUND != 0 {
+            if flight == FlightClass::Airborne && f.bits & ON_GROUND != 0 {
                 let during = first.map(|l| module.state_path(l).to_string());
                 out.push(grounded(module, profile, a, f, Some((&event.name, during))));
             }
@@ -291,8 +292,8 @@ fn skippable_landings<'a>(
     let m = flow.module;
     tree.leaves.iter().filter_map(move |&leaf| {
         let a = flow.leaf_action(leaf)?;
-        let landing =
-            flow.flight(a) == Flight::Land && states[tree.entry(leaf) as usize].bits & AIR != 0;
+        let landing = flow.flight(a) == FlightClass::Land
+            && states[tree.entry(leaf) as usize].bits & AIR != 0;
         if !landing || flow.cfg.is_dead(leaf) {
             return None;
         }

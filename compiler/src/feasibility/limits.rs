@@ -4,12 +4,11 @@
 //! walls, the ceiling below the room's, the slower speed and rate, the larger body and
 //! clearance, the higher drain and reserve, the shorter timeout.
 
-use crate::profile::Vehicle;
 use tml_vehicle::feasibility::{Geofence, Limits};
 use tml_vehicle::world::World;
 
 /// The limits the checks weigh actions against: the profile's alone without a world.
-pub fn limits(vehicle: &Vehicle, world: Option<&World>) -> Limits {
+pub fn limits(vehicle: &Limits, world: Option<&World>) -> Limits {
     let own = *vehicle;
     match world {
         None => own,
@@ -55,7 +54,7 @@ mod tests {
 
     #[test]
     fn without_a_world_the_profile_alone() {
-        let v = Vehicle::default();
+        let v = Limits::default();
         let l = limits(&v, None);
         assert_eq!((l.max_speed, l.reserve, l.geofence), (1.0, 10.0, None));
         assert_eq!(l.climb_rate, 0.5);
@@ -63,13 +62,13 @@ mod tests {
 
     #[test]
     fn a_world_narrows_the_fence_the_ceiling_and_the_rates() {
-        let v = Vehicle {
+        let v = Limits {
             geofence: Some(Geofence {
                 x: [2.0, 20.0],
                 y: [-5.0, 5.0],
             }),
             max_speed: 3.0,
-            ..Vehicle::default()
+            ..Limits::default()
         };
         let l = limits(&v, Some(&default_world()));
         let Geofence {

@@ -6,7 +6,7 @@
 //! walk to the next leaf (S1-S5, S10), or a termination (S11). The walk is a loop of small moves
 //! so that long sequences need no recursion.
 
-use super::script::{Environment, ParamValue, Status};
+use super::timeline::{Environment, ParamValue, Status};
 use super::trace::{By, End, Entry, Trace};
 use crate::ir::{
     ActionCall, Condition, Effect, EventTransition, Handle, Module, Outcome, State, StateKind,

@@ -8,10 +8,10 @@
 //! shows. `tests/semantics/` holds a case per rule, run by `tests/semantics.rs`.
 
 mod machine;
-pub mod script;
+pub mod timeline;
 pub mod trace;
 
-pub use script::{Environment, Observation, ParamValue, Script, ScriptError, Status};
+pub use timeline::{Environment, Observation, ParamValue, Status, Timeline, TimelineError};
 pub use trace::{By, End, Entry, Trace};
 
 use crate::ir::Module;
@@ -21,7 +21,7 @@ use crate::profile::Profile;
 pub const DEFAULT_MAX_STEPS: u64 = 100_000;
 
 /// Runs the mission against a script, for at most `max_steps` steps after step 0.
-pub fn run(module: &Module, profile: &Profile, script: &Script, max_steps: u64) -> Trace {
+pub fn run(module: &Module, profile: &Profile, script: &Timeline, max_steps: u64) -> Trace {
     let mut env = script.environment(profile);
     run_in(module, profile, &mut env, max_steps)
 }
@@ -30,7 +30,12 @@ pub fn run(module: &Module, profile: &Profile, script: &Script, max_steps: u64) 
 /// skipped, the skills switched, the actions' ends and the labels written beside the requests,
 /// events and end (for holding the VM to the interpreter event by event; the optimizer keeps
 /// only what [`run`] shows).
-pub fn run_detailed(module: &Module, profile: &Profile, script: &Script, max_steps: u64) -> Trace {
+pub fn run_detailed(
+    module: &Module,
+    profile: &Profile,
+    script: &Timeline,
+    max_steps: u64,
+) -> Trace {
     let mut env = script.environment(profile);
     machine::Machine::new(module, profile)
         .detailed()

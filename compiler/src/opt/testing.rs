@@ -1,7 +1,7 @@
 //! What the passes' unit tests share: compiling a mission without the optimizer, finding states
 //! by task path, and checking that a pass kept the interpreter's traces.
 
-use crate::interp::{self, Script};
+use crate::interp::{self, Timeline};
 use crate::ir::{self, Handle, Module, State};
 use crate::limits::InputLimits;
 use crate::profile::Profile;
@@ -46,7 +46,7 @@ pub fn check_pass(
     pass(&mut after, profile);
     assert_eq!(ir::validate(&after, profile), Ok(()), "{after:#?}");
     for text in scripts.iter().copied().chain([""]) {
-        let script = Script::parse(text, profile).expect("the test script parses");
+        let script = Timeline::parse(text, profile).expect("the test script parses");
         let want = interp::run(module, profile, &script, 1_000);
         let got = interp::run(&after, profile, &script, 1_000);
         assert_eq!(

@@ -4,7 +4,7 @@
 //! argument of the right type, and the roles the behaviour needs are there. Every problem is
 //! TML0702 on the word, with the words it could be.
 
-use super::file::{self, ArgType, Category, Flight};
+use super::file::{self, ArgType, Category, FlightClass};
 use super::{Argument, Behavior, Direction, Role};
 use crate::codes;
 use crate::diagnostic::Diagnostic;
@@ -29,11 +29,11 @@ pub fn category(behavior: Behavior) -> Category {
 }
 
 /// The flight relation of a behaviour's action that does not state one.
-pub fn default_flight(behavior: Behavior) -> Flight {
+pub fn default_flight(behavior: Behavior) -> FlightClass {
     match behavior {
-        Behavior::TakeOff => Flight::TakeOff,
-        Behavior::Land => Flight::Land,
-        Behavior::Memorize => Flight::Any,
+        Behavior::TakeOff => FlightClass::TakeOff,
+        Behavior::Land => FlightClass::Land,
+        Behavior::Memorize => FlightClass::Any,
         Behavior::Stabilize
         | Behavior::Hover
         | Behavior::GoToPoint
@@ -44,7 +44,7 @@ pub fn default_flight(behavior: Behavior) -> Flight {
         | Behavior::FlyThroughFrame
         | Behavior::Explore
         | Behavior::PickUp
-        | Behavior::Drop => Flight::Airborne,
+        | Behavior::Drop => FlightClass::Airborne,
     }
 }
 
@@ -108,7 +108,7 @@ fn unknown(
 pub fn behavior(
     action: &file::ActionDef,
     out: &mut Vec<Diagnostic>,
-) -> (Option<Behavior>, Category, Flight) {
+) -> (Option<Behavior>, Category, FlightClass) {
     let Some(behavior) = Behavior::from_word(action.behavior.get_ref().trim()) else {
         out.push(unknown(
             "behaviour",
@@ -121,7 +121,7 @@ pub fn behavior(
             .category
             .as_ref()
             .map_or(Category::Hover, |c| *c.get_ref());
-        return (None, category, Flight::Airborne);
+        return (None, category, FlightClass::Airborne);
     };
     let category = category(behavior);
     if let Some(given) = &action.category

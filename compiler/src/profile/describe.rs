@@ -2,7 +2,9 @@
 //! an author: hover and completion in the language server, the annotations of `tmlc schema`.
 //! One wording, so that the editor and the schema never tell two stories.
 
-use super::{ArgType, Argument, Category, Flight, LabelUse, ParamType, Parameter, Profile, Source};
+use super::{
+    ArgType, Argument, Category, FlightClass, LabelUse, ParamType, Parameter, Profile, Source,
+};
 
 /// How a name or a value is set apart in the text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,12 +43,12 @@ pub fn category(c: Category) -> &'static str {
     }
 }
 
-pub fn flight(f: Flight) -> &'static str {
+pub fn flight(f: FlightClass) -> &'static str {
     match f {
-        Flight::TakeOff => "takes off",
-        Flight::Land => "lands",
-        Flight::Airborne => "needs the vehicle in the air",
-        Flight::Any => "on the ground or in the air",
+        FlightClass::TakeOff => "takes off",
+        FlightClass::Land => "lands",
+        FlightClass::Airborne => "needs the vehicle in the air",
+        FlightClass::Any => "on the ground or in the air",
     }
 }
 

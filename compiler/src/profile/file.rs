@@ -47,7 +47,7 @@ pub struct ActionDef {
     pub category: Option<Spanned<Category>>,
     /// What the action needs of, or does to, the vehicle's flight; the behaviour's default if absent.
     #[serde(default)]
-    pub flight: Option<Flight>,
+    pub flight: Option<FlightClass>,
     #[serde(default)]
     pub argument: Vec<ArgumentDef>,
     /// Alternatives of which exactly one must be given, each a set of argument names.
@@ -78,7 +78,7 @@ pub enum Category {
 /// An action's relation to flight, for the graph checks (take-off before moving, landing at the end).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Flight {
+pub enum FlightClass {
     /// Leaves the ground.
     TakeOff,
     /// Returns to the ground.

@@ -3,7 +3,7 @@
 //! Actions (with typed arguments, units, defaults and aliases), skills and parameters come from a
 //! TOML file; [`Profile::builtin`] is the embedded default that covers every real TML dialect's
 //! vocabulary. The checker knows no action by name: all it knows comes from here. The same file
-//! gives the vehicle's physical limits ([`Vehicle`]), which the feasibility checks use.
+//! gives the vehicle's physical limits ([`Limits`]), which the feasibility checks use.
 
 mod behavior_load;
 pub mod describe;
@@ -13,11 +13,11 @@ mod names;
 mod vehicle;
 mod vehicle_load;
 
-pub use file::{ArgType, Category, Flight, LabelUse, ParamType, Source};
+pub use file::{ArgType, Category, FlightClass, LabelUse, ParamType, Source};
 pub use load::load;
 pub use names::{Found, NameIndex, fold as names_fold};
 pub use tml_runtime::behavior::{Behavior, Direction, Role};
-pub use vehicle::{Geofence, Vehicle};
+pub use vehicle::{Geofence, Limits};
 
 /// The default profile's source, embedded in the compiler.
 pub const BUILTIN_SOURCE: &str = include_str!("default.toml");
@@ -37,7 +37,7 @@ pub struct Profile {
     pub skills: Vec<Skill>,
     pub parameters: Vec<Parameter>,
     /// The vehicle's physical limits, for the feasibility checks.
-    pub vehicle: Vehicle,
+    pub vehicle: Limits,
     pub(crate) action_names: NameIndex,
     pub(crate) skill_names: NameIndex,
     pub(crate) parameter_names: NameIndex,
@@ -52,7 +52,7 @@ pub struct Action {
     /// What it does physically; the category follows from it.
     pub behavior: Behavior,
     pub category: Category,
-    pub flight: Flight,
+    pub flight: FlightClass,
     pub arguments: Vec<Argument>,
     /// Alternatives of which exactly one must be given; each is a set of argument indices.
     pub one_of: Vec<Vec<usize>>,

@@ -9,9 +9,9 @@
 //! (`tests/vehicle_defaults.rs` holds the built-in profile and the docs to the table).
 
 /// The profile's `[vehicle]` is read straight into the checker's parameters, so that the two
-/// cannot drift apart: [`Vehicle`] is `tml_vehicle::feasibility::Limits`, whose fields document
+/// cannot drift apart: they are `tml_vehicle::feasibility::Limits`, whose fields document
 /// units and meanings, and whose `Default` is the built-in AR.Drone 2.0.
-pub use tml_vehicle::feasibility::{Geofence, Limits as Vehicle};
+pub use tml_vehicle::feasibility::{Geofence, Limits};
 
 #[cfg(test)]
 mod tests {
@@ -31,7 +31,7 @@ mod tests {
 
     #[test]
     fn the_default_can_take_off_under_its_ceiling() {
-        let v = Vehicle::default();
+        let v = Limits::default();
         assert!(v.takeoff_altitude + v.radius < v.max_altitude);
         assert!(v.geofence.is_none());
     }

@@ -6,17 +6,17 @@
 
 use super::file::{GeofenceDef, Pair, VehicleDef};
 use super::load::span_of;
-use super::{Geofence, Vehicle};
+use super::{Geofence, Limits};
 use crate::codes;
 use crate::diagnostic::{Applicability, Diagnostic};
 use tml_vehicle::spec::{self, Number};
 use toml::Spanned;
 
 /// The vehicle a profile describes; diagnostics for its values go to `out`.
-pub(super) fn vehicle(def: Option<VehicleDef>, out: &mut Vec<Diagnostic>) -> Vehicle {
+pub(super) fn vehicle(def: Option<VehicleDef>, out: &mut Vec<Diagnostic>) -> Limits {
     let def = def.unwrap_or_default();
     let before = out.len();
-    let mut vehicle = Vehicle::default();
+    let mut vehicle = Limits::default();
     for (key, n) in spec::numbers() {
         let (Some(field), Some(given)) = (n.place.limits(), def.numbers.get(key.name)) else {
             continue;
@@ -101,7 +101,7 @@ fn fence_axis(out: &mut Vec<Diagnostic>, axis: &str, given: &Spanned<Pair>) -> O
 }
 
 /// A take-off must end below the geofence's ceiling, with the body's radius to spare.
-fn ceiling(out: &mut Vec<Diagnostic>, def: &VehicleDef, v: &Vehicle) {
+fn ceiling(out: &mut Vec<Diagnostic>, def: &VehicleDef, v: &Limits) {
     if v.takeoff_altitude + v.radius < v.max_altitude {
         return;
     }
@@ -160,7 +160,7 @@ mod tests {
         format!("[profile]\nname = \"p\"\n\n[vehicle]\n{vehicle}\n")
     }
 
-    fn loaded(vehicle: &str) -> Vehicle {
+    fn loaded(vehicle: &str) -> Limits {
         match load(&text(vehicle)) {
             Ok(p) => p.vehicle,
             Err(d) => panic!("{vehicle}: {d:?}"),
@@ -188,8 +188,8 @@ mod tests {
     #[test]
     fn without_the_table_or_its_keys_the_vehicle_is_the_default() {
         let p = load("[profile]\nname = \"p\"\n").unwrap();
-        assert_eq!(p.vehicle, Vehicle::default());
-        assert_eq!(loaded(""), Vehicle::default());
+        assert_eq!(p.vehicle, Limits::default());
+        assert_eq!(loaded(""), Limits::default());
     }
 
     #[test]
@@ -201,7 +201,7 @@ mod tests {
         let v = loaded(&format!(
             "{all}geofence = {{ x = [0.0, 9.0], y = [-1.0, 13.0] }}"
         ));
-        let expected = Vehicle {
+        let expected = Limits {
             max_speed: 2.5,
             max_acceleration: 2.0,
             climb_rate: 0.75,
@@ -224,7 +224,7 @@ mod tests {
         assert_eq!(v, expected);
         for (key, value, _) in KEYS {
             let one = loaded(&format!("{key} = {value}"));
-            assert_ne!(one, Vehicle::default(), "{key} = {value} is not read");
+            assert_ne!(one, Limits::default(), "{key} = {value} is not read");
         }
         let numbers: Vec<&str> = spec::numbers()
             .filter(|(_, n)| n.place.limits().is_some())
@@ -343,7 +343,7 @@ mod tests {
 
     #[test]
     fn the_builtin_profile_spells_out_every_default() {
-        assert_eq!(Profile::builtin().vehicle, Vehicle::default());
+        assert_eq!(Profile::builtin().vehicle, Limits::default());
         let table: toml::Table = BUILTIN_SOURCE.parse().unwrap();
         let vehicle = table["vehicle"].as_table().expect("a [vehicle] table");
         let mut keys: Vec<&str> = vehicle.keys().map(String::as_str).collect();

@@ -4,14 +4,14 @@
 use super::task::{Route, Task, Then};
 use super::{Failure, Parts};
 use crate::clock;
-use crate::flight_checks::{self, Step};
+use crate::flight_checks::{self, MotionCheck};
 use tml_vehicle::feasibility::{Motion, State};
 use tml_vehicle::physics::STABILIZE_MAX;
 
 /// Whether the checks let `task` start.
 pub(super) fn check(task: &Task, p: &Parts<'_>) -> Result<(), Failure> {
     let planned = p.avoid();
-    let step = |motion| Step { motion, planned };
+    let step = |motion| MotionCheck { motion, planned };
     let steps = match task {
         Task::Instant => Vec::new(),
         Task::TakeOff { .. } => vec![step(Motion::TakeOff)],
@@ -38,7 +38,7 @@ pub(super) fn check_route(route: &Route, p: &Parts<'_>) -> Result<(), Failure> {
     refuse(&route_steps(route), p)
 }
 
-fn refuse(steps: &[Step], p: &Parts<'_>) -> Result<(), Failure> {
+fn refuse(steps: &[MotionCheck], p: &Parts<'_>) -> Result<(), Failure> {
     let Some(limits) = p.checks else {
         return Ok(());
     };
@@ -67,9 +67,9 @@ fn state(p: &Parts<'_>) -> State {
 
 /// The motions of a route: centring for a manipulation, each leg in turn for a translation.
 /// EXPLORE_SPACE's sweep is not checked: its runs are skipped as they prove unreachable.
-fn route_steps(route: &Route) -> Vec<Step> {
+fn route_steps(route: &Route) -> Vec<MotionCheck> {
     if route.then != Then::Done {
-        return vec![Step {
+        return vec![MotionCheck {
             motion: Motion::Manipulate,
             planned: false,
         }];
@@ -80,7 +80,7 @@ fn route_steps(route: &Route) -> Vec<Step> {
     route
         .legs
         .iter()
-        .map(|leg| Step {
+        .map(|leg| MotionCheck {
             motion: Motion::GoTo {
                 to: leg.to.into(),
                 arrive_by: None,

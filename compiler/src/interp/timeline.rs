@@ -1,5 +1,6 @@
-//! The scripted environment: for each step, the status of the running action and the parameter
-//! values the vehicle reports. A script is TOML, so tests read as data:
+//! The interpreter's timeline: for each step, the status of the running action and the parameter
+//! values the vehicle reports (the reference's environment; `tmlrt`'s scripts of docs/script.md
+//! are another format, for the VM). A timeline is TOML, so tests read as data:
 //!
 //! ```toml
 //! [[step]]                      # step 0: the mission starts
@@ -57,7 +58,7 @@ pub struct Step {
 }
 
 #[derive(Debug, Clone, Default)]
-pub struct Script {
+pub struct Timeline {
     pub steps: Vec<Step>,
 }
 
@@ -74,19 +75,19 @@ pub trait Environment {
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ScriptError {
+pub struct TimelineError {
     pub message: String,
     /// Bytes in the script's text.
     pub span: Span,
 }
 
-impl fmt::Display for ScriptError {
+impl fmt::Display for TimelineError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.message)
     }
 }
 
-impl std::error::Error for ScriptError {}
+impl std::error::Error for TimelineError {}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -113,16 +114,16 @@ fn span_of<T>(s: &toml::Spanned<T>) -> Span {
     Span::new(r.start, r.end)
 }
 
-fn error(message: impl Into<String>, span: Span) -> ScriptError {
-    ScriptError {
+fn error(message: impl Into<String>, span: Span) -> TimelineError {
+    TimelineError {
         message: message.into(),
         span,
     }
 }
 
-impl Script {
+impl Timeline {
     /// Reads a script, naming parameters and values by the profile's vocabulary.
-    pub fn parse(text: &str, profile: &Profile) -> Result<Script, ScriptError> {
+    pub fn parse(text: &str, profile: &Profile) -> Result<Timeline, TimelineError> {
         let file: ScriptFile = toml::from_str(text).map_err(|e| {
             let span = e
                 .span()
@@ -133,7 +134,7 @@ impl Script {
         for def in file.step {
             steps.push(step(def, profile)?);
         }
-        Ok(Script { steps })
+        Ok(Timeline { steps })
     }
 
     /// The script as an environment.
@@ -148,7 +149,7 @@ impl Script {
     }
 }
 
-fn step(def: StepDef, profile: &Profile) -> Result<Step, ScriptError> {
+fn step(def: StepDef, profile: &Profile) -> Result<Step, TimelineError> {
     let status = match def
         .action
         .as_ref()
@@ -292,7 +293,7 @@ fn param_value(
 
 /// A script being played.
 pub struct Scripted<'a> {
-    script: &'a Script,
+    script: &'a Timeline,
     values: Vec<Option<ParamValue>>,
     index: usize,
     /// Repetitions left of `script.steps[index]`, including the current one.
@@ -330,8 +331,8 @@ impl Environment for Scripted<'_> {
 mod tests {
     use super::*;
 
-    fn parse(text: &str) -> Result<Script, ScriptError> {
-        Script::parse(text, &Profile::builtin())
+    fn parse(text: &str) -> Result<Timeline, TimelineError> {
+        Timeline::parse(text, &Profile::builtin())
     }
 
     /// The error, with the text its span covers.
@@ -479,7 +480,7 @@ mod tests {
     #[test]
     fn the_environment_plays_the_steps_then_reports_done() {
         let profile = Profile::builtin();
-        let script = Script::parse(
+        let script = Timeline::parse(
             "[[step]]\nset = { BATTERY_CHARGE_PERCENTAGE = 80 }\n\
              [[step]]\naction = \"running\"\nrepeat = 2\n\
              [[step]]\nset = { BATTERY_CHARGE_PERCENTAGE = \"none\" }\naction = \"failed\"\n",
