@@ -72,20 +72,23 @@ pub fn parse(text: &str) -> Result<World, Vec<WorldError>> {
     Err(errors)
 }
 
+/// The first syntax error by position, alone. The TOML reader recovers and reads on, but what it
+/// finds past a broken line is mostly that line's consequence: after an unclosed `[`, every later
+/// line is a malformed array element (an unclosed string in a copy of `missions/imav_world.toml`
+/// gave 180 errors, each rendered). The profile and script readers, like Cargo, report the first
+/// one too.
 fn syntax_errors(text: &str, found: &[toml::de::Error]) -> Vec<WorldError> {
-    let mut out: Vec<WorldError> = Vec::new();
-    for e in found {
-        let span = e.span().unwrap_or(text.len()..text.len());
-        if out.iter().any(|o| o.span == span) {
-            continue;
-        }
-        out.push(
+    let first = found
+        .iter()
+        .map(|e| (e.span().unwrap_or(text.len()..text.len()), e))
+        .min_by_key(|(span, _)| (span.start, span.end));
+    first
+        .map(|(span, e)| {
             WorldError::new(codes::SYNTAX, e.message().trim().to_string(), span)
-                .with_help("the world file is TOML: docs/world.md shows its sections"),
-        );
-    }
-    out.sort_by_key(|e| (e.span.start, e.span.end));
-    out
+                .with_help("the world file is TOML: docs/world.md shows its sections")
+        })
+        .into_iter()
+        .collect()
 }
 
 /// Unnamed obstacles are `obstacle 1`, `obstacle 2`, ... by their place in the list.
@@ -297,6 +300,29 @@ mod tests {
         let found = errors("[bounds]\nx = [0, 9\n[start]\n");
         assert!(!found.is_empty());
         assert!(found.iter().all(|(code, _)| *code == codes::SYNTAX));
+    }
+
+    /// One unclosed array early in a world makes every later line an error to the TOML reader;
+    /// only the first, where the file went wrong, is reported.
+    #[test]
+    fn a_syntax_error_is_reported_once_not_with_its_consequences() {
+        let at = DEFAULT_WORLD.find("x = [0.0, 9.0]").expect("the bounds' x") + 13;
+        let text = format!("{}{}", &DEFAULT_WORLD[..at], &DEFAULT_WORLD[at + 1..]);
+        let (_, all) = DeTable::parse_recoverable(&text);
+        assert!(
+            all.len() > 5,
+            "the TOML reader recovers and finds {}",
+            all.len()
+        );
+        let e = parse(&text).unwrap_err();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert_eq!(e[0].code, codes::SYNTAX);
+        let line = text[..e[0].span.start].lines().count();
+        let bounds = text[..at].lines().count();
+        assert!(
+            line <= bounds + 1,
+            "{e:?} at line {line}, the bounds' x at {bounds}"
+        );
     }
 
     #[test]
