@@ -679,6 +679,9 @@ impl<'d, 'a> Checker<'d, 'a> {
                 .join(" with ")
         };
         match first.and_then(|f| alternative_of(f.0)) {
+            // An alternative of no argument (`one_of = [[], ["coordinates"]]`, which the profile
+            // reader lets through) is the one taken when none of the others is given.
+            None if def.one_of.iter().any(Vec::is_empty) => {}
             None => {
                 let options = def
                     .one_of
@@ -740,5 +743,41 @@ fn with_point_fix(d: Diagnostic, fixed: String, span: Span) -> Diagnostic {
         )
     } else {
         d.with_help("write three numbers in parentheses, as in (1.0, 2.0, 1.5)")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::check::check_source;
+    use crate::limits::InputLimits;
+    use crate::profile;
+
+    /// Found by the `profile_values` fuzz target: a profile whose `one_of` has an alternative of
+    /// no argument loads, and a mission giving none of the arguments made the checker panic
+    /// building the suggestion for that alternative (`&alt[..1]` of an empty list).
+    #[test]
+    fn a_one_of_alternative_of_no_argument_is_taken_when_nothing_is_given() {
+        let profile = profile::load(
+            "[profile]\nname = \"one-of\"\n\n[[action]]\nname = \"GO_TO_POINT\"\n\
+             behavior = \"go_to_point\"\none_of = [[], [\"coordinates\"]]\n\n\
+             [[action.argument]]\nname = \"coordinates\"\ntype = \"point\"\nrole = \"point\"\n",
+        )
+        .expect("the profile loads");
+        let mission = "<mission name=\"m\"><task name=\"t\"><action name=\"GO_TO_POINT\"/>\
+                       </task></mission>";
+        let checked = check_source(mission, &profile, &InputLimits::default());
+        let codes: Vec<String> = checked
+            .diagnostics
+            .iter()
+            .map(|d| d.code.to_string())
+            .collect();
+        assert!(checked.mission.is_some(), "{codes:?}");
+        // Given, the other alternative's argument is checked as ever.
+        let given = mission.replace(
+            "<action name=\"GO_TO_POINT\"/>",
+            "<action name=\"GO_TO_POINT\"><argument name=\"coordinates\" value=\"(1, 2, 1)\"/></action>",
+        );
+        let checked = check_source(&given, &profile, &InputLimits::default());
+        assert!(checked.mission.is_some(), "{:?}", checked.diagnostics);
     }
 }
