@@ -51,10 +51,8 @@ PY
 sed '/<skill name="AVOID_OBSTACLES"\/>/d' missions/search_5_1.xml > "$tmp/straight.xml"
 printf '[action.EXPLORE_SPACE]\nduration = inf\n' > "$tmp/hold.toml"
 
-# count SIDE COMMAND...: the instructions the command executes (its exit code ignored).
+# count COMMAND...: the instructions the command executes (its exit code ignored).
 count() {
-    side=$1
-    shift
     valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" --log-file="$tmp/cg.log" \
         "$@" > /dev/null 2>&1 || true
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$tmp/cg.log"
@@ -69,11 +67,10 @@ for side in a b; do
     $t/tmlc "$tmp/straight.xml" -o "$tmp/$side.straight.bin"
     $t/tmlc missions/imav2016.xml -o "$tmp/$side.imav.bin"
 done
-side_cmd() { echo "$tmp/$1/target/release/$2"; }
 for w in check_big compile_big check_imav sim_straight sim_pole sim_imav idle_20k idle_120k; do
     for side in a b; do
-        c=$(side_cmd $side tmlc)
-        r=$(side_cmd $side tmlrt)
+        c=$tmp/$side/target/release/tmlc
+        r=$tmp/$side/target/release/tmlrt
         case $w in
             check_big) set -- "$c" "$tmp/big.xml" --check ;;
             compile_big) set -- "$c" "$tmp/big.xml" -o "$tmp/$side.big.bin" ;;
@@ -84,7 +81,7 @@ for w in check_big compile_big check_imav sim_straight sim_pole sim_imav idle_20
             idle_20k) set -- "$r" "$tmp/$side.imav.bin" --script "$tmp/hold.toml" --max-steps 20000 ;;
             idle_120k) set -- "$r" "$tmp/$side.imav.bin" --script "$tmp/hold.toml" --max-steps 120000 ;;
         esac
-        eval "n_${w}_$side=\$(count $side \"\$@\" | tail -1)"
+        eval "n_${w}_$side=\$(count \"\$@\" | tail -1)"
     done
 done
 for w in check_big compile_big check_imav sim_straight sim_pole sim_imav; do
